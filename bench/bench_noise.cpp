@@ -47,6 +47,19 @@ static void BM_Normal(benchmark::State& state) {
 }
 BENCHMARK(BM_Normal);
 
+// The same stream without the SIMD kernel (what a CPU without AVX2 runs).
+static void BM_NormalPortable(benchmark::State& state) {
+  m::Rng rng(1);
+  std::vector<double> buf(4096);
+  for (auto _ : state) {
+    rng.fill_normal_with(buf.data(), buf.size(), false);
+    benchmark::DoNotOptimize(buf.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(buf.size()));
+}
+BENCHMARK(BM_NormalPortable);
+
 static void BM_VariatesPerSample(benchmark::State& state) {
   m::Rng rng(1);
   std::vector<double> buf(2 * 15000);

@@ -28,13 +28,15 @@ dwell_s = 150.0
 sample_rate_hz = 100.0
 TOML
 
-# run NAME CMD...: wall time of the whole command, its JSON on stdout saved as $work/NAME.json
+# run NAME CMD...: wall time of the whole command, its JSON on stdout saved as $work/NAME.json.
+# The clock is bash's $EPOCHREALTIME (no `date` process around the command, which would add a few
+# ms to both sides and shrink the ratio of short runs).
 run() {
   local name=$1; shift
   local t0 t1
-  t0=$(date +%s.%N)
+  t0=$EPOCHREALTIME
   "$@" >"$work/$name.json"
-  t1=$(date +%s.%N)
+  t1=$EPOCHREALTIME
   echo "$t0 $t1" >"$work/$name.wall"
 }
 field() { $PY -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$work/$1.json" "$2"; }

@@ -9,14 +9,17 @@
 ///    noise-free output, averaged per dwell: what a real log would give.
 ///  - dwell_means: the dwell means drawn directly from their exact joint Gaussian
 ///    N(d, Sigma), Sigma = sampled_mean_covariance + scale-factor term, by its Cholesky factor:
-///    exact for every Gaussian component and independent of the sample rate. Quantisation is
-///    uniform, not Gaussian: this path replaces it by a Gaussian of the same covariance.
+///    exact for every Gaussian component and independent of the sample rate. The estimator is
+///    linear, so W = w^T (d + A z) = w^T d + (A^T w)^T z is formed from the trial's normals z
+///    directly. Quantisation is uniform, not Gaussian: this path replaces it by a Gaussian of the
+///    same covariance.
 /// The deterministic part (noise-free output and its error) is computed once per run.
 ///
 /// Reproducibility: trials are grouped in blocks of fixed size (8 samples-path trials, 4096
-/// dwell-means trials) whose statistics are merged in block order. Samples path: trial i uses the stream derive_seed(seed, i). Dwell-means path: block b
-/// uses derive_seed(seed, b), its trials drawing from it in order. Either way the results are
-/// bit-identical for any thread count.
+/// dwell-means trials) whose statistics are merged in block order. Samples path: trial i uses the
+/// stream derive_seed(seed, i). Dwell-means path: block b uses derive_seed(seed, b), its trials
+/// drawing from it in order, 256 trials per draw (position-major within a draw). Either way the
+/// results are bit-identical for any thread count and any CPU.
 /// Statistics: mean +- z s / sqrt(n) (normal, n large); variance interval from the chi-square
 /// distribution with n - 1 degrees of freedom (exact for Gaussian errors).
 

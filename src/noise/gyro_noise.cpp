@@ -29,6 +29,47 @@ GmStep gm_step(const GaussMarkovTerm& g, double dt_s) {
   return s;
 }
 
+namespace {
+constexpr std::size_t kChunk = 512;  // samples per generator call
+}  // namespace
+
+// ar1_accumulate: the serial recursion is latency-bound (one multiply-add chain per sample), so the
+// chunk is cut into eight blocks of consecutive samples, each run from 0 as an independent chain
+// y (the eight overlap in the CPU), then joined exactly: x_{s+j} = phi^j X_s + y_j, with X_s the
+// state entering block s. Equal to the serial result up to rounding.
+double ar1_accumulate(double* o, const double* z, std::size_t m, double x, double phi, double cm, double a, double b) {
+  constexpr std::size_t L = 8, kMaxBlock = 64;
+  const std::size_t B = m / L;
+  if (B < 4 || B > kMaxBlock) {  // too short to split
+    for (std::size_t i = 0; i < m; ++i) {
+      o[i] += cm * x + b * z[i];
+      x = phi * x + a * z[i];
+    }
+    return x;
+  }
+  double y[L] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (std::size_t j = 0; j < B; ++j)
+    for (std::size_t l = 0; l < L; ++l) {
+      const std::size_t i = l * B + j;
+      o[i] += cm * y[l] + b * z[i];
+      y[l] = phi * y[l] + a * z[i];
+    }
+  double pw[kMaxBlock + 1];  // phi^j
+  pw[0] = 1.0;
+  for (std::size_t j = 1; j <= B; ++j) pw[j] = pw[j - 1] * phi;
+  for (std::size_t l = 0; l < L; ++l) {
+    const double cx = cm * x;
+    double* ol = o + l * B;
+    for (std::size_t j = 0; j < B; ++j) ol[j] += cx * pw[j];
+    x = pw[B] * x + y[l];
+  }
+  for (std::size_t i = L * B; i < m; ++i) {  // the m mod 8 samples left
+    o[i] += cm * x + b * z[i];
+    x = phi * x + a * z[i];
+  }
+  return x;
+}
+
 StochasticGyroNoise::StochasticGyroNoise(const NoiseModel& model, std::uint64_t seed) : model_(model), rng_(seed) {
   for (const auto& g : model_.gauss_markov)
     if (!(g.correlation_time_s > 0) || !(g.psd_rad2_s3 >= 0))
@@ -99,7 +140,6 @@ void StochasticGyroNoise::add(std::size_t k, std::span<const double> t_mid_s, do
   if (rrw) var_mean_only += rrw_c * rrw_c;
   const double s0 = std::sqrt(var_mean_only);
   const std::size_t nv = (s0 > 0 ? 1 : 0) + ngm + (rrw ? 1 : 0);
-  constexpr std::size_t kChunk = 512;
   z_.resize(nv * kChunk);
   for (std::size_t c0 = 0; c0 < n && nv > 0; c0 += kChunk) {
     const std::size_t m = std::min(kChunk, n - c0);
@@ -112,21 +152,10 @@ void StochasticGyroNoise::add(std::size_t k, std::span<const double> t_mid_s, do
     }
     for (std::size_t g = 0; g < ngm; ++g, z += m) {
       const GmStep st = gm_step_[g];
-      double x = gm_x_[g];
-      for (std::size_t i = 0; i < m; ++i) {
-        o[i] += st.cm * x + st.b * z[i];
-        x = st.phi * x + st.a * z[i];
-      }
-      gm_x_[g] = x;
+      gm_x_[g] = ar1_accumulate(o, z, m, gm_x_[g], st.phi, st.cm, st.a, st.b);
     }
-    if (rrw) {
-      double r = rrw_rate_;
-      for (std::size_t i = 0; i < m; ++i) {
-        o[i] += r + rrw_b * z[i];
-        r += rrw_a * z[i];
-      }
-      rrw_rate_ = r;
-    }
+    // Rate random walk: the same recursion with phi = cm = 1 (a Wiener pair per sample).
+    if (rrw) rrw_rate_ = ar1_accumulate(o, z, m, rrw_rate_, 1.0, 1.0, rrw_a, rrw_b);
   }
   if (bias != 0.0)
     for (std::size_t i = 0; i < n; ++i) out[i] += bias;

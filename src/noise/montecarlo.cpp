@@ -28,6 +28,11 @@ std::string to_string(McMethod m) { return m == McMethod::samples ? "samples" : 
 
 namespace {
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define MERIDIAN_MC_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define MERIDIAN_MC_CLONES
+#endif
 
 struct Moments {  // Welford / Chan et al. (1979) pairwise update
   double n = 0, mean = 0, m2 = 0;
@@ -46,10 +51,47 @@ struct Moments {  // Welford / Chan et al. (1979) pairwise update
   }
 };
 
+// Dwell-means path, one sub-block of nt trials: z holds npos * nt standard normals, position-major
+// (z[k nt + t] is trial t's k-th). Trial t's dwell-mean noise is M_t = A z_t; the report's
+// estimator is linear, W = W0 + w^T M_t = W0 + g^T z_t with g = A^T w, so W is formed from the
+// same draws without storing M_t. The error e = c W - offset is accumulated as sums of e and e^2.
+// Eight trials at a time in registers; compiled for AVX2 and the baseline (no FMA in either, so
+// both give the same bits).
+MERIDIAN_MC_CLONES void dwell_means_sums(const double* __restrict z, std::size_t nt, std::size_t npos,
+                                         const double* __restrict g, double W0, double c, double offset, double& s1,
+                                         double& s2) {
+  double a1[8] = {0, 0, 0, 0, 0, 0, 0, 0}, a2[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::size_t t = 0;
+  for (; t + 8 <= nt; t += 8) {
+    double W[8];
+    for (int l = 0; l < 8; ++l) W[l] = W0;
+    for (std::size_t j = 0; j < npos; ++j) {
+      const double gj = g[j];
+      const double* zj = z + j * nt + t;
+      for (int l = 0; l < 8; ++l) W[l] += gj * zj[l];
+    }
+    for (int l = 0; l < 8; ++l) {
+      const double e = c * W[l] - offset;
+      a1[l] += e;
+      a2[l] += e * e;
+    }
+  }
+  for (; t < nt; ++t) {
+    double W = W0;
+    for (std::size_t j = 0; j < npos; ++j) W += g[j] * z[j * nt + t];
+    const double e = c * W - offset;
+    a1[0] += e;
+    a2[0] += e * e;
+  }
+  s1 += ((a1[0] + a1[1]) + (a1[2] + a1[3])) + ((a1[4] + a1[5]) + (a1[6] + a1[7]));
+  s2 += ((a2[0] + a2[1]) + (a2[2] + a2[3])) + ((a2[4] + a2[5]) + (a2[6] + a2[7]));
+}
+
 // Trials per block (fixed per method, so results do not depend on the thread count): a samples-path
-// trial costs ~1 ms, a dwell-means trial ~50 ns.
+// trial costs ~1 ms, a dwell-means trial ~5 ns.
 constexpr std::uint64_t kBlockSamples = 8;
 constexpr std::uint64_t kBlockDwellMeans = 4096;
+constexpr std::size_t kSubDwellMeans = 256;  // trials per generator call: the normals stay in L1
 
 }  // namespace
 
@@ -81,6 +123,7 @@ MonteCarloResult run_montecarlo(const Scenario& sc, const MonteCarloOptions& opt
 
   // Dwell-means path: A A^T = Sigma (Cholesky; eigen-decomposition if only semi-definite).
   Eigen::MatrixXd A;
+  Eigen::VectorXd g;  // A^T w: the estimator's weights on the trial's normals
   if (opt.method == McMethod::dwell_means) {
     Eigen::MatrixXd S = sampled_mean_covariance(sc.noise, sched);
     if (sc.noise.scale_factor_sigma > 0) {
@@ -94,6 +137,7 @@ MonteCarloResult run_montecarlo(const Scenario& sc, const MonteCarloOptions& opt
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
       A = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
     }
+    g = A.transpose() * Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(npos));
   }
   // Per-position sample spans of the deterministic stream (samples path).
   std::vector<std::size_t> first(npos + 1, 0);
@@ -107,8 +151,7 @@ MonteCarloResult run_montecarlo(const Scenario& sc, const MonteCarloOptions& opt
 
   auto worker = [&]() {
     std::vector<double> buf;
-    std::vector<double> z;
-    Eigen::MatrixXd M;  // dwell-means path: noise means of one block
+    std::vector<double> z;  // dwell-means path: the normals of one generator call
     std::unique_ptr<detail::StochasticGyroNoise> noise;
     if (opt.method == McMethod::samples) noise = std::make_unique<detail::StochasticGyroNoise>(sc.noise, 0);
     Rng rng(0);
@@ -141,19 +184,15 @@ MonteCarloResult run_montecarlo(const Scenario& sc, const MonteCarloOptions& opt
           s2 += e * e;
         }
       } else {
-        // Block b's stream: (seed, b); its trials draw from it in order (independent of threads).
+        // Block b's stream: (seed, b); its trials draw from it in order (independent of threads),
+        // kSubDwellMeans trials per call, position-major within a call.
         rng.reseed(derive_seed(opt.seed, bi));
-        const std::size_t nt = static_cast<std::size_t>(t1 - t0);
-        z.resize(nt * npos);
-        rng.fill_normal(z.data(), z.size());
-        // The block's dwell means, M = A Z (column t = trial t's noise means), as one small
-        // matrix product; then each trial's error from W = W0 + w^T M_t.
-        const Eigen::Map<const Eigen::MatrixXd> Z(z.data(), static_cast<Eigen::Index>(npos), static_cast<Eigen::Index>(nt));
-        M.noalias() = A * Z;  // A: Cholesky factor (or V sqrt(D) if only semi-definite)
-        const Eigen::Map<const Eigen::RowVectorXd> wv(w.data(), static_cast<Eigen::Index>(npos));
-        const Eigen::Array<double, 1, Eigen::Dynamic> e = (c * ((wv * M).array() + W0) - truth) - shift;
-        s1 += e.sum();
-        s2 += e.square().sum();
+        z.resize(kSubDwellMeans * npos);
+        for (std::uint64_t u0 = t0; u0 < t1; u0 += kSubDwellMeans) {
+          const std::size_t nt = static_cast<std::size_t>(std::min<std::uint64_t>(kSubDwellMeans, t1 - u0));
+          rng.fill_normal(z.data(), nt * npos);
+          dwell_means_sums(z.data(), nt, npos, g.data(), W0, c, truth + shift, s1, s2);
+        }
       }
       Moments mo;
       mo.n = static_cast<double>(t1 - t0);

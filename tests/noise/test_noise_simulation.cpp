@@ -4,13 +4,17 @@
 // are fixed, so the tests are deterministic.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
 #include <cmath>
+#include <cstring>
 #include <fmt/format.h>
 
 #include "meridian/gaussian.hpp"
 #include "meridian/gyrocompass.hpp"
 #include "meridian/montecarlo.hpp"
 #include "meridian/noise_budget.hpp"
+#include "meridian/statistics.hpp"
 #include "meridian/units.hpp"
 
 namespace m = meridian;
@@ -95,8 +99,8 @@ double loglog_slope(const std::vector<double>& y, double dt, const std::vector<s
 
 TEST(Gaussian, MomentsOfTheZiggurat) {
   // n = 4e6 variates: standard errors of mean, variance, 4th moment are 1/sqrt(n), sqrt(2/n),
-  // sqrt(96/n) (Var x^4 = 105 - 9); 5 sigma bands. Tail mass P(|x| > 3.6541...) = 2.58e-4 exercises
-  // the tail branch ~1000 times.
+  // sqrt(96/n) (Var x^4 = 105 - 9); 5 sigma bands. Tail mass P(|x| > 3.6541...) = 2.58e-4 (the
+  // 256-layer r; the 1024-layer tail starts at 4.04, mass 5.4e-5, ~200 draws here).
   m::Rng rng(123);
   const std::size_t n = 4000000;
   double s1 = 0, s2 = 0, s4 = 0, tail = 0;
@@ -111,6 +115,81 @@ TEST(Gaussian, MomentsOfTheZiggurat) {
   EXPECT_NEAR(s4 / dn, 3.0, 5.0 * std::sqrt(96.0 / dn));
   const double p_tail = std::erfc(3.6541528853610088 / std::sqrt(2.0));
   EXPECT_NEAR(tail / dn, p_tail, 5.0 * std::sqrt(p_tail / dn));
+}
+
+TEST(Gaussian, ZigguratConstantsMatchMarsagliaTsang) {
+  // Marsaglia & Tsang (2000), Sec. 2 and their code: 128 layers r = 3.442619855899,
+  // v = 9.91256303526217e-3; 256 layers r = 3.6541528853610088, v = 4.92867323399e-3. Their
+  // 128-layer pair is good to about 1e-11 relative (the last printed digits of r and the 12th
+  // digit of v differ from a double-precision solution), the 256-layer r to 1e-16.
+  double r, v;
+  m::detail::ziggurat_constants(128, r, v);
+  EXPECT_NEAR(r, 3.442619855899, 1e-11 * r);
+  EXPECT_NEAR(v, 9.91256303526217e-3, 1e-11 * v);
+  m::detail::ziggurat_constants(256, r, v);
+  EXPECT_NEAR(r, 3.6541528853610088, 1e-14);
+  EXPECT_NEAR(v, 4.92867323399e-3, 1e-13);
+  // The tables in use (1024 layers): every layer has area v, the base layer v = r f(r) + tail,
+  // and the top layer closes at the peak f(0) = 1.
+  const auto& t = m::detail::ziggurat_tables();
+  const int N = m::detail::ZigguratTables::N;
+  m::detail::ziggurat_constants(N, r, v);
+  EXPECT_NEAR(t.r, r, 4e-16 * r);  // the fixed r in use is the solved one
+  EXPECT_NEAR(t.v, t.r * std::exp(-0.5 * t.r * t.r) + std::sqrt(M_PI / 2) * std::erfc(t.r / std::sqrt(2.0)), 1e-15);
+  for (int i = 1; i < N; ++i)
+    ASSERT_NEAR(t.x[i] * (t.f[i + 1] - t.f[i]), t.v, 1e-10 * t.v) << "layer " << i;
+  EXPECT_EQ(t.f[N], 1.0);
+}
+
+TEST(Gaussian, BlockFillMomentsTailAndDistribution) {
+  // fill_normal (the Monte Carlo's generator, SIMD where available), 4e6 variates: the same
+  // 5-sigma moment bands as above; the tail beyond the ziggurat's r (reached only through the
+  // fix-up path); and a chi-square goodness of fit over 200 equiprobable bins (normal quantiles),
+  // 199 degrees of freedom: the 1 - 1e-4 quantile is 284, so a correct generator fails with
+  // probability 1e-4 for a given seed (and this seed is fixed).
+  m::Rng rng(321);
+  const std::size_t n = 4000000;
+  std::vector<double> v(n);
+  rng.fill_normal(v.data(), n);
+  const double r = m::detail::ziggurat_tables().r;
+  constexpr int kBins = 200;
+  std::vector<double> edge(kBins - 1);
+  for (int k = 1; k < kBins; ++k) edge[k - 1] = m::normal_quantile(static_cast<double>(k) / kBins);
+  std::vector<double> count(kBins, 0.0);
+  double s1 = 0, s2 = 0, s4 = 0, tail = 0;
+  for (double x : v) {
+    s1 += x, s2 += x * x, s4 += x * x * x * x;
+    tail += std::abs(x) > r;
+    count[std::upper_bound(edge.begin(), edge.end(), x) - edge.begin()] += 1;
+  }
+  const double dn = static_cast<double>(n);
+  EXPECT_NEAR(s1 / dn, 0.0, 5.0 / std::sqrt(dn));
+  EXPECT_NEAR(s2 / dn, 1.0, 5.0 * std::sqrt(2.0 / dn));
+  EXPECT_NEAR(s4 / dn, 3.0, 5.0 * std::sqrt(96.0 / dn));
+  const double p_tail = std::erfc(r / std::sqrt(2.0));
+  EXPECT_NEAR(tail / dn, p_tail, 5.0 * std::sqrt(p_tail / dn));
+  double chi2 = 0;
+  const double expected = dn / kBins;
+  for (double c : count) chi2 += (c - expected) * (c - expected) / expected;
+  EXPECT_LT(chi2, m::chi_square_quantile(1.0 - 1e-4, kBins - 1));
+  EXPECT_GT(chi2, m::chi_square_quantile(1e-4, kBins - 1));  // too good a fit is a defect too
+}
+
+TEST(Gaussian, SimdAndPortableKernelsGiveTheSameBits) {
+  // Results must not depend on the CPU: for call sizes that hit full chunks, partial chunks and
+  // partial rounds, the SIMD kernel's stream equals the portable kernel's, bit for bit, and the
+  // stream depends only on the seed and the call sizes.
+  if (!m::Rng::simd_available()) GTEST_SKIP() << "no SIMD kernel on this CPU";
+  for (std::size_t n : {1u, 3u, 4u, 255u, 256u, 257u, 1001u, 16387u}) {
+    m::Rng a(99), b(99);
+    std::vector<double> va(n), vb(n);
+    for (int call = 0; call < 3; ++call) {  // consecutive calls: the state carries over identically
+      a.fill_normal_with(va.data(), n, true);
+      b.fill_normal_with(vb.data(), n, false);
+      ASSERT_EQ(0, std::memcmp(va.data(), vb.data(), n * sizeof(double))) << "n = " << n << ", call " << call;
+    }
+    EXPECT_EQ(a.next(), b.next());
+  }
 }
 
 TEST(Statistics, ChiSquareAndNormalQuantilesMatchTables) {
