@@ -36,13 +36,16 @@ constexpr std::size_t kChunk = 512;  // samples per generator call
 // ar1_accumulate: the serial recursion is latency-bound (one multiply-add chain per sample), so the
 // chunk is cut into eight blocks of consecutive samples, each run from 0 as an independent chain
 // y (the eight overlap in the CPU), then joined exactly: x_{s+j} = phi^j X_s + y_j, with X_s the
-// state entering block s. Equal to the serial result up to rounding.
-double ar1_accumulate(double* o, const double* z, std::size_t m, double x, double phi, double cm, double a, double b) {
+// state entering block s. Equal to the serial result up to rounding. A mean-only term w zw (the
+// white noise) can ride along, saving a pass over the chunk.
+double ar1_accumulate(double* o, const double* z, std::size_t m, double x, double phi, double cm, double a, double b,
+                      const double* zw, double w) {
   constexpr std::size_t L = 8, kMaxBlock = 64;
   const std::size_t B = m / L;
+  if (zw == nullptr) w = 0.0, zw = z;  // w zw = 0 adds nothing
   if (B < 4 || B > kMaxBlock) {  // too short to split
     for (std::size_t i = 0; i < m; ++i) {
-      o[i] += cm * x + b * z[i];
+      o[i] += cm * x + b * z[i] + w * zw[i];
       x = phi * x + a * z[i];
     }
     return x;
@@ -51,7 +54,7 @@ double ar1_accumulate(double* o, const double* z, std::size_t m, double x, doubl
   for (std::size_t j = 0; j < B; ++j)
     for (std::size_t l = 0; l < L; ++l) {
       const std::size_t i = l * B + j;
-      o[i] += cm * y[l] + b * z[i];
+      o[i] += cm * y[l] + b * z[i] + w * zw[i];
       y[l] = phi * y[l] + a * z[i];
     }
   double pw[kMaxBlock + 1];  // phi^j
@@ -64,7 +67,7 @@ double ar1_accumulate(double* o, const double* z, std::size_t m, double x, doubl
     x = pw[B] * x + y[l];
   }
   for (std::size_t i = L * B; i < m; ++i) {  // the m mod 8 samples left
-    o[i] += cm * x + b * z[i];
+    o[i] += cm * x + b * z[i] + w * zw[i];
     x = phi * x + a * z[i];
   }
   return x;
@@ -146,16 +149,22 @@ void StochasticGyroNoise::add(std::size_t k, std::span<const double> t_mid_s, do
     rng_.fill_normal(z_.data(), nv * m);
     double* o = out.data() + c0;
     const double* z = z_.data();
+    // The mean-only variate (white and every c z2) rides along with the first recursion, if any.
+    const double* zw = nullptr;
     if (s0 > 0) {
-      for (std::size_t i = 0; i < m; ++i) o[i] += s0 * z[i];
+      if (ngm == 0 && !rrw)
+        for (std::size_t i = 0; i < m; ++i) o[i] += s0 * z[i];
+      else
+        zw = z;
       z += m;
     }
     for (std::size_t g = 0; g < ngm; ++g, z += m) {
       const GmStep st = gm_step_[g];
-      gm_x_[g] = ar1_accumulate(o, z, m, gm_x_[g], st.phi, st.cm, st.a, st.b);
+      gm_x_[g] = ar1_accumulate(o, z, m, gm_x_[g], st.phi, st.cm, st.a, st.b, g == 0 ? zw : nullptr, s0);
     }
+    if (ngm > 0) zw = nullptr;
     // Rate random walk: the same recursion with phi = cm = 1 (a Wiener pair per sample).
-    if (rrw) rrw_rate_ = ar1_accumulate(o, z, m, rrw_rate_, 1.0, 1.0, rrw_a, rrw_b);
+    if (rrw) rrw_rate_ = ar1_accumulate(o, z, m, rrw_rate_, 1.0, 1.0, rrw_a, rrw_b, zw, s0);
   }
   if (bias != 0.0)
     for (std::size_t i = 0; i < n; ++i) out[i] += bias;

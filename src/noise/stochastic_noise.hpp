@@ -18,10 +18,11 @@ struct GmStep {
 };
 GmStep gm_step(const GaussMarkovTerm& g, double dt_s);
 
-/// Over one chunk of m samples: o[i] += cm x_i + b z_i and x_{i+1} = phi x_i + a z_i, from
-/// x_0 = x; returns x_m. Blocked so that the recursion's latency overlaps (see gyro_noise.cpp);
-/// equal to the serial recursion up to rounding.
-double ar1_accumulate(double* o, const double* z, std::size_t m, double x, double phi, double cm, double a, double b);
+/// Over one chunk of m samples: o[i] += cm x_i + b z_i (+ w zw[i] if zw is given) and
+/// x_{i+1} = phi x_i + a z_i, from x_0 = x; returns x_m. Blocked so that the recursion's latency
+/// overlaps (see gyro_noise.cpp); equal to the serial recursion up to rounding.
+double ar1_accumulate(double* o, const double* z, std::size_t m, double x, double phi, double cm, double a, double b,
+                      const double* zw = nullptr, double w = 0.0);
 
 class StochasticGyroNoise final : public GyroNoise {
  public:

@@ -188,21 +188,23 @@ TEST(NoiseCovariance, ExactStepReproducesStationaryCovariances) {
 TEST(NoiseCovariance, BlockedRecursionEqualsTheSerialOne) {
   // ar1_accumulate joins eight independent chains by x_{s+j} = phi^j X_s + y_j; it must give the
   // serial recursion's outputs and end state to rounding (relative 1e-12 over 512 steps), for chunk
-  // lengths that split evenly, leave a remainder, or are too short to split, and for phi = 1 (RRW).
+  // lengths that split evenly, leave a remainder, or are too short to split, and for phi = 1 (RRW),
+  // with the white term riding along.
   for (double phi : {1.0, 0.9999995, 0.97}) {
     for (std::size_t m : {1u, 31u, 32u, 33u, 100u, 511u, 512u}) {
-      std::vector<double> z(m), o_serial(m), o_blocked(m);
+      std::vector<double> z(m), zw(m), o_serial(m), o_blocked(m);
       for (std::size_t i = 0; i < m; ++i) {
         z[i] = std::sin(1.7 * static_cast<double>(i) + 0.3);
+        zw[i] = std::cos(0.9 * static_cast<double>(i));
         o_serial[i] = o_blocked[i] = 0.01 * static_cast<double>(i);
       }
-      const double cm = 0.999, a = 0.5, b = 0.25, x0 = 2.0;
+      const double cm = 0.999, a = 0.5, b = 0.25, x0 = 2.0, w = 0.125;
       double x = x0;
       for (std::size_t i = 0; i < m; ++i) {
-        o_serial[i] += cm * x + b * z[i];
+        o_serial[i] += cm * x + b * z[i] + w * zw[i];
         x = phi * x + a * z[i];
       }
-      const double xb = m::detail::ar1_accumulate(o_blocked.data(), z.data(), m, x0, phi, cm, a, b);
+      const double xb = m::detail::ar1_accumulate(o_blocked.data(), z.data(), m, x0, phi, cm, a, b, zw.data(), w);
       const double scale = 1.0 + std::abs(x);
       EXPECT_NEAR(xb, x, 1e-12 * scale) << "phi " << phi << " m " << m;
       for (std::size_t i = 0; i < m; ++i)
