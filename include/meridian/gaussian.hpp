@@ -8,10 +8,11 @@
 /// ziggurat takes its layer index from the low 10 bits and its signed abscissa from the top 52.
 /// The ziggurat is Marsaglia & Tsang, "The Ziggurat Method for Generating Random Variables", J. Stat.
 /// Software 5(8), 2000, with N = 1024 equal-area layers instead of their 256 (same construction; r
-/// and the layer area v are solved for at start-up, see make_tables; N = 256 gives back their
-/// r = 3.6541528853610088). About 99.7 % of draws take the fast path (one 64-bit draw, one table
-/// lookup, one multiply, one compare); the wedges and the normal tail beyond r (Marsaglia's
-/// exponential rejection) make the distribution exact to the 2^-52 resolution of the abscissa.
+/// is the root of the closing condition, ziggurat_constants, fixed in gaussian.cpp; the same solver
+/// gives back their r = 3.6541528853610088 for N = 256). About 99.6 % of draws (98.5 % with 256
+/// layers) take the fast path (one 64-bit draw, one table lookup, one multiply, one compare); the
+/// wedges and the normal tail beyond r (Marsaglia's exponential rejection) make the distribution
+/// exact to the 2^-52 resolution of the abscissa.
 ///
 /// Block generation (fill_normal) runs eight interleaved xoshiro256++ lanes, so that independent
 /// dependency chains overlap in the CPU; an AVX2 kernel and a portable kernel compute the same bits.
@@ -96,7 +97,7 @@ class Rng {
       if (x == x) return x;  // NaN = rejected, draw again
     }
   }
-  /// Fills out[0..n) with independent N(0, 1) variates (four-lane block generation; AVX2 where
+  /// Fills out[0..n) with independent N(0, 1) variates (eight-lane block generation; AVX2 where
   /// the CPU has it). The values are the same on every CPU: the SIMD and portable kernels compute
   /// the same bits.
   void fill_normal(double* out, std::size_t n) { fill_normal_with(out, n, true); }
