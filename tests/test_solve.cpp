@@ -2,6 +2,7 @@
 // estimator, and Monte Carlo coverage of their stated 1 sigma.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -25,6 +26,17 @@ namespace {
 
 std::string tmp(const std::string& name) {
   return (std::filesystem::temp_directory_path() / fmt::format("meridian_solve_{}_{}", ::getpid(), name)).string();
+}
+
+// The columns simulate_imu_log writes (increments per sample).
+LogColumns imu_columns() {
+  LogColumns col;
+  col.time = "time_s";
+  col.gyro = {"dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad"};
+  col.accel = {"dv_x_m_s", "dv_y_m_s", "dv_z_m_s"};
+  col.gyro_unit = parse_gyro_unit("rad");
+  col.accel_unit = parse_accel_unit("m/s");
+  return col;
 }
 
 // White rate noise (per-sample std N/sqrt(dt)) plus first-order Gauss–Markov drift, exact
@@ -288,12 +300,7 @@ TEST(Strapdown, ExactNoiseFreeAndCoverageWithNoise) {
         }
         const std::string path = tmp("imu.csv");
         simulate_imu_log(c, path);
-        LogColumns col;
-        col.time = "time_s";
-        col.gyro = {"dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad"};
-        col.accel = {"dv_x_m_s", "dv_y_m_s", "dv_z_m_s"};
-        col.gyro_unit = parse_gyro_unit("rad");
-        col.accel_unit = parse_accel_unit("m/s");
+        LogColumns col = imu_columns();
         col.gaps_allowed_at_position_change = false;
         LogReader r(path, {}, col);
         StrapdownConfig sc;
@@ -337,12 +344,7 @@ TEST(Strapdown, TiltRateCompensation) {
   c.sample_rate_hz = 10;
   const std::string path = tmp("tilt.csv");
   simulate_imu_log(c, path);
-  LogColumns col;
-  col.time = "time_s";
-  col.gyro = {"dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad"};
-  col.accel = {"dv_x_m_s", "dv_y_m_s", "dv_z_m_s"};
-  col.gyro_unit = parse_gyro_unit("rad");
-  col.accel_unit = parse_accel_unit("m/s");
+  LogColumns col = imu_columns();
   StrapdownConfig sc;
   sc.latitude_rad = c.latitude_rad;
   LogReader r1(path, {}, col);
@@ -584,12 +586,7 @@ TEST(Strapdown, LevelErrorCouplesThroughTanL) {
     c.seed = 7000 + seed;
     const std::string path = tmp("tanl.csv");
     simulate_imu_log(c, path);
-    LogColumns col;
-    col.time = "time_s";
-    col.gyro = {"dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad"};
-    col.accel = {"dv_x_m_s", "dv_y_m_s", "dv_z_m_s"};
-    col.gyro_unit = parse_gyro_unit("rad");
-    col.accel_unit = parse_accel_unit("m/s");
+    LogColumns col = imu_columns();
     LogReader r(path, {}, col);
     StrapdownConfig sc;
     sc.latitude_rad = c.latitude_rad;
@@ -605,4 +602,99 @@ TEST(Strapdown, LevelErrorCouplesThroughTanL) {
   EXPECT_NEAR(sigma, std::tan(75 * u::deg) * (0.5 / 60.0) / (u::g0 * std::sqrt(120.0)), 0.01 * sigma);
   const double p = 0.6827;
   EXPECT_NEAR(double(cover) / n, p, 4 * std::sqrt(p * (1 - p) / n));
+}
+
+namespace {
+// Noise-free strapdown solve of a simulated record (FRD axes) with the given constant biases.
+AzimuthSolution solve_biased(double lat_deg, double heading_deg, std::array<double, 3> gyro_bias_rad_s,
+                             std::array<double, 3> accel_bias_m_s2, double sigma_bg = 0, double sigma_ba = 0,
+                             double arw = 0, unsigned long long seed = 1) {
+  ImuSimConfig c;
+  c.latitude_rad = lat_deg * u::deg;
+  c.heading_rad = heading_deg * u::deg;
+  c.axes = "FRD";
+  c.duration_s = 60;
+  c.sample_rate_hz = 10;
+  c.gyro_bias_rad_s = gyro_bias_rad_s;
+  c.accel_bias_m_s2 = accel_bias_m_s2;
+  c.arw_rad_sqrt_s = arw;
+  c.seed = seed;
+  const std::string path = tmp("bias.csv");
+  simulate_imu_log(c, path);
+  LogColumns col = imu_columns();
+  LogReader r(path, {}, col);
+  StrapdownConfig sc;
+  sc.latitude_rad = c.latitude_rad;
+  sc.axes = c.axes;
+  sc.gyro_bias_sigma_rad_s = sigma_bg;
+  sc.accel_bias_sigma_m_s2 = sigma_ba;
+  if (arw > 0) sc.gyro_noise = DriftNoise{arw, 0, 0, 0};
+  sc.detect_disturbance = false;
+  AzimuthSolution s = solve_strapdown(r, sc);
+  std::filesystem::remove(path);
+  return s;
+}
+}  // namespace
+
+// A constant bias is not separable in a static record. Independent small-angle physics: a gyro
+// bias b on the horizontal axis that points East adds to the East component of the measured Earth
+// rate, turning the apparent North by b / (Omega cos L); on the North-pointing axis it only changes
+// the magnitude. An accelerometer bias b on the East-pointing axis tilts the apparent vertical by
+// b / g about North, which turns the vertical Earth rate Omega sin L into the East axis: an azimuth
+// error tan L b / g; on the North-pointing axis it tilts about East (no first-order effect).
+TEST(Strapdown, ConstantBiasSensitivity) {
+  const double bg = 0.01 * u::deg_per_h, ba = 200e-6 * u::g0;
+  for (double lat : {45.0, -30.0, 70.0}) {
+    const double H = u::earth_rate * std::cos(lat * u::deg);
+    for (double hd : {0.0, 90.0}) {
+      // FRD body: x forward, y right. Heading 0: x North, y East; heading 90: x East, y South.
+      const int east_axis = hd == 0.0 ? 1 : 0, north_axis = hd == 0.0 ? 0 : 1;
+      std::array<double, 3> b{0, 0, 0};
+      b[east_axis] = bg;
+      EXPECT_NEAR(std::abs(wrap_pi(solve_biased(lat, hd, b, {0, 0, 0}).azimuth_rad - hd * u::deg)), bg / H, 0.01 * bg / H)
+          << lat << " " << hd;
+      b = {0, 0, 0};
+      b[north_axis] = bg;
+      EXPECT_LT(std::abs(wrap_pi(solve_biased(lat, hd, b, {0, 0, 0}).azimuth_rad - hd * u::deg)), 0.01 * bg / H);
+      std::array<double, 3> a{0, 0, 0};
+      a[east_axis] = ba;
+      const double expected = std::abs(std::tan(lat * u::deg)) * ba / u::g0;
+      EXPECT_NEAR(std::abs(wrap_pi(solve_biased(lat, hd, {0, 0, 0}, a).azimuth_rad - hd * u::deg)), expected, 0.01 * expected)
+          << lat << " " << hd;
+      a = {0, 0, 0};
+      a[north_axis] = ba;
+      EXPECT_LT(std::abs(wrap_pi(solve_biased(lat, hd, {0, 0, 0}, a).azimuth_rad - hd * u::deg)), 0.01 * expected);
+    }
+  }
+}
+
+// With the biases' 1 sigma given, the stated sigma covers random biases: 240 records, each with
+// its own biases drawn N(0, sigma) on every axis (the test's own generator), at assorted headings
+// and latitudes, plus a little ARW; |error| <= stated sigma about 68 % of the time (4-sigma
+// binomial band), and the normalised errors have unit variance (chi-square, 240 dof: 0.70..1.36
+// holds with probability > 0.999).
+TEST(Strapdown, BiasSigmaCoversRandomBiases) {
+  const double sbg = 0.02 * u::deg_per_h, sba = 300e-6 * u::g0, arw = 0.002 * u::deg_per_sqrt_h;
+  std::mt19937_64 rng(20261214);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const int n = 240;
+  int cover = 0;
+  double sum_z2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double lat = -60.0 + 135.0 * (i % 10) / 9.0, hd = 37.0 * i;
+    std::array<double, 3> bg{}, ba{};
+    for (int k = 0; k < 3; ++k) bg[k] = sbg * n01(rng), ba[k] = sba * n01(rng);
+    const AzimuthSolution s = solve_biased(lat, std::fmod(hd, 360.0), bg, ba, sbg, sba, arw, 900 + i);
+    ASSERT_TRUE(s.sigma_bias_rad.has_value());
+    const double sig = total_sigma(s);
+    const double err = wrap_pi(s.azimuth_rad - std::fmod(hd, 360.0) * u::deg);
+    cover += std::abs(err) <= sig;
+    sum_z2 += (err / sig) * (err / sig);
+  }
+  const double p = 0.6827;
+  EXPECT_NEAR(double(cover) / n, p, 4 * std::sqrt(p * (1 - p) / n));
+  RecordProperty("coverage", std::to_string(double(cover) / n));
+  RecordProperty("mean_z2", std::to_string(sum_z2 / n));
+  EXPECT_GT(sum_z2 / n, 0.70);
+  EXPECT_LT(sum_z2 / n, 1.36);
 }

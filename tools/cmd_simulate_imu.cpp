@@ -14,6 +14,7 @@ Runner register_simulate_imu(CLI::App& app) {
     std::string out;
     double lat = 45, lon = 0, height = 0, heading = 0, pitch = 0, roll = 0, pitch_rate = 0, roll_rate = 0;
     double duration = 1800, rate = 100, arw = 0, gm_sigma = 0, gm_tau = 0, bias = 0, vrw = 0;
+    std::vector<double> accel_bias_ug;
     std::string axes = "RFU";
     unsigned long long seed = 1;
   };
@@ -34,7 +35,9 @@ Runner register_simulate_imu(CLI::App& app) {
   cmd->add_option("--arw-dpsh", o->arw, "gyro angle random walk (deg/sqrt(h))");
   cmd->add_option("--gm-sigma-dph", o->gm_sigma, "gyro Gauss-Markov drift std (deg/h)");
   cmd->add_option("--gm-tau-s", o->gm_tau, "gyro Gauss-Markov correlation time (s)");
-  cmd->add_option("--bias-dph", o->bias, "gyro bias, all axes (deg/h)");
+  cmd->add_option("--bias-dph", o->bias, "constant gyro bias, the same on the written x, y, z axes (deg/h)");
+  cmd->add_option("--accel-bias-ug", o->accel_bias_ug, "constant accelerometer bias on the written x y z axes (three values, micro-g)")
+      ->expected(3);
   cmd->add_option("--vrw-m-s-sqrt-h", o->vrw, "accelerometer velocity random walk (m/s/sqrt(h))");
   cmd->add_option("--seed", o->seed, "random seed");
   return [o]() {
@@ -53,7 +56,8 @@ Runner register_simulate_imu(CLI::App& app) {
     c.arw_rad_sqrt_s = o->arw * u::deg_per_sqrt_h;
     c.gm_sigma_rad_s = o->gm_sigma * u::deg_per_h;
     c.gm_tau_s = o->gm_tau;
-    c.gyro_bias_rad_s = o->bias * u::deg_per_h;
+    c.gyro_bias_rad_s.fill(o->bias * u::deg_per_h);
+    for (std::size_t k = 0; k < o->accel_bias_ug.size() && k < 3; ++k) c.accel_bias_m_s2[k] = o->accel_bias_ug[k] * 1e-6 * u::g0;
     c.vrw_m_s_sqrt_s = o->vrw / 60.0;
     c.seed = o->seed;
     simulate_imu_log(c, o->out);

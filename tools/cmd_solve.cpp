@@ -35,6 +35,7 @@ struct Opts {
   std::vector<std::string> names;
   double gap = 1.5, window = 10, threshold = 5;
   double arw_dpsh = 0, gm_sigma_dph = 0, gm_tau_s = 0, rrw = 0, vrw_m_s_sqrt_h = 0;
+  double gyro_bias_sigma_dph = 0, accel_bias_sigma_ug = 0;  // strapdown: unseparable constant biases
   ReductionOptions reduction;  // polar motion, deflection, grid (shared with `meridian reduce`)
 };
 
@@ -152,6 +153,11 @@ int run(const Opts& o) {
   ctx.latitude_rad = lat;
   ctx.longitude_rad = lon;
   AzimuthSolution sol;
+  if (!o.strapdown && (o.gyro_bias_sigma_dph != 0 || o.accel_bias_sigma_ug != 0))
+    throw Error("--gyro-bias-sigma-dph and --accel-bias-sigma-ug apply to --strapdown only (single-axis schedules estimate the "
+                "gyro bias)");
+  if (o.gyro_bias_sigma_dph < 0 || o.accel_bias_sigma_ug < 0)
+    throw Error("--gyro-bias-sigma-dph and --accel-bias-sigma-ug: expected a 1-sigma value >= 0");
   if (o.strapdown) {
     c.gyro = o.gyro_cols.empty() ? std::vector<std::string>{"dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad"} : split_list(o.gyro_cols);
     c.accel = o.accel_cols.empty() ? std::vector<std::string>{"dv_x_m_s", "dv_y_m_s", "dv_z_m_s"} : split_list(o.accel_cols);
@@ -173,6 +179,8 @@ int run(const Opts& o) {
     if (!noise.empty()) sc.gyro_noise = noise;
     sc.gyro_noise_model = scenario_noise;
     sc.vrw_m_s_sqrt_s = o.vrw_m_s_sqrt_h / 60.0;
+    sc.gyro_bias_sigma_rad_s = o.gyro_bias_sigma_dph * u::deg_per_h;
+    sc.accel_bias_sigma_m_s2 = o.accel_bias_sigma_ug * 1e-6 * u::g0;  // micro standard g
     sc.detect_disturbance = !o.no_detect;
     sc.window_s = o.window;
     sc.threshold_sigma = o.threshold;
@@ -295,6 +303,10 @@ Runner register_solve(CLI::App& app) {
   cmd->add_option("--gm-tau-s", o->gm_tau_s, "noise model: Gauss-Markov correlation time (s)");
   cmd->add_option("--rrw-dph-sqrt-h", o->rrw, "noise model: rate random walk (deg/h/sqrt(h))");
   cmd->add_option("--vrw-m-s-sqrt-h", o->vrw_m_s_sqrt_h, "strapdown noise model: velocity random walk (m/s/sqrt(h))");
+  cmd->add_option("--gyro-bias-sigma-dph", o->gyro_bias_sigma_dph,
+                  "strapdown: 1 sigma per axis of the constant gyro bias (deg/h), added to the stated sigma");
+  cmd->add_option("--accel-bias-sigma-ug", o->accel_bias_sigma_ug,
+                  "strapdown: 1 sigma per axis of the constant accelerometer bias (micro-g), added to the stated sigma");
   cmd->add_option("--skip-lines", o->skip, "lines to skip at the top of the file");
   cmd->add_option("--comment-prefix", o->comments, "comment prefix (repeatable; default # % //)");
   cmd->add_option("--delimiter", o->delimiter, "comma or space (default: detect)");

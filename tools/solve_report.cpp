@@ -20,7 +20,10 @@ using nlohmann::json;
 namespace {
 json opt_arcsec(const std::optional<double>& v) { return v ? json(*v / u::arcsec) : json(nullptr); }
 json opt_deg(const std::optional<double>& v) { return v ? json(*v / u::deg) : json(nullptr); }
-double primary_sigma(const AzimuthSolution& s) { return s.sigma_model_rad.value_or(s.sigma_residual_rad); }
+double primary_sigma(const AzimuthSolution& s) { return total_sigma(s); }
+std::string sigma_basis(const AzimuthSolution& s) {
+  return std::string(s.sigma_model_rad ? "noise model" : "residuals") + (s.sigma_bias_rad ? " + constant biases" : "");
+}
 }  // namespace
 
 json solve_json(const SolveContext& ctx, const AzimuthSolution& s) {
@@ -35,10 +38,11 @@ json solve_json(const SolveContext& ctx, const AzimuthSolution& s) {
   const double sig = primary_sigma(s);
   j["sigma_deg"] = std::isfinite(sig) ? json(sig / u::deg) : json(nullptr);
   j["sigma_arcsec"] = std::isfinite(sig) ? json(sig / u::arcsec) : json(nullptr);
-  j["sigma_basis"] = s.sigma_model_rad ? "noise model" : "residuals";
+  j["sigma_basis"] = sigma_basis(s);
   j["noise_model"] = ctx.noise_source.empty() ? json(nullptr) : json(ctx.noise_source);
   j["sigma_residual_arcsec"] = std::isfinite(s.sigma_residual_rad) ? json(s.sigma_residual_rad / u::arcsec) : json(nullptr);
   j["sigma_model_arcsec"] = opt_arcsec(s.sigma_model_rad);
+  j["sigma_bias_arcsec"] = opt_arcsec(s.sigma_bias_rad);
   j["crb_arcsec"] = opt_arcsec(s.crb_rad);
   j["report_difference_azimuth_arcsec"] = opt_arcsec(s.report_difference_azimuth_rad);
   j["report_difference_sigma_arcsec"] = opt_arcsec(s.report_difference_sigma_rad);
@@ -137,9 +141,10 @@ std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s) {
   line("");
   const double sig = primary_sigma(s);
   line(fmt::format("azimuth {:.9f}°  = {:+.4f}″   1σ {:.4f}″ ({})", s.azimuth_rad / u::deg, wrap_pi(s.azimuth_rad) / u::arcsec,
-                   sig / u::arcsec, s.sigma_model_rad ? "noise model" : "residuals"));
+                   sig / u::arcsec, sigma_basis(s)));
   line(fmt::format("  1σ from the residuals {:.4f}″", s.sigma_residual_rad / u::arcsec));
   if (s.sigma_model_rad) line(fmt::format("  1σ from the noise model {:.4f}″, Cramér–Rao bound {:.4f}″", *s.sigma_model_rad / u::arcsec, s.crb_rad.value_or(NAN) / u::arcsec));
+  if (s.sigma_bias_rad) line(fmt::format("  1σ of the constant gyro and accelerometer biases {:.4f}″ (not in the residuals)", *s.sigma_bias_rad / u::arcsec));
   if (s.report_difference_azimuth_rad) {
     line(fmt::format("  report's difference asin(−W/(Ω cos L)) {:+.4f}″{}", *s.report_difference_azimuth_rad / u::arcsec,
                      s.report_difference_sigma_rad ? fmt::format(", its 1σ under the noise model {:.4f}″", *s.report_difference_sigma_rad / u::arcsec) : ""));
@@ -179,7 +184,7 @@ void solve_plot(const std::string& svg_path, const SolveContext& ctx, const Azim
     g << "set output '" << svg_tmp << "'\n";
     g << "set multiplot layout 2,1 title '" << fmt::format("strapdown {}: azimuth {:.6f} deg, 1 sigma {:.3g} arcsec",
                                                              fs::path(ctx.log).filename().string(), s.azimuth_rad / u::deg,
-                                                             s.sigma_model_rad.value_or(s.sigma_residual_rad) / u::arcsec) << "'\n";
+                                                             primary_sigma(s) / u::arcsec) << "'\n";
     g << "set grid\nset xlabel 'time (s)'\nset key outside right\nset ylabel 'window-mean rate, FRD (deg/h)'\n";
     g << "plot '" << dat << "' u 1:2 w lp pt 7 ps 0.4 t 'x forward', '' u 1:3 w lp pt 7 ps 0.4 t 'y right', '' u 1:4 w lp pt 7 ps 0.4 t 'z down'\n";
     g << "set ylabel 'heading residual (arcsec)'\n";
@@ -197,7 +202,7 @@ void solve_plot(const std::string& svg_path, const SolveContext& ctx, const Azim
     g << "set output '" << svg_tmp << "'\n";
     g << "set multiplot layout 2,1 title '" << fmt::format("carousel {}: azimuth {:.6f} deg, 1 sigma {:.3g} arcsec",
                                                              fs::path(ctx.log).filename().string(), s.azimuth_rad / u::deg,
-                                                             s.sigma_model_rad.value_or(s.sigma_residual_rad) / u::arcsec) << "'\n";
+                                                             primary_sigma(s) / u::arcsec) << "'\n";
     g << "set grid\nset xlabel 'table angle (deg)'\nset xrange [0:360]\nset xtics 45\nset key outside right\n";
     g << "set ylabel 'rate, 5-deg bin mean (deg/h)'\n";
     g << "plot '" << dat << "' u ($1-2.5):2:(5):(0) w vectors nohead lw 4 lc rgb '#1f77b4' t 'bin mean', '' u 1:3 w l lw 2 lc rgb '#d62728' t 'fitted sinusoid'\n";
@@ -217,7 +222,7 @@ void solve_plot(const std::string& svg_path, const SolveContext& ctx, const Azim
     g << "set terminal svg size 900,700 dynamic noenhanced font 'sans,11'\n";
     g << "set output '" << svg_tmp << "'\n";
     g << "set multiplot layout 2,1 title '" << fmt::format("meridian solve: {}  azimuth {:.6f} deg, 1 sigma {:.3g} arcsec", fs::path(ctx.log).filename().string(),
-                                                             s.azimuth_rad / u::deg, s.sigma_model_rad.value_or(s.sigma_residual_rad) / u::arcsec) << "'\n";
+                                                             s.azimuth_rad / u::deg, primary_sigma(s) / u::arcsec) << "'\n";
     g << "set grid\nset xlabel 'time (s)'\nset key outside right\nset offsets 0, 0, graph 0.15, graph 0.15\n";
     const double span = std::max(1e-9, s.t_last_s - s.t_first_s);
     g << fmt::format("set xrange [{:.6f}:{:.6f}]\n", s.t_first_s - 0.03 * span, s.t_last_s + 0.03 * span);

@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -118,6 +119,9 @@ struct AzimuthSolution {
   double azimuth_rad = 0.0;             ///< [0, 2 pi): platform x axis (single-axis) / forward axis (strapdown)
   double sigma_residual_rad = 0.0;      ///< 1 sigma from the residuals
   std::optional<double> sigma_model_rad;  ///< 1 sigma from the noise model
+  /// Strapdown: 1 sigma of the unseparable constant biases (systematic; not in the residuals). The
+  /// stated sigma is hypot(random part, this); see total_sigma().
+  std::optional<double> sigma_bias_rad;
   std::optional<double> crb_rad;          ///< Cramér–Rao bound (noise model)
   std::optional<double> report_difference_azimuth_rad;  ///< report's asin(-W/(Omega cos L)), four positions
   std::optional<double> report_difference_sigma_rad;    ///< its exact sigma under the noise model
@@ -143,6 +147,13 @@ struct AzimuthSolution {
   long rows_read = 0;
   double t_first_s = 0, t_last_s = 0;
 };
+/// The stated 1 sigma of the azimuth: the noise model's if given, else the residuals', combined
+/// with the systematic bias part (strapdown) in quadrature.
+inline double total_sigma(const AzimuthSolution& s) {
+  const double random = s.sigma_model_rad.value_or(s.sigma_residual_rad);
+  return s.sigma_bias_rad ? std::hypot(random, *s.sigma_bias_rad) : random;
+}
+
 
 /// Streaming single-axis solver: feed samples in time order, then finish().
 class SingleAxisSolver {

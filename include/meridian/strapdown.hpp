@@ -22,6 +22,7 @@
 /// not separable in a static record; it errs the azimuth by b / (Omega cos L) (stated in warnings).
 /// Valid for |L| < 89.9 deg and |pitch| < 80 deg.
 
+#include <array>
 #include <optional>
 #include <string>
 
@@ -46,6 +47,11 @@ struct StrapdownConfig {
   std::optional<DriftNoise> gyro_noise;
   std::optional<NoiseModel> gyro_noise_model;  ///< [gyro.noise] (noise_model.hpp); preferred when given
   double vrw_m_s_sqrt_s = 0.0;  ///< accelerometer white noise, m/s/sqrt(s)
+  /// Constant biases over the record, 1 sigma per axis (turn-on repeatability). A static record
+  /// cannot separate them from the Earth rate and the level, so they enter the azimuth sigma as a
+  /// systematic part: (sigma_bg / (Omega cos L))^2 + (tan L sigma_ba / g)^2.
+  double gyro_bias_sigma_rad_s = 0.0;
+  double accel_bias_sigma_m_s2 = 0.0;
   bool detect_disturbance = true;
   double window_s = 10.0;
   double threshold_sigma = 5.0;
@@ -68,7 +74,7 @@ AzimuthSolution solve_strapdown(LogReader& reader, const StrapdownConfig& config
 
 /// IMU simulator for test logs: a static IMU at a site with heading, pitch and roll (Z-Y-X, of the
 /// FRD body) and constant pitch/roll rates, with white gyro noise (ARW), Gauss–Markov gyro drift,
-/// a gyro bias and white accelerometer noise (VRW). Writes increments per sample with the header
+/// constant gyro and accelerometer biases (per written axis) and white accelerometer noise (VRW). Writes increments per sample with the header
 /// time_s,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dv_x_m_s,dv_y_m_s,dv_z_m_s in the declared axes.
 struct ImuSimConfig {
   double latitude_rad = 0, longitude_rad = 0, gravity_m_s2 = units::g0, earth_rate_rad_s = units::earth_rate;
@@ -76,7 +82,9 @@ struct ImuSimConfig {
   double pitch_rate_rad_s = 0, roll_rate_rad_s = 0;
   std::string axes = "RFU";
   double duration_s = 1800, sample_rate_hz = 100;
-  double arw_rad_sqrt_s = 0, gm_sigma_rad_s = 0, gm_tau_s = 0, gyro_bias_rad_s = 0;
+  double arw_rad_sqrt_s = 0, gm_sigma_rad_s = 0, gm_tau_s = 0;
+  std::array<double, 3> gyro_bias_rad_s{0, 0, 0};   ///< constant, on the written x, y, z axes
+  std::array<double, 3> accel_bias_m_s2{0, 0, 0};   ///< constant, on the written x, y, z axes
   double vrw_m_s_sqrt_s = 0;
   unsigned long long seed = 1;
 };

@@ -305,12 +305,17 @@ AzimuthSolution StrapdownSolver::finish(long rows_read, long last_line) {
     sol.sigma_model_rad = std::sqrt(var);
     sol.crb_rad = sol.sigma_model_rad;
   }
+  // Constant biases: not separable in a static record. Linearising the heading as above, a gyro
+  // bias (bx, by) in the level frame gives (w_y bx - w_x by)/H^2, a horizontal accelerometer bias a
+  // level error b/g that couples through tan L; with the same 1 sigma on every axis both are
+  // isotropic in the horizontal plane, so the heading's variance does not depend on psi.
+  const double sbg = I.cfg.gyro_bias_sigma_rad_s, sba = I.cfg.accel_bias_sigma_m_s2;
+  if (sbg > 0 || sba > 0) sol.sigma_bias_rad = std::hypot(sbg / H, std::tan(L) * sba / g);
   sol.covariance = Eigen::MatrixXd::Zero(3, 3);
-  const double sig = sol.sigma_model_rad.value_or(sol.sigma_residual_rad);
+  const double sig = total_sigma(sol);
   sol.covariance(0, 0) = sig * sig;
-  if (I.cfg.vrw_m_s_sqrt_s > 0) {
-    sol.covariance(1, 1) = sol.covariance(2, 2) = I.cfg.vrw_m_s_sqrt_s * I.cfg.vrw_m_s_sqrt_s / Ttot / (g * g);
-  }
+  sol.covariance(1, 1) = sol.covariance(2, 2) =
+      I.cfg.vrw_m_s_sqrt_s * I.cfg.vrw_m_s_sqrt_s / Ttot / (g * g) + sba * sba / (g * g);
   if (!sol.disturbances.empty())
     sol.warnings.push_back(fmt::format("{} disturbed window(s) detected (window mean beyond {:g} sigma){}", sol.disturbances.size(),
                                        I.cfg.threshold_sigma, I.cfg.exclude_disturbed ? "; excluded" : "; not excluded (use --exclude-disturbed)"));
@@ -325,8 +330,14 @@ AzimuthSolution StrapdownSolver::finish(long rows_read, long last_line) {
   if (std::abs(*sol.implied_latitude_rad - L) > std::max(1.0 * u::deg, 5 * sig))
     sol.warnings.push_back(fmt::format("implied latitude {:.3f} deg differs from the site latitude {:.3f} deg: check the "
                                        "gyro unit, axes, or the site", *sol.implied_latitude_rad / u::deg, L / u::deg));
-  sol.warnings.push_back(fmt::format("a constant gyro bias is not separable in a static record: each 0.01 deg/h of "
-                                     "horizontal bias errs the azimuth by {:.3f} deg", 0.01 * u::deg_per_h / H / u::deg));
+  if (!(sbg > 0))
+    sol.warnings.push_back(fmt::format("a constant gyro bias is not separable in a static record: each 0.01 deg/h of "
+                                       "horizontal bias errs the azimuth by {:.3f} deg (give its 1 sigma to include it)",
+                                       0.01 * u::deg_per_h / H / u::deg));
+  if (!(sba > 0))
+    sol.warnings.push_back(fmt::format("a constant accelerometer bias is not separable from the level: each 100 ug of "
+                                       "horizontal bias errs the azimuth by {:.4f} deg (give its 1 sigma to include it)",
+                                       std::abs(std::tan(L)) * 100e-6 * u::g0 / g / u::deg));
   sol.dof = 0;
   sol.chi2_basis = "n/a (strapdown)";
   return sol;
@@ -372,7 +383,6 @@ void simulate_imu_log(const ImuSimConfig& c, const std::string& path) {
     const Vec3 f = b_R_n * f_n;
     Vec3 dth = w * dt, dv = f * dt;
     for (int k = 0; k < 3; ++k) {
-      dth(k) += c.gyro_bias_rad_s * dt;
       if (c.arw_rad_sqrt_s > 0) dth(k) += c.arw_rad_sqrt_s * std::sqrt(dt) * normal(rng);
       if (c.gm_sigma_rad_s > 0) {
         dth(k) += gm3[k] * dt;
@@ -380,7 +390,11 @@ void simulate_imu_log(const ImuSimConfig& c, const std::string& path) {
       }
       if (c.vrw_m_s_sqrt_s > 0) dv(k) += c.vrw_m_s_sqrt_s * std::sqrt(dt) * normal(rng);
     }
-    const Vec3 db = body_R_frd * dth, vb = body_R_frd * dv;
+    Vec3 db = body_R_frd * dth, vb = body_R_frd * dv;
+    for (int k = 0; k < 3; ++k) {  // constant biases, on the written axes
+      db(k) += c.gyro_bias_rad_s[k] * dt;
+      vb(k) += c.accel_bias_m_s2[k] * dt;
+    }
     line = fmt::format("{:.6f},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", t_end, db(0), db(1), db(2), vb(0), vb(1), vb(2));
     out << line;
   }
