@@ -233,7 +233,74 @@ Schedule parse_schedule(TableReader& r) {
   return s;
 }
 
+// A string or an array of strings (a column list); empty when absent.
+std::vector<std::string> string_list(TableReader& r, const std::string& key) {
+  const toml::node* n = r.node(key);
+  std::vector<std::string> out;
+  if (!n) return out;
+  if (const auto* s = n->as_string()) {
+    out.push_back(s->get());
+  } else if (const auto* a = n->as_array()) {
+    for (const toml::node& e : *a) {
+      const auto* s = e.as_string();
+      if (!s) throw_input_error(r.where(key), "expected an array of strings");
+      out.push_back(s->get());
+    }
+  } else {
+    throw_input_error(r.where(key), "expected a string or an array of strings");
+  }
+  return out;
+}
+
+LogSettings parse_log(TableReader& r) {
+  LogSettings l;
+  l.time_column = r.string("time_column");
+  l.sample_rate_hz = r.number("sample_rate_hz");
+  if (l.sample_rate_hz && !(*l.sample_rate_hz > 0)) throw_input_error(r.where("sample_rate_hz"), "expected a rate > 0");
+  l.gyro_columns = string_list(r, "gyro_columns");
+  l.accel_columns = string_list(r, "accel_columns");
+  l.comment_prefixes = string_list(r, "comment_prefixes");
+  l.column_names = string_list(r, "column_names");
+  l.gyro_unit = r.string("gyro_unit");
+  l.accel_unit = r.string("accel_unit");
+  l.gyro_scale_rad = r.number("gyro_scale_rad");
+  l.accel_scale_m_s = r.number("accel_scale_m_s");
+  l.position_column = r.string("position_column");
+  l.table_angle_column = r.string("table_angle_column");
+  l.table_angle_unit = r.string("table_angle_unit");
+  l.table_mount = r.string("table_mount");
+  l.tilt_north_column = r.string("tilt_north_column");
+  l.tilt_east_column = r.string("tilt_east_column");
+  l.tilt_unit = r.string("tilt_unit");
+  l.skip_lines = r.integer("skip_lines");
+  if (l.skip_lines && *l.skip_lines < 0) throw_input_error(r.where("skip_lines"), "expected a count >= 0");
+  l.delimiter = r.string("delimiter");
+  if (l.delimiter && *l.delimiter != "comma" && *l.delimiter != "space")
+    throw_input_error(r.where("delimiter"), "expected \"comma\" or \"space\", got \"" + *l.delimiter + "\"");
+  l.from_s = r.number("from_s");
+  l.to_s = r.number("to_s");
+  l.max_gap_factor = r.number("max_gap_factor");
+  if (l.max_gap_factor && !(*l.max_gap_factor > 1)) throw_input_error(r.where("max_gap_factor"), "expected a factor > 1");
+  l.strapdown = r.boolean("strapdown");
+  l.axes = r.string("axes");
+  l.vrw_m_s_sqrt_h = r.number("vrw_m_s_sqrt_h");
+  l.gyro_bias_sigma_dph = r.number("gyro_bias_sigma_dph");
+  l.accel_bias_sigma_ug = r.number("accel_bias_sigma_ug");
+  for (const char* k : {"vrw_m_s_sqrt_h", "gyro_bias_sigma_dph", "accel_bias_sigma_ug"})
+    if (const auto v = r.number(k); v && *v < 0) throw_input_error(r.where(k), "expected a 1-sigma value >= 0");
+  r.finish();
+  return l;
+}
+
 }  // namespace
+
+bool LogSettings::empty() const {
+  return !time_column && !sample_rate_hz && gyro_columns.empty() && accel_columns.empty() && comment_prefixes.empty() &&
+         column_names.empty() && !gyro_unit && !accel_unit && !gyro_scale_rad && !accel_scale_m_s && !position_column &&
+         !table_angle_column && !table_angle_unit && !table_mount && !tilt_north_column && !tilt_east_column && !tilt_unit &&
+         !skip_lines && !delimiter && !from_s && !to_s && !max_gap_factor && !strapdown && !axes && !vrw_m_s_sqrt_h &&
+         !gyro_bias_sigma_dph && !accel_bias_sigma_ug;
+}
 
 Scenario parse_scenario(std::string_view toml_text, const std::string& file) {
   const toml::table root = detail::parse_toml(toml_text, file);
@@ -266,6 +333,10 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file) {
   {
     TableReader r(section("schedule"), file, "schedule");
     sc.schedule = parse_schedule(r);
+  }
+  if (const toml::table* t = top.table("log")) {
+    TableReader r(*t, file, "log");
+    sc.log = parse_log(r);
   }
   top.finish();
   return sc;

@@ -112,3 +112,49 @@ TEST(Scenario, MisspelledRequiredKeyIsNamed) {
   const std::string d = error_of(with("dwell_s = 150", "dwel_s = 150"));
   EXPECT_NE(d.find("unknown key(s) dwel_s"), std::string::npos) << d;
 }
+
+TEST(Scenario, LogTableForSolve) {
+  // [log]: the solve flags as keys; every one is read (column lists as a string or an array).
+  const Scenario sc = parse_scenario(std::string(kMinimal) + R"([log]
+time_column = "t"
+gyro_columns = ["gx", "gy", "gz"]
+accel_columns = "ax"
+gyro_unit = "counts"
+gyro_scale_rad = 1e-7
+accel_unit = "m/s"
+skip_lines = 3
+comment_prefixes = ["#", ";"]
+delimiter = "space"
+from_s = 600
+to_s = 1800.5
+strapdown = true
+axes = "FRD"
+vrw_m_s_sqrt_h = 0.01
+gyro_bias_sigma_dph = 0.003
+accel_bias_sigma_ug = 60
+)", "case.toml");
+  const LogSettings& l = sc.log;
+  EXPECT_FALSE(l.empty());
+  EXPECT_EQ(*l.time_column, "t");
+  EXPECT_EQ(l.gyro_columns, (std::vector<std::string>{"gx", "gy", "gz"}));
+  EXPECT_EQ(l.accel_columns, (std::vector<std::string>{"ax"}));
+  EXPECT_EQ(*l.gyro_unit, "counts");
+  EXPECT_DOUBLE_EQ(*l.gyro_scale_rad, 1e-7);
+  EXPECT_EQ(*l.skip_lines, 3);
+  EXPECT_EQ(l.comment_prefixes.size(), 2u);
+  EXPECT_EQ(*l.delimiter, "space");
+  EXPECT_DOUBLE_EQ(*l.to_s, 1800.5);
+  EXPECT_TRUE(*l.strapdown);
+  EXPECT_EQ(*l.axes, "FRD");
+  EXPECT_DOUBLE_EQ(*l.accel_bias_sigma_ug, 60.0);
+  EXPECT_TRUE(parse_scenario(kMinimal, "case.toml").log.empty());
+  // Located errors: unknown key (with the valid ones listed), wrong type, bad values.
+  const std::string unknown = error_of(std::string(kMinimal) + "[log]\ngyro_column = \"g\"\n");
+  EXPECT_NE(unknown.find("case.toml:9"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("log.gyro_column"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("gyro_columns"), std::string::npos) << unknown;
+  EXPECT_NE(error_of(std::string(kMinimal) + "[log]\nskip_lines = \"three\"\n").find("log.skip_lines"), std::string::npos);
+  EXPECT_NE(error_of(std::string(kMinimal) + "[log]\ngyro_columns = [1, 2]\n").find("array of strings"), std::string::npos);
+  EXPECT_NE(error_of(std::string(kMinimal) + "[log]\ndelimiter = \"tab\"\n").find("\"comma\" or \"space\""), std::string::npos);
+  EXPECT_NE(error_of(std::string(kMinimal) + "[log]\naccel_bias_sigma_ug = -1\n").find(">= 0"), std::string::npos);
+}

@@ -86,7 +86,47 @@ Triad parse_mount(const std::string& text) {
   return make_triad(a[0], a[1], a[2]);
 }
 
-int run(const Opts& o) {
+// [log] settings of the scenario file, for every flag not given on the command line.
+void apply_log_settings(Opts& o, const LogSettings& l, const CLI::App& cmd) {
+  auto unset = [&](const char* flag) { return cmd.count(flag) == 0; };
+  auto take = [&](const char* flag, auto& dst, const auto& src) {
+    if (src && unset(flag)) dst = *src;
+  };
+  take("--time-column", o.time_col, l.time_column);
+  if (l.sample_rate_hz && unset("--sample-rate-hz")) o.rate_hz = l.sample_rate_hz;
+  if (!l.gyro_columns.empty() && unset("--gyro-column")) o.gyro_cols = l.gyro_columns;
+  if (!l.accel_columns.empty() && unset("--accel-column")) o.accel_cols = l.accel_columns;
+  if (!l.comment_prefixes.empty() && unset("--comment-prefix")) o.comments = l.comment_prefixes;
+  if (!l.column_names.empty() && unset("--columns")) o.names = l.column_names;
+  take("--gyro-unit", o.gyro_unit, l.gyro_unit);
+  take("--accel-unit", o.accel_unit, l.accel_unit);
+  take("--gyro-scale-rad", o.gyro_scale, l.gyro_scale_rad);
+  take("--accel-scale-m-s", o.accel_scale, l.accel_scale_m_s);
+  take("--position-column", o.pos_col, l.position_column);
+  take("--table-angle-column", o.angle_col, l.table_angle_column);
+  take("--table-angle-unit", o.angle_unit, l.table_angle_unit);
+  take("--table-mount", o.mount, l.table_mount);
+  take("--tilt-north-column", o.tilt_n, l.tilt_north_column);
+  take("--tilt-east-column", o.tilt_e, l.tilt_east_column);
+  take("--tilt-unit", o.tilt_unit, l.tilt_unit);
+  if (l.skip_lines && unset("--skip-lines")) o.skip = static_cast<std::size_t>(*l.skip_lines);
+  take("--delimiter", o.delimiter, l.delimiter);
+  if (l.from_s && unset("--from")) o.from = l.from_s;
+  if (l.to_s && unset("--to")) o.to = l.to_s;
+  take("--max-gap-factor", o.gap, l.max_gap_factor);
+  take("--strapdown", o.strapdown, l.strapdown);
+  take("--axes", o.axes, l.axes);
+  take("--vrw-m-s-sqrt-h", o.vrw_m_s_sqrt_h, l.vrw_m_s_sqrt_h);
+  take("--gyro-bias-sigma-dph", o.gyro_bias_sigma_dph, l.gyro_bias_sigma_dph);
+  take("--accel-bias-sigma-ug", o.accel_bias_sigma_ug, l.accel_bias_sigma_ug);
+}
+
+int run(Opts o, const CLI::App& cmd) {
+  std::optional<Scenario> scenario;
+  if (!o.scenario.empty()) {
+    scenario = load_scenario(o.scenario);
+    apply_log_settings(o, scenario->log, cmd);
+  }
   TextTableOptions t;
   t.skip_lines = o.skip;
   if (!o.comments.empty()) t.comment_prefixes = o.comments;
@@ -105,8 +145,8 @@ int run(const Opts& o) {
   std::string schedule_text;
   std::optional<NoiseModel> scenario_noise;
   std::optional<PolarMotion> scenario_pm;
-  if (!o.scenario.empty()) {
-    const Scenario sc = load_scenario(o.scenario);
+  if (scenario) {
+    const Scenario& sc = *scenario;
     if (sc.earth.xp_rad != 0.0 || sc.earth.yp_rad != 0.0) scenario_pm = PolarMotion{sc.earth.xp_rad, sc.earth.yp_rad};
     if (!sc.noise.empty()) scenario_noise = sc.noise;
     lat = sc.site.latitude_used_rad;
@@ -270,7 +310,7 @@ Runner register_solve(CLI::App& app) {
   auto* cmd = app.add_subcommand("solve", "Solve a recorded log for azimuth: single-axis indexed/carousel or strapdown IMU (docs/solve.md)");
   auto o = std::make_shared<Opts>();
   cmd->add_option("log", o->file, "log file (CSV or whitespace-separated text)")->required();
-  cmd->add_option("--scenario", o->scenario, "TOML scenario file: [site] and [schedule] (the triads of each position index)");
+  cmd->add_option("--scenario", o->scenario, "TOML scenario file: [site], [schedule] (the triads of each position index), [gyro.noise] and [log] (these flags as keys; a flag given here wins)");
   cmd->add_option("--schedule", o->schedule, "schedule preset: four-position, two-position, eight-position");
   cmd->add_option("--latitude-deg", o->lat_deg, "astronomic latitude (deg); overrides the scenario's");
   cmd->add_option("--longitude-deg", o->lon_deg, "east longitude (deg)");
@@ -319,7 +359,7 @@ Runner register_solve(CLI::App& app) {
   cmd->add_option("--plot", o->plot, "write rates and residuals as an SVG (gnuplot)");
   add_reduction_options(cmd, o->reduction);
   cmd->add_flag("--json", o->json, "print one JSON object instead of a table");
-  return [o]() { return run(*o); };
+  return [o, cmd]() { return run(*o, *cmd); };
 }
 
 }  // namespace meridian::cli

@@ -8,6 +8,9 @@
 /// are errors naming file, line and key (meridian::Error). Nothing is silently defaulted except the
 /// documented optional keys.
 
+#include <optional>
+#include <vector>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -42,6 +45,26 @@ struct EarthOrientationSource {
   bool predicted = false; ///< a predicted (P) value was used
 };
 
+/// [log]: how `meridian solve` reads a recorded log and the instrument settings it needs, the same
+/// settings as its command-line flags (key = flag name with underscores; a flag given on the
+/// command line wins). Every field is optional; simulate, budget and the other jobs ignore them.
+struct LogSettings {
+  std::optional<std::string> time_column;        ///< "none" for a fixed sample rate
+  std::optional<double> sample_rate_hz;
+  std::vector<std::string> gyro_columns, accel_columns, comment_prefixes, column_names;
+  std::optional<std::string> gyro_unit, accel_unit;
+  std::optional<double> gyro_scale_rad, accel_scale_m_s;  ///< per count (--gyro-unit/--accel-unit counts)
+  std::optional<std::string> position_column, table_angle_column, table_angle_unit, table_mount;
+  std::optional<std::string> tilt_north_column, tilt_east_column, tilt_unit;
+  std::optional<std::int64_t> skip_lines;
+  std::optional<std::string> delimiter;           ///< "comma" or "space"
+  std::optional<double> from_s, to_s, max_gap_factor;
+  std::optional<bool> strapdown;
+  std::optional<std::string> axes;                ///< strapdown body axes, e.g. "RFU"
+  std::optional<double> vrw_m_s_sqrt_h, gyro_bias_sigma_dph, accel_bias_sigma_ug;
+  bool empty() const;
+};
+
 struct Scenario {
   std::string source;  ///< file name, or "<embedded default>"
   std::string name;    ///< optional free text
@@ -52,6 +75,7 @@ struct Scenario {
   GyroModel gyro;
   NoiseModel noise;  ///< [gyro.noise]: the random term sigma (noise_model.hpp, docs/noise.md)
   Schedule schedule;
+  LogSettings log;   ///< [log] (optional): for `meridian solve`
 
   /// Attitude at time t (s from the start of the sequence): attitude_mid + rate (t - T/2).
   Attitude321 attitude_at(double t_s) const;
