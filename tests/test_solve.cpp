@@ -13,6 +13,7 @@
 #include "meridian/drift_noise.hpp"
 #include "meridian/error.hpp"
 #include "meridian/gyrocompass.hpp"
+#include "meridian/noise_model.hpp"
 #include "meridian/scenario.hpp"
 #include "meridian/simulate.hpp"
 #include "meridian/solve.hpp"
@@ -26,6 +27,17 @@ namespace {
 
 std::string tmp(const std::string& name) {
   return (std::filesystem::temp_directory_path() / fmt::format("meridian_solve_{}_{}", ::getpid(), name)).string();
+}
+
+// The columns simulate_carousel_log writes.
+LogColumns carousel_columns() {
+  LogColumns col;
+  col.time = "t_s";
+  col.gyro = {"rate_rad_s"};
+  col.table_angle = "table_angle_deg";
+  col.table_angle_to_rad = u::deg;
+  col.gaps_allowed_at_position_change = false;
+  return col;
 }
 
 // The columns simulate_imu_log writes (increments per sample).
@@ -372,12 +384,7 @@ TEST(Carousel, ExactAndCoverage) {
   SingleAxisConfig cfg;
   cfg.table_mount = spec.mount;
   cfg.carousel = true;
-  LogColumns col;
-  col.time = "t_s";
-  col.gyro = {"rate_rad_s"};
-  col.table_angle = "table_angle_deg";
-  col.table_angle_to_rad = u::deg;
-  col.gaps_allowed_at_position_change = false;
+  LogColumns col = carousel_columns();
   const std::string path = tmp("carousel.csv");
   for (double az : {15.0, 160.0, 300.0}) {
     Scenario sc = scenario_with("four-position", 10, 10, az);
@@ -697,4 +704,69 @@ TEST(Strapdown, BiasSigmaCoversRandomBiases) {
   RecordProperty("mean_z2", std::to_string(sum_z2 / n));
   EXPECT_GT(sum_z2 / n, 0.70);
   EXPECT_LT(sum_z2 / n, 1.36);
+}
+
+// Carousel under correlated noise: the fit is ordinary least squares over the samples, and its
+// stated model sigma is the exact sandwich variance. Monte Carlo with the exact sample-level
+// generator (make_gyro_noise): 160 records each for white + a Gauss-Markov drift of 300 s
+// (comparable to the 360 s table period, where it matters most) and for white + rate random walk
+// + angle quantisation. Coverage within the 4-sigma binomial band, mean normalised squared error
+// within the chi-square band (160 dof: 0.66..1.40 at probability > 0.999); and the white-only sigma
+// the solve used to state falls well short (the test can tell the two apart).
+TEST(Carousel, CorrelatedNoiseSigmaIsTheSandwichVariance) {
+  CarouselSpec spec;
+  spec.table_rate_rad_s = 1.0 * u::deg;
+  spec.duration_s = 720;
+  spec.sample_rate_hz = 5;
+  spec.mount = make_triad("+N", "+E", "+D");
+  LogColumns col = carousel_columns();
+  const std::string path = tmp("carousel_corr.csv");
+  const Scenario sc = scenario_with("four-position", 10, 10, 40.0);
+  NoiseModel gm, rq;
+  gm.arw_rad_sqrt_s = rq.arw_rad_sqrt_s = 0.02 * u::deg_per_sqrt_h;
+  GaussMarkovTerm g;
+  g.correlation_time_s = 300;
+  g.psd_rad2_s3 = 2.0 * std::pow(0.3 * u::deg_per_h, 2) / g.correlation_time_s;  // stationary sigma 0.3 deg/h
+  g.start = GaussMarkovStart::stationary;
+  gm.gauss_markov = {g};
+  rq.rrw_rad_s32 = 4.0 * u::deg_per_h / std::sqrt(3600.0);  // 4 deg/h per sqrt(h)
+  rq.quantization_rad = 2e-5;
+  for (const NoiseModel* model : {&gm, &rq}) {
+    SingleAxisConfig cfg;
+    cfg.table_mount = spec.mount;
+    cfg.carousel = true;
+    cfg.latitude_rad = sc.site.latitude_rad;
+    cfg.gravity_m_s2 = sc.site.gravity_m_s2;
+    cfg.detect_disturbance = false;
+    cfg.noise_model = *model;
+    SingleAxisConfig white_cfg = cfg;
+    NoiseModel white;
+    white.arw_rad_sqrt_s = model->arw_rad_sqrt_s;
+    white_cfg.noise_model = white;
+    const int n = 160;
+    int cover = 0;
+    double sum_z2 = 0, sigma = 0, sigma_white = 0;
+    for (int seed = 0; seed < n; ++seed) {
+      auto noise = make_gyro_noise(*model, 31000u + static_cast<unsigned>(seed));
+      simulate_carousel_log(sc, spec, noise.get(), path);
+      LogReader r(path, {}, col);
+      const AzimuthSolution s = solve_single_axis(r, cfg);
+      sigma = *s.sigma_model_rad;
+      const double err = wrap_pi(s.azimuth_rad - 40 * u::deg);
+      cover += std::abs(err) <= sigma;
+      sum_z2 += (err / sigma) * (err / sigma);
+      if (seed == 0) {
+        LogReader rw(path, {}, col);
+        sigma_white = *solve_single_axis(rw, white_cfg).sigma_model_rad;
+      }
+    }
+    const double p = 0.6827;
+    EXPECT_NEAR(double(cover) / n, p, 4 * std::sqrt(p * (1 - p) / n)) << (model == &gm ? "GM" : "RRW+quantisation");
+    EXPECT_GT(sum_z2 / n, 0.66) << (model == &gm ? "GM" : "RRW+quantisation");
+    EXPECT_LT(sum_z2 / n, 1.40) << (model == &gm ? "GM" : "RRW+quantisation");
+    EXPECT_GT(sigma / sigma_white, 1.5) << (model == &gm ? "GM" : "RRW+quantisation");
+    RecordProperty(model == &gm ? "gm_mean_z2" : "rq_mean_z2", std::to_string(sum_z2 / n));
+    RecordProperty(model == &gm ? "gm_sigma_ratio" : "rq_sigma_ratio", std::to_string(sigma / sigma_white));
+  }
+  std::filesystem::remove(path);
 }

@@ -74,6 +74,72 @@ struct SingleAxisSolver::Impl {
   static constexpr int kBins = 72;
   std::vector<Eigen::VectorXd> bins;  // per table-angle bin: sum of z (nz), count
   double prev_angle = 0, prev_t = 0;
+  // Carousel under a correlated noise model: the ordinary least-squares estimate's exact variance
+  // needs X' Sigma X over all sample pairs. Each component's sample covariance has a structure that
+  // a running recursion sums exactly in one pass (docs/solve.md, "Carouseling"): per GM term
+  // (stationary, interval means: lag-m covariance C1 q^(m-1)) r = sum_{j<i} q^(i-j-1) x_j and
+  // A = sum_i (x_i r_i' + r_i x_i'); for the rate random walk (covariance K^2 (min(tau_i, tau_j) -
+  // delta_ij dt/6), tau from the first sample's start) u = sum_{j<i} tau_j x_j and
+  // R = sum_i (tau_i x_i x_i' + u_i x_i' + x_i u_i'); for quantisation (lag-1 covariance) the
+  // products of neighbours. x is the regressor without the data.
+  std::optional<NoiseModel> carousel_model;
+  std::vector<double> gm_q;                    // per GM term: e^{-dt/k}
+  std::vector<Eigen::VectorXd> gm_r;
+  std::vector<Eigen::MatrixXd> gm_A;
+  Eigen::VectorXd rrw_u, x_prev;
+  Eigen::MatrixXd rrw_R, quant_Q1;
+  double tc_start = 0;
+
+  void carousel_noise_add(const Eigen::VectorXd& x, double t) {
+    if (!carousel_model) return;
+    if (gm_r.empty() && gm_A.empty() && rrw_R.size() == 0) {  // first sample: set up
+      tc_start = t - 0.5 * dt;
+      for (const auto& g : carousel_model->gauss_markov) {
+        gm_q.push_back(std::exp(-dt / g.correlation_time_s));
+        gm_r.push_back(Eigen::VectorXd::Zero(nz));
+        gm_A.push_back(Eigen::MatrixXd::Zero(nz, nz));
+      }
+      rrw_u = Eigen::VectorXd::Zero(nz);
+      rrw_R = Eigen::MatrixXd::Zero(nz, nz);
+      quant_Q1 = Eigen::MatrixXd::Zero(nz, nz);
+      x_prev = Eigen::VectorXd::Zero(nz);
+    }
+    for (std::size_t g = 0; g < gm_q.size(); ++g) {
+      gm_A[g].noalias() += x * gm_r[g].transpose() + gm_r[g] * x.transpose();
+      gm_r[g] = gm_q[g] * gm_r[g] + x;
+    }
+    if (carousel_model->rrw_rad_s32 > 0) {
+      const double tau = t - tc_start;
+      rrw_R.noalias() += tau * x * x.transpose() + rrw_u * x.transpose() + x * rrw_u.transpose();
+      rrw_u += tau * x;
+    }
+    if (carousel_model->quantization_rad > 0) {
+      quant_Q1.noalias() += x * x_prev.transpose() + x_prev * x.transpose();
+      x_prev = x;
+    }
+  }
+
+  // X' Sigma X (nz x nz, data row and column zero) for the carousel's samples; Mreg = X'X.
+  Eigen::MatrixXd carousel_noise_moment(const Eigen::MatrixXd& Mreg) const {
+    const NoiseModel& m = *carousel_model;
+    Eigen::MatrixXd G = (m.arw_rad_sqrt_s * m.arw_rad_sqrt_s / dt) * Mreg;
+    for (std::size_t g = 0; g < gm_q.size(); ++g) {
+      // Interval means of a stationary GM over equal, adjacent intervals (noise_model.hpp):
+      // C0 = N k^2 (dt - k(1 - q)) / dt^2, C1 = N k^3 (1 - q)^2 / (2 dt^2).
+      const double N = m.gauss_markov[g].psd_rad2_s3, k = m.gauss_markov[g].correlation_time_s;
+      const double one_q = -std::expm1(-dt / k);
+      const double c0 = N * k * k * (dt - k * one_q) / (dt * dt), c1 = N * k * k * k * one_q * one_q / (2 * dt * dt);
+      G += c0 * Mreg + c1 * gm_A[g];
+    }
+    if (m.rrw_rad_s32 > 0) G += m.rrw_rad_s32 * m.rrw_rad_s32 * (rrw_R - (dt / 6.0) * Mreg);
+    if (m.quantization_rad > 0) {
+      const double e2 = m.quantization_rad * m.quantization_rad / 12.0 / (dt * dt);  // angle error var / dt^2
+      G += e2 * (2.0 * Mreg - quant_Q1);
+    }
+    // Turn-on bias (one constant over the record) is absorbed by the bias parameter; a scale-factor
+    // error scales the sinusoid without turning it. Neither changes the azimuth.
+    return G;
+  }
 
   bool has_model() const {
     return (cfg.noise_model && !cfg.noise_model->empty()) || (cfg.noise && !cfg.noise->empty());
@@ -102,6 +168,8 @@ struct SingleAxisSolver::Impl {
     if (cfg.carousel && !cfg.table_mount) throw Error("carousel solve needs a table-angle column and a gyro mount");
     if (cfg.triads.empty() && !cfg.table_mount) throw Error("solve needs a schedule (triads per position) or a table mount");
     Mc = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>::Zero(nz, nz);
+    if (cfg.carousel && has_model())
+      carousel_model = (cfg.noise_model && !cfg.noise_model->empty()) ? *cfg.noise_model : cfg.noise->to_noise_model();
   }
 
   // Regressor z (without the data) at t (relative to the origin) and the offset c added to the rate.
@@ -225,6 +293,11 @@ struct SingleAxisSolver::Impl {
       if (s.t_mid_s > prev_t) rate = wrap_pi(s.table_angle_rad - prev_angle) / (s.t_mid_s - prev_t);
       prev_angle = s.table_angle_rad;
       prev_t = s.t_mid_s;
+      if (carousel_model) {
+        Eigen::VectorXd x = z;
+        x(iy) = 0.0;
+        carousel_noise_add(x, t);
+      }
       z(iy) = s.gyro_rad_s[0] + off - tr.ira.z() * rate;
       const Eigen::Matrix<long double, Eigen::Dynamic, 1> zl = z.cast<long double>();
       Mc.selfadjointView<Eigen::Upper>().rankUpdate(zl);
@@ -458,14 +531,26 @@ AzimuthSolution SingleAxisSolver::finish(long rows_read, long last_line) {
   std::optional<Eigen::MatrixXd> C;
   if (I.has_model()) {
     if (I.cfg.carousel) {
-      sol.warnings.push_back("carousel: the noise model is not used for weighting (ordinary least squares over the "
-                             "samples); its sigma is the white-noise part only");
-      const double arw = (I.cfg.noise_model && !I.cfg.noise_model->empty()) ? I.cfg.noise_model->arw_rad_sqrt_s : I.cfg.noise->arw_rad_sqrt_s;
-      if (arw > 0) {
-        const double N2 = arw * arw;
-        const Eigen::MatrixXd cw = (N2 / I.dt) * ols.normal.ldlt().solve(Eigen::MatrixXd::Identity(nb, nb));
-        sol.sigma_model_rad = std::sqrt(cw(0, 0));
-        sol.crb_rad = sol.sigma_model_rad;
+      // Ordinary least squares over the samples (not weighted by the model); its exact variance
+      // under the model is the sandwich N^-1 D' (X' Sigma X) D N^-1 with N = D' X'X D.
+      const LMat Mfull = I.Mc.selfadjointView<Eigen::Upper>();
+      Eigen::MatrixXd Mreg = Mfull.cast<double>();
+      Mreg.row(iy).setZero();
+      Mreg.col(iy).setZero();
+      const Eigen::MatrixXd G = shift_time(I.carousel_noise_moment(Mreg).cast<long double>(), I.i_d, t_ref);
+      Eigen::MatrixXd D = Eigen::MatrixXd::Zero(nz, nb);
+      D(0, 0) = -H * std::sin(ols.beta(0));
+      D(1, 0) = H * std::cos(ols.beta(0));
+      for (int j = 1; j < nb; ++j) D(j + 1, j) = 1.0;
+      const Eigen::MatrixXd Ninv = ols.normal.ldlt().solve(Eigen::MatrixXd::Identity(nb, nb));
+      cov = Ninv * (D.transpose() * G * D) * Ninv;
+      sol.sigma_model_rad = std::sqrt(std::max(0.0, cov(0, 0)));
+      const NoiseModel& nm = *I.carousel_model;
+      if (nm.gauss_markov.empty() && nm.rrw_rad_s32 == 0 && nm.quantization_rad == 0) {
+        sol.crb_rad = sol.sigma_model_rad;  // white noise: OLS is the efficient estimator
+      } else {
+        sol.warnings.push_back("carousel: ordinary least squares over the samples, not weighted by the correlated noise; "
+                               "its sigma under the noise model includes the correlated terms (exact sandwich variance)");
       }
     } else {
       std::vector<int> pos(nd);
