@@ -530,7 +530,12 @@ AzimuthSolution SingleAxisSolver::finish(long rows_read, long last_line) {
   }
   std::optional<Eigen::MatrixXd> C;
   if (I.has_model()) {
-    if (I.cfg.carousel) {
+    const bool rate_noise = I.carousel_model && (I.carousel_model->arw_rad_sqrt_s > 0 || !I.carousel_model->gauss_markov.empty() ||
+                                                 I.carousel_model->rrw_rad_s32 > 0 || I.carousel_model->quantization_rad > 0);
+    if (I.cfg.carousel && !rate_noise) {
+      sol.warnings.push_back("carousel: the noise model has no term that moves the fitted sinusoid (turn-on bias and scale "
+                             "factor do not); sigma from the residuals");
+    } else if (I.cfg.carousel) {
       // Ordinary least squares over the samples (not weighted by the model); its exact variance
       // under the model is the sandwich N^-1 D' (X' Sigma X) D N^-1 with N = D' X'X D.
       const LMat Mfull = I.Mc.selfadjointView<Eigen::Upper>();

@@ -179,7 +179,8 @@ TEST(Gaussian, SimdAndPortableKernelsGiveTheSameBits) {
   // Results must not depend on the CPU: for call sizes that hit full chunks, partial chunks and
   // partial rounds, the SIMD kernel's stream equals the portable kernel's, bit for bit, and the
   // stream depends only on the seed and the call sizes.
-  if (!m::Rng::simd_available()) GTEST_SKIP() << "no SIMD kernel on this CPU";
+  // On a CPU without AVX2 both sides run the portable kernel; the stream-consistency part still holds.
+  RecordProperty("simd_kernel", m::Rng::simd_available() ? "avx2" : "none");
   for (std::size_t n : {1u, 3u, 4u, 255u, 256u, 257u, 1001u, 16387u}) {
     m::Rng a(99), b(99);
     std::vector<double> va(n), vb(n);
