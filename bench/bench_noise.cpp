@@ -35,29 +35,21 @@ m::Scenario bench_scenario() {
 
 }  // namespace
 
-static void BM_Normal(benchmark::State& state) {
+// N(0, 1) variates in blocks of 4096; simd = false runs the portable kernel (the same stream; what
+// a CPU without AVX2 runs).
+static void normal_fill(benchmark::State& state, bool simd) {
   m::Rng rng(1);
   std::vector<double> buf(4096);
   for (auto _ : state) {
-    rng.fill_normal(buf.data(), buf.size());
+    rng.fill_normal_with(buf.data(), buf.size(), simd);
     benchmark::DoNotOptimize(buf.data());
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(buf.size()));
 }
+static void BM_Normal(benchmark::State& state) { normal_fill(state, true); }
 BENCHMARK(BM_Normal);
-
-// The same stream without the SIMD kernel (what a CPU without AVX2 runs).
-static void BM_NormalPortable(benchmark::State& state) {
-  m::Rng rng(1);
-  std::vector<double> buf(4096);
-  for (auto _ : state) {
-    rng.fill_normal_with(buf.data(), buf.size(), false);
-    benchmark::DoNotOptimize(buf.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(buf.size()));
-}
+static void BM_NormalPortable(benchmark::State& state) { normal_fill(state, false); }
 BENCHMARK(BM_NormalPortable);
 
 static void BM_VariatesPerSample(benchmark::State& state) {
