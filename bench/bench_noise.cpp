@@ -81,29 +81,21 @@ static void BM_SampleLevelWhiteGM(benchmark::State& state) {
 }
 BENCHMARK(BM_SampleLevelWhiteGM);
 
-static void BM_AggregatedMonteCarlo(benchmark::State& state) {
+// The whole run_montecarlo on the bench scenario; Arg = threads (wall-clock rate, UseRealTime: the
+// thread-scaling figure).
+static void montecarlo(benchmark::State& state, m::McMethod method, std::uint64_t trials) {
   const m::Scenario sc = bench_scenario();
   m::MonteCarloOptions o;
-  o.trials = 4000000;
+  o.trials = trials;
   o.seed = 1;
   o.threads = static_cast<unsigned>(state.range(0));
-  o.method = m::McMethod::dwell_means;
+  o.method = method;
   for (auto _ : state) benchmark::DoNotOptimize(m::run_montecarlo(sc, o).error_variance_rad2);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(o.trials));
 }
-// Wall-clock rate (UseRealTime): the thread-scaling figure. Arg = threads.
+static void BM_AggregatedMonteCarlo(benchmark::State& state) { montecarlo(state, m::McMethod::dwell_means, 4000000); }
 BENCHMARK(BM_AggregatedMonteCarlo)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-
-static void BM_SamplesMonteCarlo(benchmark::State& state) {
-  const m::Scenario sc = bench_scenario();
-  m::MonteCarloOptions o;
-  o.trials = 200;
-  o.seed = 1;
-  o.threads = static_cast<unsigned>(state.range(0));
-  o.method = m::McMethod::samples;
-  for (auto _ : state) benchmark::DoNotOptimize(m::run_montecarlo(sc, o).error_variance_rad2);
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(o.trials));
-}
+static void BM_SamplesMonteCarlo(benchmark::State& state) { montecarlo(state, m::McMethod::samples, 200); }
 BENCHMARK(BM_SamplesMonteCarlo)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
