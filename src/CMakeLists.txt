@@ -35,7 +35,7 @@ target_link_libraries(meridian_io PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 # geodesy: UTC epochs, IERS EOP, polar motion, deflection (Laplace), grid, reduction, calibration.
 meridian_module(geodesy DEPENDS core io
   SOURCES geodesy/utc_epoch.cpp geodesy/eop.cpp geodesy/polar_motion.cpp geodesy/deflection.cpp geodesy/grid.cpp
-          geodesy/reduction.cpp geodesy/calibration.cpp)
+          geodesy/reduction.cpp geodesy/reduction_request.cpp geodesy/calibration.cpp)
 target_link_libraries(meridian_geodesy PRIVATE fmt::fmt tomlplusplus::tomlplusplus PkgConfig::ERFA PkgConfig::GEOGRAPHICLIB)
 # Where the shipped data (data/eop) is found: $MERIDIAN_DATA_DIR, else share/meridian beside the
 # binary (installed, or this build tree's copy made below), else the configured install prefix.
@@ -70,6 +70,13 @@ meridian_module(design DEPENDS core io model sim estimate
   SOURCES design/budget.cpp design/error_budget.cpp design/gyrocompass.cpp design/montecarlo.cpp design/sweep.cpp
           design/reproduction.cpp design/design.cpp)
 target_link_libraries(meridian_design PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
+# report: presentation of every job's result: JSON text (keys carry units), tables, gnuplot plots
+# (the one gnuplot launcher), sample logs. nlohmann_json is used privately (header-only, build
+# interface only), so it is not part of the installed library's link line or package config.
+meridian_module(report DEPENDS core io geodesy model sim estimate solve allan design
+  SOURCES report/run_report.cpp report/solve_report.cpp report/noise_report.cpp report/geodesy_report.cpp
+          report/allan_report.cpp report/budget_sweep.cpp report/design_report.cpp report/reproduction_report.cpp report/plot.cpp)
+target_link_libraries(meridian_report PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # The one library users link: every module's objects.
 get_property(modules GLOBAL PROPERTY MERIDIAN_MODULES)

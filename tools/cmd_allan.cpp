@@ -5,7 +5,7 @@
 
 #include <iostream>
 
-#include "allan_report.hpp"
+#include "meridian/report/allan_report.hpp"
 #include "cli_checks.hpp"
 #include "commands.hpp"
 #include "field_flags.hpp"
@@ -65,7 +65,7 @@ int run_allan(const AllanOpts& o) {
   if (!o.noise_block.empty()) write_file_atomic(o.noise_block, block);
   if (!o.plot.empty()) allan_plot(o.plot, r.analysis, r.units, fit, fmt::format("{}  ({})", q.file, q.estimators));
   if (o.json)
-    std::cout << allan_json(r.analysis, r.units, fit).dump(1) << "\n";
+    std::cout << allan_json(r.analysis, r.units, fit) << "\n";
   else
     std::cout << allan_table(r.analysis, r.units, fit);
   return 0;

@@ -6,8 +6,8 @@
 #include "meridian/core/error.hpp"
 
 #include "commands.hpp"
-#include "budget_sweep.hpp"
-#include "noise_report.hpp"
+#include "meridian/report/budget_sweep.hpp"
+#include "meridian/report/noise_report.hpp"
 
 namespace meridian::cli {
 
@@ -35,7 +35,7 @@ Runner register_budget(CLI::App& app) {
       if (!o->csv.empty()) write_sweep_csv(o->csv, s);
       if (!o->plot.empty()) write_sweep_plot(o->plot, s);
       if (o->json)
-        std::cout << sweep_json(s).dump(2) << "\n";
+        std::cout << sweep_json(s) << "\n";
       else
         std::cout << sweep_table(s);
       return 0;
@@ -48,9 +48,7 @@ Runner register_budget(CLI::App& app) {
     const FirstOrderBudget fb = first_order_budget(sc);
     const ErrorBudget eb = error_budget(sc, est);
     if (o->json) {
-      nlohmann::json j = budget_json(sc, nb, fb);
-      add_error_budget_json(j, eb);
-      std::cout << j.dump(2) << "\n";
+      std::cout << budget_json(sc, nb, fb, &eb) << "\n";
     } else {
       std::cout << budget_table(sc, nb, fb) << error_budget_lines(eb);
     }

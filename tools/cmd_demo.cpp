@@ -5,7 +5,7 @@
 #include "commands.hpp"
 #include "meridian/sim/stochastic_noise.hpp"
 #include "meridian/model/noise_model.hpp"
-#include "report.hpp"
+#include "meridian/report/run_report.hpp"
 
 namespace meridian::cli {
 
@@ -34,7 +34,7 @@ Runner register_demo(CLI::App& app) {
     }
     const GyrocompassRun run = run_gyrocompass(sc, opt);
     if (*json) {
-      std::cout << run_json(sc, run, kDemoSeed).dump(2) << "\n";
+      std::cout << run_json(sc, run, kDemoSeed) << "\n";
     } else {
       std::cout << run_table(sc, run, kDemoSeed);
       std::cout << "note: the demo draws its gyro noise with the fixed seed " << kDemoSeed

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "geodesy_report.hpp"
+#include "meridian/report/geodesy_report.hpp"
 
 namespace meridian::cli {
 
@@ -27,7 +27,7 @@ Runner register_eop(CLI::App& app) {
     const EopSample s = table.at(epoch);
     if (const std::string w = eop_warning(table, s); !w.empty()) std::cerr << w << "\n";
     if (o->json)
-      std::cout << eop_json(table, epoch, s).dump(2) << "\n";
+      std::cout << eop_json(table, epoch, s) << "\n";
     else
       std::cout << eop_table(table, epoch, s);
     return 0;

@@ -6,7 +6,7 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
-#include "noise_report.hpp"
+#include "meridian/report/noise_report.hpp"
 
 namespace meridian::cli {
 
@@ -54,7 +54,7 @@ Runner register_montecarlo(CLI::App& app) {
     }
     const MonteCarloResult r = run_montecarlo(sc, opt);
     if (o->json)
-      std::cout << montecarlo_json(sc, r).dump(2) << "\n";
+      std::cout << montecarlo_json(sc, r) << "\n";
     else
       std::cout << montecarlo_table(sc, r);
     return 0;

@@ -8,7 +8,7 @@
 #include "meridian/sim/stochastic_noise.hpp"
 #include "meridian/model/noise_model.hpp"
 #include "meridian/core/error.hpp"
-#include "report.hpp"
+#include "meridian/report/run_report.hpp"
 
 namespace meridian::cli {
 
@@ -51,7 +51,7 @@ Runner register_simulate(CLI::App& app) {
     const GyrocompassRun run = run_gyrocompass(sc, opt);
     if (!o->log.empty()) write_sample_log(o->log, sc, run.sim, seed);
     if (o->json)
-      std::cout << run_json(sc, run, seed).dump(2) << "\n";
+      std::cout << run_json(sc, run, seed) << "\n";
     else
       std::cout << run_table(sc, run, seed);
     return 0;

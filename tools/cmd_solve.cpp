@@ -12,7 +12,7 @@
 #include "reduction_options.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/solve/solve_request.hpp"
-#include "solve_report.hpp"
+#include "meridian/report/solve_report.hpp"
 
 namespace meridian::cli {
 
@@ -25,7 +25,6 @@ struct Opts {
   std::string plot;
   bool json = false, strapdown = false, no_detect = false;
   double arw_dpsh = 0, gm_sigma_dph = 0, gm_tau_s = 0, rrw_dph_sqrt_h = 0;  // the noise flags
-  ReductionOptions reduction;  // polar motion, deflection, grid (shared with `meridian reduce`)
   FieldFlags flags;
 };
 
@@ -147,41 +146,6 @@ SolveRequest request_of(const Opts& o, const CLI::App* cmd) {
   return r;
 }
 
-// The reduction chain (conventional pole, geodetic, grid) when its inputs are given.
-void add_reductions(const ReductionOptions& opts, const SolveOutcome& out, AzimuthSolution& sol) {
-  PreparedReduction prep =
-      prepare_reduction(opts, sol.azimuth_rad, out.latitude_rad, out.longitude_rad, false, out.scenario_polar_motion);
-  if (!prep.warning.empty()) sol.warnings.push_back(prep.warning);
-  sol.polar_motion_source = prep.polar_motion_source;
-  if (prep.calibration) {  // A = A_gyro - E, its sigma in quadrature (geodesy/calibration.hpp)
-    sol.azimuth_rad = wrap_2pi(sol.azimuth_rad - prep.calibration->constant_rad);
-    sol.sigma_calibration_rad = prep.calibration->sigma_rad;
-    sol.reductions.instrument_constant_rad = prep.calibration->constant_rad;
-    sol.reductions.calibration_source = prep.calibration->source;
-    sol.reductions.azimuth_astronomic_instantaneous_rad = sol.azimuth_rad;
-    prep.in.azimuth_rad = sol.azimuth_rad;
-    prep.in.instrument_constant_rad = 0.0;  // applied above
-    prep.sigmas.instrument_constant_rad = 0.0;
-  }
-  if (!prep.have_polar_motion) return;
-  const AzimuthReductions r = reduce_azimuth(prep.in);
-  prep.sigmas.azimuth_rad = total_sigma(sol);
-  const ReductionUncertainty un = std::isfinite(prep.sigmas.azimuth_rad)
-                                      ? propagate_reduction_uncertainty(prep.in, prep.sigmas)
-                                      : ReductionUncertainty{};
-  const bool have_sigma = std::isfinite(prep.sigmas.azimuth_rad);
-  sol.xp_rad = prep.in.polar_motion.xp_rad;
-  sol.yp_rad = prep.in.polar_motion.yp_rad;
-  sol.reductions.azimuth_astronomic_conventional_rad = r.ctp.azimuth_rad;
-  if (have_sigma) sol.reductions.sigma_conventional_rad = un.ctp_sigma_rad;
-  if (r.geodetic) sol.reductions.azimuth_geodetic_rad = r.geodetic->azimuth_rad;
-  if (r.grid) sol.reductions.azimuth_grid_rad = r.grid->azimuth_rad;
-  if (have_sigma) {
-    sol.reductions.sigma_geodetic_rad = un.geodetic_sigma_rad;
-    sol.reductions.sigma_grid_rad = un.grid_sigma_rad;
-  }
-}
-
 int run(const Opts& o, const CLI::App* cmd) {
   SolveOutcome out;
   try {
@@ -192,19 +156,12 @@ int run(const Opts& o, const CLI::App* cmd) {
   if (out.solution.samples_used >= 10000000 && ::isatty(2)) std::cerr << "\n";
   AzimuthSolution& sol = out.solution;
   for (auto& w : sol.warnings) w = o.flags.flags_in(w);
-  add_reductions(o.reduction, out, sol);
   const SolveContext ctx{o.req.log, out.latitude_rad, out.longitude_rad, out.noise_source, out.schedule};
   if (!o.plot.empty()) {
     if (sol.dwells.empty() && sol.windows.empty()) throw Error("--plot: nothing to plot");
     solve_plot(o.plot, ctx, sol);
   }
-  if (o.json) {
-    nlohmann::json j = solve_json(ctx, sol);
-    if (out.heading) add_heading_json(j, *out.heading);
-    std::cout << j.dump(2) << "\n";
-  } else {
-    std::cout << solve_table(ctx, sol);
-  }
+  std::cout << (o.json ? solve_json(ctx, sol, out.heading ? &*out.heading : nullptr) + "\n" : solve_table(ctx, sol));
   return 0;
 }
 
@@ -218,7 +175,7 @@ Runner register_solve(CLI::App& app) {
   add_log_options(cmd, *o);
   add_noise_options(cmd, *o);
   cmd->add_option("--plot", o->plot, "write rates and residuals as an SVG (gnuplot)");
-  add_reduction_options(cmd, o->reduction);
+  add_reduction_options(cmd, o->req.reduction, o->flags);
   cmd->add_flag("--json", o->json, "print one JSON object instead of a table");
   return [o, cmd]() { return run(*o, cmd); };
 }

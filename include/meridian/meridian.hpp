@@ -19,6 +19,7 @@
 #include "meridian/geodesy/grid.hpp"
 #include "meridian/geodesy/polar_motion.hpp"
 #include "meridian/geodesy/reduction.hpp"
+#include "meridian/geodesy/reduction_request.hpp"
 #include "meridian/geodesy/utc_epoch.hpp"
 // model
 #include "meridian/model/earth.hpp"
@@ -52,3 +53,13 @@
 #include "meridian/design/montecarlo.hpp"
 #include "meridian/design/reproduction.hpp"
 #include "meridian/design/sweep.hpp"
+
+#include "meridian/report/allan_report.hpp"
+#include "meridian/report/budget_sweep.hpp"
+#include "meridian/report/design_report.hpp"
+#include "meridian/report/geodesy_report.hpp"
+#include "meridian/report/noise_report.hpp"
+#include "meridian/report/plot.hpp"
+#include "meridian/report/reproduction_report.hpp"
+#include "meridian/report/run_report.hpp"
+#include "meridian/report/solve_report.hpp"

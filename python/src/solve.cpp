@@ -1,6 +1,8 @@
 // Solve bindings: azimuth from arrays or from a log file, single-axis (indexed, table, carousel)
 // and strapdown. The configuration mirrors `meridian solve`'s flags; a scenario supplies the site,
 // the schedule and the [gyro.noise] model as it does for the CLI.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <optional>
 
@@ -12,6 +14,7 @@
 #include "meridian/model/scenario.hpp"
 #include "meridian/model/schedule.hpp"
 #include "meridian/solve/solve.hpp"
+#include "meridian/solve/solve_request.hpp"
 #include "meridian/solve/strapdown.hpp"
 
 namespace meridian::python {
@@ -28,20 +31,6 @@ struct Site {
   std::optional<NoiseModel> noise;
 };
 
-Triad parse_triad(const std::string& text) {
-  std::vector<std::string> a;
-  std::size_t p = 0;
-  while (p < text.size()) {
-    while (p < text.size() && (text[p] == ' ' || text[p] == ',')) ++p;
-    std::size_t e = p;
-    while (e < text.size() && text[e] != ' ' && text[e] != ',') ++e;
-    if (e > p) a.push_back(text.substr(p, e - p));
-    p = e;
-  }
-  if (a.size() != 3) throw Error("triad '" + text + "': expected three axis names \"IRA ORA SRA\", e.g. \"+E +D +N\"");
-  return make_triad(a[0], a[1], a[2]);
-}
-
 Site make_site(const std::optional<Scenario>& sc, std::optional<double> latitude_deg, double height_m,
                const std::optional<std::string>& schedule, const std::optional<std::vector<std::string>>& triads) {
   Site s;
@@ -57,7 +46,8 @@ Site make_site(const std::optional<Scenario>& sc, std::optional<double> latitude
     s.lat = *latitude_deg * u::deg;
     s.g = normal_gravity(s.lat, height_m);
   }
-  if (!(std::abs(s.lat) < 89.9 * u::deg)) throw Error("|latitude| must be < 89.9 deg");
+  if (!(std::abs(s.lat) < kMaxLatitudeDeg * u::deg))
+    throw Error(fmt::format("latitude_deg {}: |latitude| must be < {}", s.lat / u::deg, kMaxLatitudeDeg));
   if (schedule) s.triads = schedule_preset_triads(*schedule);
   if (triads) {
     s.triads.clear();
@@ -263,20 +253,7 @@ py::dict solve_strapdown_arrays(const DoubleArray& t_s, const Matrix3& gyro, con
   return solution_dict(sol);
 }
 
-/// A column's unit from its name's suffix, as `meridian solve` reads it ("" if none).
-std::string unit_from_name(const std::string& n, bool accel) {
-  auto ends = [&](const char* s) {
-    const std::string x(s);
-    return n.size() >= x.size() && n.compare(n.size() - x.size(), x.size(), x) == 0;
-  };
-  if (accel) return ends("_m_s2") ? "m/s^2" : ends("_m_s") ? "m/s" : "";
-  if (ends("_rad_s")) return "rad/s";
-  if (ends("_dph") || ends("_deg_h")) return "deg/h";
-  if (ends("_arcsec")) return "arcsec";
-  if (ends("_rad")) return "rad";
-  return "";
-}
-
+/// A log file through the library's one entry point (solve_request.hpp), as `meridian solve`.
 py::dict solve_file(const std::string& path, std::optional<Scenario> scenario, std::optional<double> latitude_deg,
                     double height_m, std::optional<std::string> schedule,
                     std::optional<std::vector<std::string>> triads, bool strapdown,
@@ -287,66 +264,48 @@ py::dict solve_file(const std::string& path, std::optional<Scenario> scenario, s
                     const std::string& table_angle_unit, const std::string& table_mount, bool carousel,
                     const std::string& axes, bool fit_drift, bool fit_g, bool tilt_rate, double vrw, double gbs,
                     double abs_, bool detect, double window_s, double threshold, bool exclude, double max_gap_factor) {
-  const Site site = make_site(scenario, latitude_deg, height_m, schedule, triads);
-  TextTableOptions t;
-  LogColumns c;
-  c.max_gap_factor = max_gap_factor;
-  std::vector<std::string> have;
+  SolveRequest q;
+  q.log = path;
+  q.scenario_data = std::move(scenario);
+  q.latitude_deg = latitude_deg;
+  q.height_m = height_m;
+  q.schedule = schedule.value_or("");
+  if (triads) q.triads = *triads;
+  LogSettings& s = q.settings;
+  if (strapdown) s.strapdown = true;
+  s.time_column = time_column;
+  s.sample_rate_hz = sample_rate_hz;
+  if (gyro_columns) s.gyro_columns = *gyro_columns;
+  s.gyro_unit = gyro_unit;
+  if (accel_columns) s.accel_columns = *accel_columns;
+  s.accel_unit = accel_unit;
+  // Settings at their defaults stay unset, so that a scenario's [log] values apply.
+  auto set = [](auto& field, const auto& value, const auto& default_value) {
+    if (value != default_value) field = value;
+  };
+  set(s.position_column, position_column, "position");
+  s.table_angle_column = table_angle_column;
+  set(s.table_angle_unit, table_angle_unit, "deg");
+  set(s.table_mount, table_mount, "+N +E +D");
+  set(s.axes, axes, "RFU");
+  set(s.max_gap_factor, max_gap_factor, 1.5);
+  if (vrw != 0) s.vrw_m_s_sqrt_h = vrw;
+  if (gbs != 0) s.gyro_bias_sigma_dph = gbs;
+  if (abs_ != 0) s.accel_bias_sigma_ug = abs_;
+  q.carousel = carousel;
+  q.fit_drift = fit_drift;
+  q.fit_g_sensitivity = fit_g;
+  q.compensate_tilt_rate = tilt_rate;
+  q.detect_disturbance = detect;
+  q.window_s = window_s;
+  q.threshold_sigma = threshold;
+  q.exclude_disturbed = exclude;
+  SolveOutcome out;
   {
-    TextTableReader peek(path, t);
-    have = peek.columns();
-  }
-  auto has = [&](const std::string& s) { return std::find(have.begin(), have.end(), s) != have.end(); };
-  if (time_column)
-    c.time = *time_column == "none" ? "" : *time_column;
-  else if (has("time_s"))
-    c.time = "time_s";
-  else if (has("t_s"))
-    c.time = "t_s";
-  if (sample_rate_hz) c.sample_rate_hz = *sample_rate_hz;
-  AzimuthSolution sol;
-  if (strapdown) {
-    c.gyro = gyro_columns.value_or(std::vector<std::string>{"dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad"});
-    c.accel = accel_columns.value_or(std::vector<std::string>{"dv_x_m_s", "dv_y_m_s", "dv_z_m_s"});
-    if (c.gyro.size() != 3 || c.accel.size() != 3)
-      throw Error("strapdown: give three gyro and three accelerometer columns");
-    const std::string gu = gyro_unit.value_or(unit_from_name(c.gyro[0], false));
-    const std::string au = accel_unit.value_or(unit_from_name(c.accel[0], true));
-    if (gu.empty()) throw Error(path + ": cannot tell the gyro unit from column '" + c.gyro[0] + "'; give gyro_unit");
-    if (au.empty())
-      throw Error(path + ": cannot tell the accelerometer unit from column '" + c.accel[0] + "'; give accel_unit");
-    c.gyro_unit = parse_gyro_unit(gu);
-    c.accel_unit = parse_accel_unit(au);
-    c.gaps_allowed_at_position_change = false;
-    const StrapdownConfig sc =
-        strapdown_config(site, axes, tilt_rate, vrw, gbs, abs_, detect, window_s, threshold, exclude);
     py::gil_scoped_release release;
-    LogReader reader(path, t, c);
-    sol = solve_strapdown(reader, sc);
-  } else {
-    c.gyro = gyro_columns.value_or(std::vector<std::string>{"rate_rad_s"});
-    if (c.gyro.size() != 1) throw Error("single-axis solve: give one gyro column (or strapdown=True for three)");
-    const std::string gu = gyro_unit.value_or(unit_from_name(c.gyro[0], false));
-    if (gu.empty()) throw Error(path + ": cannot tell the gyro unit from column '" + c.gyro[0] + "'; give gyro_unit");
-    c.gyro_unit = parse_gyro_unit(gu);
-    SingleAxisConfig sa = single_axis_config(site, fit_drift, fit_g, detect, window_s, threshold, exclude);
-    if (table_angle_column || carousel) {
-      c.table_angle = table_angle_column.value_or("table_angle_deg");
-      c.table_angle_to_rad = parse_angle_unit(table_angle_unit);
-      sa.table_mount = parse_triad(table_mount);
-      sa.carousel = carousel;
-      c.gaps_allowed_at_position_change = !carousel;
-    } else {
-      c.position = position_column;
-      if (sa.triads.empty())
-        throw Error(
-            "give the schedule: schedule='four-position'|'two-position'|'eight-position', triads=[...] or a scenario");
-    }
-    py::gil_scoped_release release;
-    LogReader reader(path, t, c);
-    sol = solve_single_axis(reader, sa);
+    out = solve_log(q);
   }
-  return solution_dict(sol);
+  return solution_dict(out.solution);
 }
 
 }  // namespace

@@ -118,4 +118,15 @@ Scenario ScenarioTemplate::with(const std::string& key, double value) const {
   return parse_scenario(ss.str(), fmt::format("{} [{} = {}]", file_, path, value));
 }
 
+BudgetSweep run_budget_sweep(const std::string& scenario_file, const std::string& spec) {
+  const SweepSpec sw = parse_sweep(spec);
+  const ScenarioTemplate t = ScenarioTemplate::from_file(scenario_file);
+  BudgetSweep s;
+  s.key = sw.key;
+  s.resolved_key = t.resolve_key(sw.key);
+  s.values = sw.values;
+  for (double v : sw.values) s.budgets.push_back(error_budget(t.with(sw.key, v)));
+  return s;
+}
+
 }  // namespace meridian::inline design

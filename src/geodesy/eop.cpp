@@ -455,4 +455,19 @@ std::string resolve_eop_path(const std::string& value, const std::string& base_d
   return (std::filesystem::path(base_dir) / p).string();
 }
 
+std::string eop_warning(const EopTable& table, const EopSample& s) {
+  std::string gap;
+  if (s.row_gap_days > kEopWarnGapDays)
+    gap = fmt::format(
+        "meridian: warning: {}: interpolated across a gap of {:g} days (rows at lines {} and {}; "
+        "more than {:g} days)",
+        table.source(), s.row_gap_days, s.row_line[0], s.row_line[1], kEopWarnGapDays);
+  if (!s.predicted()) return gap;
+  return gap + (gap.empty() ? "" : "\n") +
+         fmt::format("meridian: warning: {}: predicted (P) {} used: values are IERS predictions, not observations",
+                     table.source(),
+                     s.pm_predicted && s.ut1_predicted ? "polar motion and UT1-UTC"
+                                                       : (s.pm_predicted ? "polar motion" : "UT1-UTC"));
+}
+
 }  // namespace meridian::inline geodesy

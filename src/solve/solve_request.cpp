@@ -102,7 +102,7 @@ void resolve_site(Resolved& r) {
     r.earth_rate = sc.earth.rate_rad_s;
     r.triads = sc.schedule.positions;
     r.schedule_text =
-        fmt::format("schedule from {} ({}, {} positions)", q.scenario, sc.schedule.preset, r.triads.size());
+        fmt::format("schedule from {} ({}, {} positions)", sc.source, sc.schedule.preset, r.triads.size());
   }
   if (q.latitude_deg) r.lat = *q.latitude_deg * u::deg;
   if (q.longitude_deg) r.lon = *q.longitude_deg * u::deg;
@@ -118,10 +118,10 @@ void resolve_noise(Resolved& r) {
   const SolveRequest& q = r.req;
   const bool given = q.gyro_noise && !q.gyro_noise->empty();
   if (r.noise && given)
-    throw Error(
-        fmt::format("{} has a [gyro.noise] model and gyro_noise was given too: use one or the other", q.scenario));
+    throw Error(fmt::format("{} has a [gyro.noise] model and gyro_noise was given too: use one or the other",
+                            r.scenario->source));
   if (given) r.noise = q.gyro_noise;
-  r.out.noise_source = (r.scenario && !r.scenario->noise.empty())      ? q.scenario + " [gyro.noise]"
+  r.out.noise_source = (r.scenario && !r.scenario->noise.empty())      ? r.scenario->source + " [gyro.noise]"
                        : (given || r.s.vrw_m_s_sqrt_h.value_or(0) > 0) ? q.gyro_noise_source
                                                                        : "";
   const double sbg = r.s.gyro_bias_sigma_dph.value_or(0), sba = r.s.accel_bias_sigma_ug.value_or(0);
@@ -223,6 +223,11 @@ void single_axis_geometry(Resolved& r, SingleAxisConfig& sa) {
       r.triads = schedule_preset_triads(q.schedule);
       r.schedule_text = fmt::format("schedule preset {}", q.schedule);
     }
+    if (!q.triads.empty()) {
+      r.triads.clear();
+      for (const auto& t : q.triads) r.triads.push_back(parse_triad(t));
+      r.schedule_text = fmt::format("custom schedule ({} positions)", r.triads.size());
+    }
     if (r.triads.empty())
       throw Error("give the schedule (a preset four-position, two-position, eight-position, or a scenario file)");
     sa.triads = r.triads;
@@ -267,17 +272,55 @@ AzimuthSolution run_single_axis(Resolved& r) {
 
 }  // namespace
 
+// The reduction chain (conventional pole, geodetic, grid) when its inputs are given.
+void reduce_solution(const ReductionRequest& opts, SolveOutcome& out) {
+  AzimuthSolution& sol = out.solution;
+  PreparedReduction prep =
+      prepare_reduction(opts, sol.azimuth_rad, out.latitude_rad, out.longitude_rad, false, out.scenario_polar_motion);
+  if (!prep.warning.empty()) sol.warnings.push_back(prep.warning);
+  sol.polar_motion_source = prep.polar_motion_source;
+  if (prep.calibration) {  // A = A_gyro - E, its sigma in quadrature (geodesy/calibration.hpp)
+    sol.azimuth_rad = wrap_2pi(sol.azimuth_rad - prep.calibration->constant_rad);
+    sol.sigma_calibration_rad = prep.calibration->sigma_rad;
+    sol.reductions.instrument_constant_rad = prep.calibration->constant_rad;
+    sol.reductions.calibration_source = prep.calibration->source;
+    sol.reductions.azimuth_astronomic_instantaneous_rad = sol.azimuth_rad;
+    prep.in.azimuth_rad = sol.azimuth_rad;
+    prep.in.instrument_constant_rad = 0.0;  // applied above
+    prep.sigmas.instrument_constant_rad = 0.0;
+  }
+  if (!prep.have_polar_motion) return;
+  const AzimuthReductions r = reduce_azimuth(prep.in);
+  prep.sigmas.azimuth_rad = total_sigma(sol);
+  const ReductionUncertainty un = std::isfinite(prep.sigmas.azimuth_rad)
+                                      ? propagate_reduction_uncertainty(prep.in, prep.sigmas)
+                                      : ReductionUncertainty{};
+  const bool have_sigma = std::isfinite(prep.sigmas.azimuth_rad);
+  sol.xp_rad = prep.in.polar_motion.xp_rad;
+  sol.yp_rad = prep.in.polar_motion.yp_rad;
+  sol.reductions.azimuth_astronomic_conventional_rad = r.ctp.azimuth_rad;
+  if (have_sigma) sol.reductions.sigma_conventional_rad = un.ctp_sigma_rad;
+  if (r.geodetic) sol.reductions.azimuth_geodetic_rad = r.geodetic->azimuth_rad;
+  if (r.grid) sol.reductions.azimuth_grid_rad = r.grid->azimuth_rad;
+  if (have_sigma) {
+    sol.reductions.sigma_geodetic_rad = un.geodetic_sigma_rad;
+    sol.reductions.sigma_grid_rad = un.grid_sigma_rad;
+  }
+}
+
 SolveOutcome solve_log(const SolveRequest& request) {
   Resolved r(request);
-  if (!request.scenario.empty()) {
+  if (request.scenario_data)
+    r.scenario = request.scenario_data;
+  else if (!request.scenario.empty())
     r.scenario = load_scenario(request.scenario);
-    merge_log_settings(r.s, r.scenario->log);
-  }
+  if (r.scenario) merge_log_settings(r.s, r.scenario->log);
   r.table = table_options(r.s);
   resolve_site(r);
   resolve_time(r);
   resolve_noise(r);
   r.out.solution = r.s.strapdown.value_or(false) ? run_strapdown(r) : run_single_axis(r);
+  reduce_solution(request.reduction, r.out);
   return std::move(r.out);
 }
 

@@ -78,3 +78,12 @@ std::string unit_names(UnitKind kind);
 std::string_view integrated_angle_unit(std::string_view rate_name);
 
 }  // namespace meridian::inline core::units
+
+namespace meridian::inline core {
+
+/// Largest |latitude| (deg) at which Meridian estimates an azimuth: the horizontal Earth rate is
+/// W cos L, and the azimuth error of every estimator grows as sec L (docs/theory.md §4); at 89.9 deg
+/// sec L = 573. Scenario files, the solvers and the reduction refuse |L| >= this.
+inline constexpr double kMaxLatitudeDeg = 89.9;
+
+}  // namespace meridian::inline core

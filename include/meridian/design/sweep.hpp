@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "meridian/design/error_budget.hpp"
 #include "meridian/model/scenario.hpp"
 
 namespace meridian::inline design {
@@ -35,5 +36,15 @@ class ScenarioTemplate {
  private:
   std::string text_, file_;
 };
+
+/// The whole error budget (error_budget.hpp) at each value of one key: `meridian budget --sweep`.
+struct BudgetSweep {
+  std::string key, resolved_key;  ///< as written; its dotted path in the scenario
+  std::vector<double> values;     ///< in the key's own unit
+  std::vector<ErrorBudget> budgets;
+};
+
+/// Parses `spec` (parse_sweep) and evaluates the budget of `scenario_file` at every value.
+BudgetSweep run_budget_sweep(const std::string& scenario_file, const std::string& spec);
 
 }  // namespace meridian::inline design

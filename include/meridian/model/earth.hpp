@@ -8,13 +8,9 @@
 /// i.e. W * e3 with ERFA's eraPom00 at s' = 0. To first order W_x/W_z = x_p, W_y/W_z = -y_p.
 
 #include "meridian/core/frames.hpp"
+#include "meridian/core/units.hpp"
 
 namespace meridian::inline model {
-
-/// Largest |latitude| (deg) at which Meridian estimates an azimuth: the horizontal Earth rate is
-/// W cos L, and the azimuth error of every estimator grows as sec L (docs/theory.md §4); at 89.9 deg
-/// sec L = 573. Scenario files and the solver refuse |L| >= this.
-inline constexpr double kMaxLatitudeDeg = 89.9;
 
 /// Earth rotation: magnitude and polar motion (rad).
 struct EarthRotation {

@@ -22,6 +22,7 @@
 
 #include "meridian/model/noise_model.hpp"
 #include "meridian/geodesy/polar_motion.hpp"
+#include "meridian/geodesy/reduction_request.hpp"
 #include "meridian/model/scenario.hpp"
 #include "meridian/solve/alignment.hpp"
 #include "meridian/solve/solve.hpp"
@@ -29,12 +30,14 @@
 namespace meridian::inline solve {
 
 struct SolveRequest {
-  std::string log;                      ///< the log file
-  std::string scenario;                 ///< TOML scenario ([site], [earth], [schedule], [gyro.noise], [log]); "" = none
-  std::string schedule;                 ///< preset: four-position, two-position, eight-position; "" = the scenario's
-  std::optional<double> latitude_deg;   ///< astronomic latitude (deg); wins over the scenario's latitude used
-  std::optional<double> longitude_deg;  ///< east longitude (deg)
-  double height_m = 0.0;                ///< ellipsoidal height (m), for normal gravity when latitude_deg is given
+  std::string log;       ///< the log file
+  std::string scenario;  ///< TOML scenario ([site], [earth], [schedule], [gyro.noise], [log]); "" = none
+  std::optional<Scenario> scenario_data;  ///< a scenario already parsed (e.g. from a string); wins over `scenario`
+  std::string schedule;                   ///< preset: four-position, two-position, eight-position; "" = the scenario's
+  std::vector<std::string> triads;        ///< custom positions "IRA ORA SRA" (core/frames.hpp); win over schedule
+  std::optional<double> latitude_deg;     ///< astronomic latitude (deg); wins over the scenario's latitude used
+  std::optional<double> longitude_deg;    ///< east longitude (deg)
+  double height_m = 0.0;                  ///< ellipsoidal height (m), for normal gravity when latitude_deg is given
   /// Log and instrument settings; unset fields are taken from the scenario's [log] table.
   LogSettings settings;
   bool carousel = false;              ///< continuously rotating table (needs a table angle column)
@@ -53,6 +56,10 @@ struct SolveRequest {
   std::string method = "static";
   double heading_interval_s = 1.0;  ///< inertial|kalman: spacing of the heading history (s)
   bool method_given = false;        ///< method was set explicitly (it applies to strapdown only)
+  /// The reduction chain for the solved azimuth (conventional pole, geodetic, grid) and an
+  /// instrument calibration to apply; empty = none (a scenario's [earth] polar motion still reduces
+  /// to the conventional pole).
+  ReductionRequest reduction;
   /// Called every 10^7 samples with the count so far (single-axis), e.g. for a progress line.
   std::function<void(long)> progress;
 };
@@ -70,9 +77,14 @@ struct SolveOutcome {
 /// Fills every unset field of `settings` from `file` ([log] of a scenario): the request wins.
 void merge_log_settings(LogSettings& settings, const LogSettings& file);
 
+/// Applies `reduction` to a solved azimuth: subtracts the instrument constant (its sigma joins the
+/// total in quadrature), then reduces to the conventional pole, the ellipsoid and the grid with
+/// propagated sigmas (geodesy/reduction.hpp). Warnings (predicted EOP) join the solution's.
+void reduce_solution(const ReductionRequest& reduction, SolveOutcome& outcome);
+
 /// Solves the request: loads the scenario, merges its [log], checks the settings, reads the log
 /// once (streamed, constant memory) and runs the single-axis (indexed or carousel) or strapdown
-/// solver. Accuracy: that of the solvers (solve.hpp, strapdown.hpp).
+/// solver, then reduce_solution(). Accuracy: that of the solvers (solve.hpp, strapdown.hpp).
 SolveOutcome solve_log(const SolveRequest& request);
 
 }  // namespace meridian::inline solve

@@ -1,5 +1,5 @@
 // Tables, JSON and gnuplot output for `meridian allan`.
-#include "allan_report.hpp"
+#include "meridian/report/allan_report.hpp"
 
 #include <fmt/format.h>
 #include <sys/wait.h>
@@ -14,9 +14,10 @@
 #include "meridian/core/error.hpp"
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/core/units.hpp"
-#include "plot.hpp"
+#include "meridian/report/plot.hpp"
+#include "report/detail/json.hpp"
 
-namespace meridian::cli {
+namespace meridian::inline report {
 
 namespace {
 using allan::Estimator;
@@ -69,7 +70,7 @@ nlohmann::json fit_json(const allan::GyroNoiseFit& f) {
 }
 }  // namespace
 
-nlohmann::json allan_json(const allan::AllanAnalysis& a, const AllanUnits& u, const allan::GyroNoiseFit* fit) {
+std::string allan_json(const allan::AllanAnalysis& a, const AllanUnits& u, const allan::GyroNoiseFit* fit) {
   nlohmann::json j;
   j["tau0_s"] = a.tau0_s;
   j["n_phase_points"] = a.n_phase;
@@ -102,7 +103,7 @@ nlohmann::json allan_json(const allan::AllanAnalysis& a, const AllanUnits& u, co
     }
   }
   if (fit) j["gyro"] = fit_json(*fit);
-  return j;
+  return j.dump(1);
 }
 
 std::string allan_table(const allan::AllanAnalysis& a, const AllanUnits& u, const allan::GyroNoiseFit* fit) {
@@ -208,4 +209,4 @@ void allan_plot(const std::string& path, const allan::AllanAnalysis& a, const Al
   run_gnuplot(path, "size 1000,700 enhanced font 'sans,11'", s);
 }
 
-}  // namespace meridian::cli
+}  // namespace meridian::inline report

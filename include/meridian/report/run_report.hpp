@@ -1,6 +1,6 @@
 #pragma once
-// Presentation of library results for people (tables) and scripts (JSON). Units appear only here.
-#include <nlohmann/json.hpp>
+// Presentation of a gyrocompass run (simulate, demo): a table for people, JSON text for scripts, and
+// the sample log. Units appear only here.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -8,14 +8,14 @@
 #include "meridian/design/gyrocompass.hpp"
 #include "meridian/model/scenario.hpp"
 
-namespace meridian::cli {
+namespace meridian::inline report {
 
-/// seed: the noise seed when the run drew noise (shown beside e2).
-nlohmann::json run_json(const Scenario& sc, const GyrocompassRun& run, std::optional<std::uint64_t> seed = {});
+/// JSON text; seed: the noise seed when the run drew noise (shown beside e2).
+std::string run_json(const Scenario& sc, const GyrocompassRun& run, std::optional<std::uint64_t> seed = {});
 std::string run_table(const Scenario& sc, const GyrocompassRun& run, std::optional<std::uint64_t> seed = {});
 /// Writes the sample stream as CSV (documented columns, docs/noise.md) atomically; seed: the noise
 /// seed when noise was drawn (written in the header).
 void write_sample_log(const std::string& path, const Scenario& sc, const SimulationResult& sim,
                       std::optional<std::uint64_t> seed = {});
 
-}  // namespace meridian::cli
+}  // namespace meridian::inline report

@@ -1,4 +1,4 @@
-#include "solve_report.hpp"
+#include "meridian/report/solve_report.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -11,12 +11,13 @@
 #include "meridian/core/error.hpp"
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/core/units.hpp"
-#include "plot.hpp"
+#include "meridian/report/plot.hpp"
+#include "report/detail/json.hpp"
 
-namespace meridian::cli {
+namespace meridian::inline report {
 
 namespace u = units;
-using nlohmann::json;
+using detail::json;
 
 namespace {
 json opt_arcsec(const std::optional<double>& v) { return v ? json(*v / u::arcsec) : json(nullptr); }
@@ -30,7 +31,7 @@ std::string sigma_basis(const AzimuthSolution& s) {
 }
 }  // namespace
 
-void add_heading_json(nlohmann::json& j, const HeadingHistory& h) {
+void detail::add_heading(json& j, const HeadingHistory& h) {
   std::vector<double> deg, sig;
   for (std::size_t k = 0; k < h.t_s.size(); ++k) {
     deg.push_back(h.heading_rad[k] / u::deg);
@@ -42,7 +43,7 @@ void add_heading_json(nlohmann::json& j, const HeadingHistory& h) {
   j["heading_sigma_deg"] = sig;
 }
 
-json solve_json(const SolveContext& ctx, const AzimuthSolution& s) {
+std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const HeadingHistory* heading) {
   json j;
   j["log"] = ctx.log;
   j["method"] = s.method;
@@ -144,7 +145,8 @@ json solve_json(const SolveContext& ctx, const AzimuthSolution& s) {
                     {"channel", d.channel}});
   j["disturbances"] = dist;
   j["warnings"] = s.warnings;
-  return j;
+  if (heading) detail::add_heading(j, *heading);
+  return j.dump(2);
 }
 
 std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s) {
@@ -239,7 +241,7 @@ std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s) {
   return o;
 }
 
-void solve_plot(const std::string& svg_path, const SolveContext& ctx, const AzimuthSolution& s) {
+void solve_plot(const std::string& path, const SolveContext& ctx, const AzimuthSolution& s) {
   namespace fs = std::filesystem;
   const std::string log_name = fs::path(ctx.log).filename().string();
   std::string dat, g;
@@ -297,7 +299,7 @@ void solve_plot(const std::string& svg_path, const SolveContext& ctx, const Azim
          "notitle\n";
     g += "unset multiplot\n";
   }
-  run_gnuplot(svg_path, "size 900,700 noenhanced font 'sans,11'", g, {{"solve.dat", std::move(dat)}});
+  run_gnuplot(path, "size 900,700 noenhanced font 'sans,11'", g, {{"solve.dat", std::move(dat)}});
 }
 
-}  // namespace meridian::cli
+}  // namespace meridian::inline report

@@ -1,26 +1,16 @@
-#include "budget_sweep.hpp"
+#include "meridian/report/budget_sweep.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
 
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/core/units.hpp"
-#include "plot.hpp"
+#include "meridian/report/plot.hpp"
+#include "report/detail/json.hpp"
 
-namespace meridian::cli {
+namespace meridian::inline report {
 
 namespace u = units;
-
-BudgetSweep run_budget_sweep(const std::string& scenario_file, const std::string& spec) {
-  const SweepSpec sw = parse_sweep(spec);
-  const ScenarioTemplate t = ScenarioTemplate::from_file(scenario_file);
-  BudgetSweep s;
-  s.key = sw.key;
-  s.resolved_key = t.resolve_key(sw.key);
-  s.values = sw.values;
-  for (double v : sw.values) s.budgets.push_back(error_budget(t.with(sw.key, v)));
-  return s;
-}
 
 std::string sweep_table(const BudgetSweep& s) {
   std::string o =
@@ -39,8 +29,8 @@ std::string sweep_table(const BudgetSweep& s) {
   return o;
 }
 
-void add_error_budget_json(nlohmann::json& j, const ErrorBudget& b) {
-  nlohmann::json terms = nlohmann::json::array();
+void detail::add_error_budget(json& j, const ErrorBudget& b) {
+  detail::json terms = detail::json::array();
   for (const auto& t : b.terms)
     terms.push_back({{"name", t.name},
                      {"cause", t.cause},
@@ -61,20 +51,20 @@ std::string error_budget_lines(const ErrorBudget& b) {
   return o;
 }
 
-nlohmann::json sweep_json(const BudgetSweep& s) {
-  nlohmann::json j;
+std::string sweep_json(const BudgetSweep& s) {
+  detail::json j;
   j["sweep_key"] = s.resolved_key;
   j["values"] = s.values;
-  nlohmann::json rows = nlohmann::json::array();
+  detail::json rows = detail::json::array();
   for (std::size_t i = 0; i < s.values.size(); ++i) {
-    nlohmann::json r;
+    detail::json r;
     r["value"] = s.values[i];
-    add_error_budget_json(r, s.budgets[i]);
+    detail::add_error_budget(r, s.budgets[i]);
     r["random_total_sigma_arcsec"] = s.budgets[i].random_sigma_rad / u::arcsec;
     rows.push_back(r);
   }
   j["budgets"] = rows;
-  return j;
+  return j.dump(2);
 }
 
 void write_sweep_csv(const std::string& path, const BudgetSweep& s) {
@@ -131,4 +121,4 @@ void write_sweep_plot(const std::string& path, const BudgetSweep& s) {
   write_plot(path, spec);
 }
 
-}  // namespace meridian::cli
+}  // namespace meridian::inline report

@@ -1,14 +1,15 @@
-#include "noise_report.hpp"
+#include "meridian/report/noise_report.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
 
 #include "meridian/core/units.hpp"
+#include "report/detail/json.hpp"
 
-namespace meridian::cli {
+namespace meridian::inline report {
 
 namespace u = units;
-using nlohmann::json;
+using detail::json;
 
 namespace {
 
@@ -39,7 +40,7 @@ double total_rss(const NoiseBudget& nb, const FirstOrderBudget& fb) {
 
 }  // namespace
 
-json budget_json(const Scenario& sc, const NoiseBudget& nb, const FirstOrderBudget& fb) {
+std::string budget_json(const Scenario& sc, const NoiseBudget& nb, const FirstOrderBudget& fb, const ErrorBudget* eb) {
   json j;
   j["scenario"] = sc.source;
   j["estimator"] = to_string(nb.estimator);
@@ -71,7 +72,8 @@ json budget_json(const Scenario& sc, const NoiseBudget& nb, const FirstOrderBudg
                           {"total_first_order_arcsec", fb.total_rad / u::arcsec}};
   }
   j["total_rss_arcsec"] = total_rss(nb, fb) / u::arcsec;
-  return j;
+  if (eb) detail::add_error_budget(j, *eb);
+  return j.dump(2);
 }
 
 std::string budget_table(const Scenario& sc, const NoiseBudget& nb, const FirstOrderBudget& fb) {
@@ -121,7 +123,7 @@ std::string budget_table(const Scenario& sc, const NoiseBudget& nb, const FirstO
   return o;
 }
 
-json montecarlo_json(const Scenario& sc, const MonteCarloResult& r) {
+std::string montecarlo_json(const Scenario& sc, const MonteCarloResult& r) {
   json j;
   j["scenario"] = sc.source;
   j["trials"] = r.trials;
@@ -140,7 +142,7 @@ json montecarlo_json(const Scenario& sc, const MonteCarloResult& r) {
   j["exact_sigma_arcsec"] = std::sqrt(r.exact_variance_rad2) / u::arcsec;
   j["elapsed_s"] = r.elapsed_s;
   j["sequences_per_s"] = static_cast<double>(r.trials) / r.elapsed_s;
-  return j;
+  return j.dump(2);
 }
 
 std::string montecarlo_table(const Scenario& sc, const MonteCarloResult& r) {
@@ -172,4 +174,4 @@ std::string montecarlo_table(const Scenario& sc, const MonteCarloResult& r) {
   return o;
 }
 
-}  // namespace meridian::cli
+}  // namespace meridian::inline report

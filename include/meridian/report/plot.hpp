@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-namespace meridian::cli {
+namespace meridian::inline report {
 
 /// A gnuplot string literal holding `text` verbatim: single-quoted (gnuplot performs no backslash,
 /// backquote or macro substitution inside single quotes), a quote doubled, control characters
@@ -53,4 +53,4 @@ void write_plot(const std::string& path, const PlotSpec& spec);
 /// Several plots stacked vertically in one picture (multiplot).
 void write_plots(const std::string& path, const std::vector<PlotSpec>& panels);
 
-}  // namespace meridian::cli
+}  // namespace meridian::inline report

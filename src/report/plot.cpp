@@ -1,4 +1,4 @@
-#include "plot.hpp"
+#include "meridian/report/plot.hpp"
 
 #include <cerrno>
 #include <cstdlib>
@@ -16,7 +16,7 @@
 
 extern char** environ;
 
-namespace meridian::cli {
+namespace meridian::inline report {
 
 namespace fs = std::filesystem;
 
@@ -189,4 +189,4 @@ void write_plots(const std::string& path, const std::vector<PlotSpec>& panels) {
 
 void write_plot(const std::string& path, const PlotSpec& spec) { write_plots(path, {spec}); }
 
-}  // namespace meridian::cli
+}  // namespace meridian::inline report

@@ -1,17 +1,18 @@
-#include "report.hpp"
+#include "meridian/report/run_report.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
 
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/core/units.hpp"
+#include "report/detail/json.hpp"
 
-namespace meridian::cli {
+namespace meridian::inline report {
 
 namespace u = units;
 
-nlohmann::json run_json(const Scenario& sc, const GyrocompassRun& run, std::optional<std::uint64_t> seed) {
-  using nlohmann::json;
+std::string run_json(const Scenario& sc, const GyrocompassRun& run, std::optional<std::uint64_t> seed) {
+  using detail::json;
   json j;
   j["scenario"] = sc.source;
   if (!sc.name.empty()) j["name"] = sc.name;
@@ -65,7 +66,7 @@ nlohmann::json run_json(const Scenario& sc, const GyrocompassRun& run, std::opti
   j["noise_drawn"] = run.e2_realised_rad.has_value();
   j["seed"] = seed ? json(*seed) : json(nullptr);
   j["warnings"] = run.warnings;
-  return j;
+  return j.dump(2);
 }
 
 std::string run_table(const Scenario& sc, const GyrocompassRun& run, std::optional<std::uint64_t> seed) {
@@ -167,4 +168,4 @@ void write_sample_log(const std::string& path, const Scenario& sc, const Simulat
   f.commit();
 }
 
-}  // namespace meridian::cli
+}  // namespace meridian::inline report

@@ -1,0 +1,20 @@
+#pragma once
+// `meridian budget --sweep KEY=RANGE` (design/sweep.hpp run_budget_sweep): the whole error budget
+// against one scenario key, as a table, JSON text, CSV and a plot.
+#include <string>
+
+#include "meridian/design/error_budget.hpp"
+#include "meridian/design/sweep.hpp"
+
+namespace meridian::inline report {
+
+std::string sweep_table(const BudgetSweep& s);
+std::string sweep_json(const BudgetSweep& s);
+/// One row per value: the key, the RSS and every term (arcsec), written atomically.
+void write_sweep_csv(const std::string& path, const BudgetSweep& s);
+/// RSS and terms against the key (gnuplot; SVG or PNG), written atomically.
+void write_sweep_plot(const std::string& path, const BudgetSweep& s);
+/// The combined budget as lines for a table (dominant term, RSS, per-term causes).
+std::string error_budget_lines(const ErrorBudget& b);
+
+}  // namespace meridian::inline report

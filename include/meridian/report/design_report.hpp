@@ -1,0 +1,19 @@
+#pragma once
+// Presentation of a schedule design (meridian design, design/design.hpp): JSON text, a table and a
+// plot of azimuth sigma against sequence length per schedule family.
+#include <string>
+
+#include "meridian/design/design.hpp"
+#include "meridian/model/scenario.hpp"
+
+namespace meridian::inline report {
+
+/// `estimator`: the name shown (ols or gls).
+std::string design_json(const Scenario& sc, const DesignResult& r, const std::string& estimator);
+std::string design_table(const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
+                         const std::string& estimator);
+/// Sigma against total time for each family, with the target (gnuplot; SVG or PNG), atomically.
+void design_plot(const std::string& path, const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
+                 const std::string& estimator);
+
+}  // namespace meridian::inline report

@@ -1,0 +1,26 @@
+#pragma once
+// Presentation of a solve (meridian solve): JSON text for scripts, a table for people, a gnuplot
+// picture. Units appear only here.
+#include <string>
+
+#include "meridian/solve/alignment.hpp"
+#include "meridian/solve/solve.hpp"
+
+namespace meridian::inline report {
+
+struct SolveContext {
+  std::string log;
+  double latitude_rad = 0, longitude_rad = 0;
+  std::string noise_source;  ///< where the noise model came from ("" = none)
+  std::string schedule;      ///< preset name / "scenario FILE" / "strapdown axes RFU"
+};
+
+/// One JSON object; with a heading history (strapdown inertial|kalman), also heading_deg and
+/// heading_sigma_deg (forward axis against time, every heading_interval_s from heading_t0_s).
+std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const HeadingHistory* heading = nullptr);
+std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s);
+/// Renders per-position rates and residuals (single-axis) or window means (strapdown) with
+/// gnuplot to an SVG (or PNG), atomically. Throws meridian::Error if gnuplot fails.
+void solve_plot(const std::string& path, const SolveContext& ctx, const AzimuthSolution& s);
+
+}  // namespace meridian::inline report
