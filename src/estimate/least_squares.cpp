@@ -1,6 +1,8 @@
 // Linear azimuth estimation from dwell means (least_squares.hpp).
 #include "meridian/estimate/least_squares.hpp"
 
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -191,6 +193,66 @@ AzimuthWeights azimuth_weights(const Scenario& sc, AzimuthEstimator estimator, c
   }
   out.variance_rad2 = out.scale * out.scale * sandwich_variance(out.weights, S);
   return out;
+}
+
+// Gauss–Newton with step halving on S(beta) = c(beta)' M c(beta) (least_squares.hpp).
+namespace {
+Eigen::VectorXd c_of(const Eigen::VectorXd& beta, double H, int nz) {
+  Eigen::VectorXd c(nz);
+  c(0) = H * std::cos(beta(0));
+  c(1) = H * std::sin(beta(0));
+  for (int j = 1; j < beta.size(); ++j) c(j + 1) = beta(j);
+  c(nz - 1) = -1.0;
+  return c;
+}
+}  // namespace
+
+ConstrainedAzimuthFit constrained_azimuth_fit(const Eigen::MatrixXd& M, double H, double A0,
+                                              const Eigen::VectorXd& lin0) {
+  const int nz = static_cast<int>(M.rows());
+  const int nb = nz - 2;  // A plus the linear parameters (z has X, Y, lin..., y)
+  Eigen::VectorXd beta(nb);
+  beta(0) = A0;
+  beta.tail(nb - 1) = lin0;
+  auto S_of = [&](const Eigen::VectorXd& b) {
+    const Eigen::VectorXd c = c_of(b, H, nz);
+    return c.dot(M * c);
+  };
+  ConstrainedAzimuthFit r;
+  double S = S_of(beta);
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(nz, nb);
+  for (int it = 0; it < 100; ++it) {
+    r.iterations = it + 1;
+    D(0, 0) = -H * std::sin(beta(0));
+    D(1, 0) = H * std::cos(beta(0));
+    for (int j = 1; j < nb; ++j) D(j + 1, j) = 1.0;
+    const Eigen::VectorXd c = c_of(beta, H, nz);
+    const Eigen::MatrixXd N = D.transpose() * M * D;
+    const Eigen::VectorXd g = D.transpose() * (M * c);
+    Eigen::VectorXd step = -N.ldlt().solve(g);
+    if (!step.allFinite()) break;
+    double lambda = 1.0;
+    Eigen::VectorXd trial = beta + step;
+    double S_trial = S_of(trial);
+    for (int h = 0; h < 40 && S_trial > S + 1e-15 * std::abs(S); ++h) {
+      lambda *= 0.5;
+      trial = beta + lambda * step;
+      S_trial = S_of(trial);
+    }
+    const bool small = std::abs(lambda * step(0)) < 1e-15;
+    if (S_trial <= S + 1e-15 * std::abs(S)) {
+      beta = trial;
+      S = S_trial;
+    }
+    if (small) break;
+  }
+  D(0, 0) = -H * std::sin(beta(0));
+  D(1, 0) = H * std::cos(beta(0));
+  for (int j = 1; j < nb; ++j) D(j + 1, j) = 1.0;
+  r.beta = beta;
+  r.normal = D.transpose() * M * D;
+  r.S = std::max(0.0, S);
+  return r;
 }
 
 }  // namespace meridian::inline estimate

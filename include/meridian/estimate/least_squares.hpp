@@ -119,4 +119,19 @@ double carousel_bin_width(const Schedule& schedule);
 /// meridian::Error for `report` on any schedule but the report's four positions.
 AzimuthWeights azimuth_weights(const Scenario& sc, AzimuthEstimator estimator, const Eigen::MatrixXd& S);
 
+/// The exact (nonlinear) least-squares fit of the measurement model above with the Earth-rate
+/// constraint X^2 + Y^2 = H^2, on data condensed to a quadratic form: z = (x, -y, 1, lin..., m) per
+/// row (regressors of X = H cos A, Y = H sin A, the bias, the other linear unknowns, and the
+/// reading m), M = sum z z' (weighted: Z' S^-1 Z). Minimises S(beta) = c' M c with c = (H cos A,
+/// H sin A, lin..., -1), beta = (A, lin...), by Gauss–Newton with step halving from (A0, lin0); H =
+/// W cos L (rad/s). Converges in a few iterations from the unconstrained solution; S never grows.
+struct ConstrainedAzimuthFit {
+  Eigen::VectorXd beta;    ///< (A rad, lin...)
+  Eigen::MatrixXd normal;  ///< D' M D at the solution, D = dc/dbeta (the information up to a scale)
+  double S = 0;            ///< c' M c at the solution (>= 0): the weighted residual sum of squares
+  int iterations = 0;
+};
+ConstrainedAzimuthFit constrained_azimuth_fit(const Eigen::MatrixXd& M, double H, double A0,
+                                              const Eigen::VectorXd& lin0);
+
 }  // namespace meridian::inline estimate

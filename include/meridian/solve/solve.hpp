@@ -160,23 +160,56 @@ inline double total_sigma(const AzimuthSolution& s) {
   return s.sigma_calibration_rad ? std::hypot(with_bias, *s.sigma_calibration_rad) : with_bias;
 }
 
-/// Streaming single-axis solver: feed samples (rad/s, rad, s; LogReader's SI) in time order, then
-/// finish(). Indexed schedules keep per-dwell moments (exact, constant memory); a carousel keeps
-/// the per-sample quadratic form and, with a noise model, the recursions of its exact variance.
-/// finish() runs by step: assemble M, observability, ordinary fit (Gauss–Newton on c' M c), the
-/// model covariance (GLS on dwell means, or the carousel's sandwich), summaries, diagnostics.
+/// Streaming single-axis solver for an indexed schedule: feed samples (rad/s, rad, s; LogReader's
+/// SI) in time order, then finish(). A new dwell starts where the position index (or, with a table
+/// mount, the table angle) changes; each dwell is cut into detection windows and tested for
+/// disturbances (the detector shared with the strapdown solver) and kept as exact moments
+/// (constant memory). finish() runs by step: assemble the quadratic form, observability, the
+/// ordinary Earth-rate-constrained fit (estimate/least_squares.hpp constrained_azimuth_fit), GLS
+/// on the dwell means under a noise model (the Cramér–Rao bound for Gaussian means), summaries,
+/// the report's difference (Eq. 5) when the dwells are its four positions, diagnostics.
+/// config.carousel is ignored.
+class IndexedSolver {
+ public:
+  IndexedSolver(SingleAxisConfig config, std::string source);
+  ~IndexedSolver();
+  void add(const LogSample& s);
+  /// Solves; throws meridian::Error (naming the source and last line) when the data cannot
+  /// determine the unknowns (too few positions, unobservable parameters).
+  AzimuthSolution finish(long rows_read, long last_line);
+  struct State;  ///< opaque: the accumulated dwells (src/solve/indexed_solver.cpp)
+
+ private:
+  std::unique_ptr<State> s_;
+};
+
+/// Streaming single-axis solver for a continuously rotating table (needs config.table_mount and
+/// the table angle per sample): every sample is its own position; the per-sample quadratic form
+/// gives the ordinary fit, and under a noise model one-pass recursions give its exact sandwich
+/// variance (docs/solve.md "Carouseling"). config.carousel is ignored.
+class CarouselSolver {
+ public:
+  CarouselSolver(SingleAxisConfig config, std::string source);
+  ~CarouselSolver();
+  void add(const LogSample& s);
+  AzimuthSolution finish(long rows_read, long last_line);
+  struct State;  ///< opaque: the quadratic form and recursions (src/solve/carousel_solver.cpp)
+
+ private:
+  std::unique_ptr<State> s_;
+};
+
+/// The indexed or the carousel solver, as config.carousel says.
 class SingleAxisSolver {
  public:
   SingleAxisSolver(SingleAxisConfig config, std::string source);
   ~SingleAxisSolver();
   void add(const LogSample& s);
-  /// Solves; throws meridian::Error (naming the source and last line) when the data cannot
-  /// determine the unknowns (too few positions, unobservable parameters).
   AzimuthSolution finish(long rows_read, long last_line);
-  struct Impl;  ///< opaque: the accumulated state (src/solve/single_axis.cpp)
 
  private:
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<IndexedSolver> indexed_;
+  std::unique_ptr<CarouselSolver> carousel_;
 };
 
 /// Reads the whole log through the solver.

@@ -1,6 +1,6 @@
 #pragma once
-// Internal to the solve module: streaming moments and the quadratic-form Gauss–Newton solver
-// (the disturbance test is disturbance.hpp, the windows window_accumulator.hpp).
+// Internal to the solve module: streaming moments (the constrained fit is
+// estimate/least_squares.hpp constrained_azimuth_fit; the disturbance test is disturbance.hpp, the windows window_accumulator.hpp).
 
 #include <Eigen/Core>
 #include <string>
@@ -23,14 +23,5 @@ struct Moments {
   double var_y() const;                                   // sample variance, 0 if n < 2
   double slope(long double S_tx, long double S_x) const;  // least-squares slope of x on t
 };
-
-/// Result of minimising S(beta) = c(beta)' M c(beta), c = (H cos A, H sin A, lin..., -1).
-struct QfResult {
-  Eigen::VectorXd beta;    // (A, lin...)
-  Eigen::MatrixXd normal;  // D' M D at the solution (information up to a scale)
-  double S = 0;
-  int iterations = 0;
-};
-QfResult solve_quadratic_form(const Eigen::MatrixXd& M, double H, double A0, const Eigen::VectorXd& lin0);
 
 }  // namespace meridian::inline solve::detail
