@@ -20,6 +20,7 @@
 #include "meridian/solve/strapdown.hpp"
 #include "meridian/solve/solve_request.hpp"
 #include "meridian/io/text_list.hpp"
+#include "meridian/core/statistics.hpp"
 #include "meridian/core/units.hpp"
 
 using namespace meridian;
@@ -849,4 +850,119 @@ TEST(SolveRequest, MergeAndFieldNames) {
         << e.what();
   }
   std::filesystem::remove(path);
+}
+
+namespace {
+
+// A still, level base at latitude L facing North, FRD axes: w_b = W (cos L, 0, -sin L), f_b = (0, 0, -g).
+// gyro_scale / accel_scale multiply the readings (a unit mistake); accel_quantum rounds the
+// accelerometer readings (0 = none); bump_window offsets that 10 s window's z force by bump_m_s2.
+AzimuthSolution still_base_strapdown(double gyro_scale, double accel_scale, double accel_quantum = 0.0,
+                                     int bump_window = -1, double bump_m_s2 = 0.0, unsigned seed = 7) {
+  const double L = 45 * u::deg, W = u::earth_rate, g = 9.80;
+  StrapdownConfig cfg;
+  cfg.latitude_rad = L;
+  cfg.gravity_m_s2 = g;
+  cfg.axes = "FRD";
+  StrapdownSolver solver(cfg, "<still base>");
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double dt = 0.01;
+  for (int i = 0; i < 60000; ++i) {  // 600 s at 100 Hz
+    LogSample s;
+    s.t_s = s.t_mid_s = (i + 0.5) * dt;
+    s.dt_s = dt;
+    s.line = i + 2;
+    s.gyro_rad_s = {gyro_scale * (W * std::cos(L) + 1e-7 * n01(rng)), gyro_scale * 1e-7 * n01(rng),
+                    gyro_scale * (-W * std::sin(L) + 1e-7 * n01(rng))};
+    double fz = -g + (static_cast<int>(s.t_s / 10.0) == bump_window ? bump_m_s2 : 0.0);
+    std::array<double, 3> f{0.0, 0.0, fz};
+    for (double& x : f) {
+      x += accel_quantum > 0 ? 0.1 * accel_quantum * n01(rng) : 0.0;
+      if (accel_quantum > 0) x = accel_quantum * std::round(x / accel_quantum);
+    }
+    s.accel_m_s2 = {accel_scale * f[0], accel_scale * f[1], accel_scale * f[2]};
+    solver.add(s);
+  }
+  return solver.finish(60000, 60001);
+}
+
+}  // namespace
+
+// Deg/s read as deg/h (a factor 1/3600), or m/s^2 read as g (9.81): refused with the unit to check,
+// never a confident heading (a still base reads |w| ~ W and |f| ~ g).
+TEST(Strapdown, RefusesImplausibleUnits) {
+  EXPECT_NO_THROW(still_base_strapdown(1.0, 1.0));
+  auto message = [](double gs, double as) {
+    try {
+      still_base_strapdown(gs, as);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string slow = message(1.0 / 3600, 1.0), fast = message(3600, 1.0), heavy = message(1.0, 9.80665);
+  EXPECT_NE(slow.find("gyro_unit"), std::string::npos) << slow;
+  EXPECT_NE(slow.find("0.0002778 times the Earth rate"), std::string::npos) << slow;
+  EXPECT_NE(fast.find("gyro_unit"), std::string::npos) << fast;
+  EXPECT_NE(heavy.find("accel_unit"), std::string::npos) << heavy;
+  EXPECT_NE(heavy.find("9.807 g"), std::string::npos) << heavy;
+}
+
+// A quantised accelerometer (readings on a 0.01 m/s^2 grid, the noise a tenth of it, so they sit on
+// one level): the robust floor includes quantisation, q / sqrt(12 n) per window mean, so no window
+// is flagged; a real 0.05 m/s^2 bump (5 q, 0.5 % of g) in one window still is.
+TEST(Strapdown, QuantisedRecordHasNoFalseDisturbances) {
+  const AzimuthSolution quiet = still_base_strapdown(1.0, 1.0, 0.01);
+  EXPECT_TRUE(quiet.disturbances.empty())
+      << quiet.disturbances.size() << " flagged, first at " << quiet.disturbances.front().deviation_sigma << " sigma";
+  const AzimuthSolution bumped = still_base_strapdown(1.0, 1.0, 0.01, 30, 0.05);
+  ASSERT_EQ(bumped.disturbances.size(), 1u);
+  EXPECT_NEAR(bumped.disturbances[0].t_start_s, 300.0, 0.02);
+}
+
+// Never a sigma the data reject. Four positions, 60 s dwells, white noise plus an unmodelled
+// Gauss-Markov drift (sigma 1 deg/h, k = 120 s; the dwell means' white sigma is 0.08 deg/h) that the
+// within-dwell scatter does not see: the
+// residual sigma is scaled by the Birge ratio sqrt(chi2/dof) whenever it exceeds 1, and the stated
+// sigma then covers the error about as often as a 1 sigma should (a Birge ratio on 2 dof is
+// itself uncertain, so not to 68 % exactly), where the plain one covers it rarely. Under a noise model that understates
+// the white noise five times, chi2 rejects it at 1 % and the model sigma is inflated by the same ratio.
+TEST(SingleAxis, SigmaInflatedWhenTheDataRejectIt) {
+  const Scenario sc = scenario_with("four-position", 60, 10, 20.0);
+  const int n_seeds = 120;
+  int cover_plain = 0, cover_stated = 0, inflated = 0, rejected = 0;
+  for (int seed = 0; seed < n_seeds; ++seed) {
+    TestNoise noise(0.01 * u::deg_per_sqrt_h, 1.0 * u::deg_per_h, 120.0, 4000u + seed);
+    SimulationOptions opt;
+    opt.keep_samples = true;
+    opt.noise = &noise;
+    const std::string path = tmp("birge.csv");
+    write_log(path, simulate(sc, opt));
+    SingleAxisConfig cfg = config_for(sc);
+    const AzimuthSolution s = solve_file(path, cfg);
+    ASSERT_EQ(s.dof, 2);
+    const double R = std::sqrt(s.chi2 / s.dof);
+    EXPECT_DOUBLE_EQ(s.sigma_inflation, std::max(1.0, R));
+    EXPECT_DOUBLE_EQ(total_sigma(s), s.sigma_residual_rad * s.sigma_inflation);
+    inflated += s.sigma_inflation > 1.0;
+    const double err = std::abs(wrap_pi(s.azimuth_rad - 20.0 * u::deg));
+    cover_plain += err <= s.sigma_residual_rad;
+    cover_stated += err <= total_sigma(s);
+    cfg.noise_model = drift_model(0.002 * u::deg_per_sqrt_h);  // a fifth of the white noise, no drift
+    const AzimuthSolution m = solve_file(path, cfg);
+    ASSERT_TRUE(m.sigma_model_rad);
+    if (m.chi2 > chi_square_quantile(0.99, m.dof)) {
+      ++rejected;
+      EXPECT_DOUBLE_EQ(m.sigma_inflation, std::sqrt(m.chi2 / m.dof));
+      EXPECT_DOUBLE_EQ(total_sigma(m), *m.sigma_model_rad * m.sigma_inflation);
+    } else {
+      EXPECT_EQ(m.sigma_inflation, 1.0);
+    }
+  }
+  // Measured (seeds 4000..4119): inflated 115, plain sigma covers 18, stated 91 (76 %), rejected 120.
+  EXPECT_GT(inflated, 0.8 * n_seeds);  // the drift makes chi2/dof > 1 in most runs
+  EXPECT_LT(cover_plain, 0.3 * n_seeds);
+  EXPECT_GT(cover_stated, 0.6 * n_seeds);
+  EXPECT_GT(rejected, 0.9 * n_seeds);
 }

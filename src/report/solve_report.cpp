@@ -26,8 +26,9 @@ double primary_sigma(const AzimuthSolution& s) { return total_sigma(s); }
 // "strapdown" (static) and "strapdown-inertial", "strapdown-kalman" (solve/alignment.hpp).
 bool is_strapdown(const AzimuthSolution& s) { return s.method.rfind("strapdown", 0) == 0; }
 std::string sigma_basis(const AzimuthSolution& s) {
-  return std::string(s.sigma_model_rad ? "noise model" : "residuals") + (s.sigma_bias_rad ? " + constant biases" : "") +
-         (s.sigma_calibration_rad ? " + instrument calibration" : "");
+  return std::string(s.sigma_model_rad ? "noise model" : "residuals") +
+         (s.sigma_inflation > 1 ? fmt::format(" x {:.3g} ({})", s.sigma_inflation, s.sigma_inflation_basis) : "") +
+         (s.sigma_bias_rad ? " + constant biases" : "") + (s.sigma_calibration_rad ? " + instrument calibration" : "");
 }
 }  // namespace
 
@@ -56,6 +57,7 @@ std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const 
   j["sigma_deg"] = std::isfinite(sig) ? json(sig / u::deg) : json(nullptr);
   j["sigma_arcsec"] = std::isfinite(sig) ? json(sig / u::arcsec) : json(nullptr);
   j["sigma_basis"] = sigma_basis(s);
+  j["sigma_inflation"] = s.sigma_inflation;
   j["noise_model"] = ctx.noise_source.empty() ? json(nullptr) : json(ctx.noise_source);
   j["sigma_residual_arcsec"] =
       std::isfinite(s.sigma_residual_rad) ? json(s.sigma_residual_rad / u::arcsec) : json(nullptr);

@@ -74,6 +74,11 @@ struct IndexedSolver::State : detail::SingleAxisCore {
     }
     const double mad = detail::mad_sigma(means);
     for (double& x : sig) x = std::max(x, mad);
+    // Quantisation (uniform rounding of each reading, variance q^2/12) bounds a window mean's noise
+    // below, even where the readings sit on one level and their scatter is zero.
+    if (std::isfinite(gyro_quantum))
+      for (std::size_t k = 0; k < sig.size(); ++k)
+        sig[k] = std::max(sig[k], gyro_quantum / std::sqrt(12.0 * double(ws[map[k]].n)));
     double ref = 0;
     std::vector<int> flagged;
     for (int k : detail::outlying(means, sig, cfg.threshold_sigma, ref, &dev)) flagged.push_back(map[k]);
@@ -345,6 +350,7 @@ AzimuthSolution IndexedSolver::finish(long rows_read, long last_line) {
   for (std::size_t k = 0; k < sol.dwells.size(); ++k)
     sd.push_back(C ? std::sqrt((*C)(k, k)) : sol.dwells[k].sample_sigma_rad_s / std::sqrt(double(sol.dwells[k].n)));
   detail::add_diagnostics(I, f.o, I.disturbances, I.dropped_dwells, sd, C.has_value(), sol);
+  detail::inflate_rejected_sigma(sol);
   return sol;
 }
 

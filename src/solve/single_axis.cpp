@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "meridian/core/error.hpp"
+#include "meridian/core/statistics.hpp"
 #include "meridian/model/earth.hpp"
 #include "solve/detail/single_axis_core.hpp"
 
@@ -35,6 +36,9 @@ SingleAxisCore::SingleAxisCore(SingleAxisConfig c, std::string s) : cfg(std::mov
 }
 
 double SingleAxisCore::begin(const LogSample& s) {
+  const double y = s.gyro_rad_s[0];
+  if (const double step = std::abs(y - gyro_prev); step > 0 && step < gyro_quantum) gyro_quantum = step;
+  gyro_prev = y;
   if (!started) {
     started = true;
     t_origin = s.t_mid_s - 0.5 * s.dt_s;
@@ -235,6 +239,21 @@ void add_diagnostics(const SingleAxisCore& I, const Observable& o, const std::ve
         fmt::format("the horizontal rate fitted without the Earth-rate constraint is {:.3f} of "
                     "Omega cos L: check the latitude, the units and the schedule",
                     *sol.horizontal_rate_ratio));
+}
+
+void inflate_rejected_sigma(AzimuthSolution& sol) {
+  if (!(sol.dof > 0 && sol.chi2 > sol.dof)) return;
+  const double R = std::sqrt(sol.chi2 / sol.dof);
+  if (!sol.sigma_model_rad) {
+    sol.sigma_inflation = R;
+    sol.sigma_inflation_basis = "Birge ratio sqrt(chi2/dof)";
+  } else if (sol.chi2 > chi_square_quantile(0.99, sol.dof)) {
+    sol.sigma_inflation = R;
+    sol.sigma_inflation_basis = "chi2 rejects the noise model at 1 %: Birge ratio sqrt(chi2/dof)";
+  } else {
+    return;
+  }
+  sol.warnings.push_back(fmt::format("the stated sigma is inflated by {:.3g} ({})", R, sol.sigma_inflation_basis));
 }
 
 }  // namespace detail

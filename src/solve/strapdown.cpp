@@ -1,6 +1,7 @@
 // Static strapdown gyrocompassing and the IMU log simulator (strapdown.hpp; docs/solve.md).
 #include "meridian/solve/strapdown.hpp"
 
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <vector>
@@ -122,6 +123,10 @@ struct StrapdownSolver::Impl {
   bool started = false;
   double t_origin = 0, dt = 0;
   detail::WindowAccumulator<Window> windows;  // from the origin
+  // Per channel (gyro xyz, accel xyz, FRD): the smallest non-zero step between consecutive
+  // readings, the quantum of a quantised record (infinite for a continuous one).
+  std::array<double, 6> quantum{INFINITY, INFINITY, INFINITY, INFINITY, INFINITY, INFINITY};
+  std::array<double, 6> prev{NAN, NAN, NAN, NAN, NAN, NAN};
   Impl(StrapdownConfig c, std::string s) : cfg(std::move(c)), source(std::move(s)), T_fb(frd_R_body(cfg.axes)) {
     if (!(std::abs(cfg.latitude_rad) < kMaxLatitudeDeg * u::deg))
       throw Error(
@@ -156,6 +161,11 @@ struct StrapdownSolver::Impl {
     ++w.n;
     const Vec3 wr = T_fb * Vec3(s.gyro_rad_s[0], s.gyro_rad_s[1], s.gyro_rad_s[2]);
     const Vec3 fr = T_fb * Vec3(s.accel_m_s2[0], s.accel_m_s2[1], s.accel_m_s2[2]);
+    for (int k = 0; k < 6; ++k) {
+      const double x = k < 3 ? wr(k) : fr(k - 3);
+      if (const double step = std::abs(x - prev[k]); step > 0 && step < quantum[k]) quantum[k] = step;
+      prev[k] = x;
+    }
     const long double h = s.dt_s;
     w.T += h;
     w.St += h * t;
@@ -191,6 +201,9 @@ std::vector<char> flag_windows(const Impl& I, const std::vector<Window>& ws, Azi
     for (std::size_t i = 0; i < ws.size(); ++i) {
       double s = mad * std::sqrt(double(ws.front().T / ws[i].T));  // robust floor, as in the single-axis test
       if (model > 0) s = std::max(s, model / std::sqrt(double(ws[i].T)));
+      // Quantisation: each reading rounded to the quantum q (variance q^2/12) bounds the noise
+      // of a window mean below, also where the readings sit on one level (zero scatter).
+      if (std::isfinite(I.quantum[ch])) s = std::max(s, I.quantum[ch] / std::sqrt(12.0 * double(ws[i].n)));
       if (ch < 3) s = std::hypot(s, std::sqrt(I.gyro_gm_mean_var(double(ws[i].T))));
       sig.push_back(s);
     }
@@ -212,6 +225,25 @@ std::vector<char> flag_windows(const Impl& I, const std::vector<Window>& ws, Azi
     }
   }
   return bad;
+}
+
+// Before the heading: a still base reads a mean rate |w| near the Earth rate W (plus biases) and a
+// mean specific force |f| near g. Far from either, the units are wrong: refuse with the factor.
+void check_units(const Impl& I, const Window& tot, long last_line) {
+  const double W = I.cfg.earth_rate_rad_s, g = I.cfg.gravity_m_s2;
+  const double rw = tot.rate().norm() / W, rf = tot.force().norm() / g;
+  const char* hint = "a factor of 3600 is deg/s against deg/h, 57.3 rad against deg, 9.81 m/s^2 against g";
+  if (!(rf > 0.5 && rf < 2.0))
+    throw Error(
+        fmt::format("{}:{}: the mean specific force is {:.4g} m/s^2 = {:.4g} g; a still base reads 1 g: check "
+                    "accel_unit (m/s^2, g; m/s for increments) and accel_scale_m_s ({})",
+                    I.source, last_line, rf * g, rf, hint));
+  if (!(rw > 0.05 && rw < 100.0))
+    throw Error(
+        fmt::format("{}:{}: the mean angular rate is {:.4g} rad/s = {:.4g} times the Earth rate; a still base "
+                    "reads about 1 (plus the gyro biases): check gyro_unit (rad/s, deg/s, deg/h; rad, deg for "
+                    "increments) and gyro_scale_rad ({})",
+                    I.source, last_line, rw * W, rw, hint));
 }
 
 // Step 2, level and heading from the record's sums (docs/solve.md, "Strapdown"): pitch, roll
@@ -376,6 +408,7 @@ AzimuthSolution StrapdownSolver::finish(long rows_read, long last_line) {
   }
   if (tot.n == 0) throw Error(fmt::format("{}: every window is disturbed; nothing left to solve", I.source));
   const double Ttot = double(tot.T);
+  check_units(I, tot, last_line);
   const Heading h = level_and_heading(I, tot, sol);
   sol.samples_used = tot.n;
   sol.sample_interval_s = I.dt;

@@ -126,7 +126,12 @@ struct AzimuthSolution {
   /// Strapdown: 1 sigma of the unseparable constant biases (systematic; not in the residuals). The
   /// stated sigma is hypot(random part, this); see total_sigma().
   std::optional<double> sigma_bias_rad;
-  std::optional<double> sigma_calibration_rad;          ///< 1 sigma of the instrument constant applied
+  std::optional<double> sigma_calibration_rad;  ///< 1 sigma of the instrument constant applied
+  /// Factor on the random part of the stated sigma because the data reject it (1 = none): the
+  /// Birge ratio sqrt(chi2/dof) when it exceeds 1 for a sigma from the residuals; the same ratio
+  /// when chi2 rejects the noise model at the 1 % level (single-axis indexed solves).
+  double sigma_inflation = 1.0;
+  std::string sigma_inflation_basis;                    ///< why (empty when 1)
   std::optional<double> crb_rad;                        ///< Cramér–Rao bound (noise model)
   std::optional<double> report_difference_azimuth_rad;  ///< report's asin(-W/(Omega cos L)), four positions
   std::optional<double> report_difference_sigma_rad;    ///< its exact sigma under the noise model
@@ -153,9 +158,10 @@ struct AzimuthSolution {
   double t_first_s = 0, t_last_s = 0;
 };
 /// The stated 1 sigma of the azimuth (rad): the noise model's if given, else the residuals',
-/// combined with the systematic bias part (strapdown) in quadrature.
+/// times sigma_inflation, combined with the systematic bias part (strapdown) and the instrument
+/// calibration in quadrature.
 inline double total_sigma(const AzimuthSolution& s) {
-  const double random = s.sigma_model_rad.value_or(s.sigma_residual_rad);
+  const double random = s.sigma_model_rad.value_or(s.sigma_residual_rad) * s.sigma_inflation;
   const double with_bias = s.sigma_bias_rad ? std::hypot(random, *s.sigma_bias_rad) : random;
   return s.sigma_calibration_rad ? std::hypot(with_bias, *s.sigma_calibration_rad) : with_bias;
 }

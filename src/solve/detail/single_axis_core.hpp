@@ -4,6 +4,7 @@
 // quadratic form and the ordinary (Earth-rate-constrained) fit, the model vector and the
 // diagnostics (solve.hpp; docs/solve.md).
 #include <Eigen/Core>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,8 @@ struct SingleAxisCore {
   int nz = 0, i_d = -1, i_ks = -1, i_ki = -1, iy = 0;
   double Omega_s = 0, H = 0;
   long last_line = 0;
+  double gyro_quantum = INFINITY;  ///< smallest non-zero step between consecutive readings (rad/s)
+  double gyro_prev = NAN;
 
   SingleAxisCore(SingleAxisConfig c, std::string s);
   /// Time of a sample from the log origin (set by the first sample).
@@ -75,5 +78,10 @@ Eigen::VectorXd model_vector(double H, const Eigen::VectorXd& beta, int nz);
 void add_diagnostics(const SingleAxisCore& I, const Observable& o, const std::vector<DisturbedSegment>& disturbances,
                      int dropped_dwells, const std::vector<double>& dwell_mean_sigma, bool model_covariance,
                      AzimuthSolution& sol);
+
+/// Never a sigma the data reject (after the chi-square is set): with a residual sigma, scale by the
+/// Birge ratio R = sqrt(chi2/dof) when R > 1 (Birge 1932); with a noise-model sigma, by R when chi2
+/// exceeds its 99 % quantile. Says so in a warning and in sigma_inflation_basis.
+void inflate_rejected_sigma(AzimuthSolution& sol);
 
 }  // namespace meridian::inline solve::detail
