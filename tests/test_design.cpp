@@ -2,6 +2,7 @@
 // checked by a sample-level Monte Carlo of the real simulator and noise generator.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "meridian/sim/stochastic_noise.hpp"
@@ -122,4 +123,45 @@ TEST(Design, SaysWhyWhenNothingMeetsTheTarget) {
   const DesignResult r = design_schedule(sc, 1.0 * u::arcsec, opt);
   EXPECT_FALSE(r.best.has_value());
   EXPECT_NE(r.reason.find("smallest 1 sigma"), std::string::npos);
+}
+
+// Among schedules of the same length the lower sigma wins. The report's production gyro alone (GM
+// drift, k = 24 h) at 45°: at the shortest length considered (40 s) two positions give 2.666″ and the
+// report's four 1.333″ (white-noise-free GM drift: the four-position difference halves the error of a
+// drift that is nearly constant over 40 s, sigma_4 = sigma_2 / 2). The four positions must be chosen.
+TEST(Design, TieOnLengthGoesToTheLowerSigma) {
+  Scenario sc = base(45.0, 0.0);
+  sc.noise.gauss_markov = {gauss_markov_preset("production")};
+  DesignOptions opt;
+  opt.families = {ScheduleFamily::two_position, ScheduleFamily::four_position};
+  const DesignResult r = design_schedule(sc, 3.0 * u::arcsec, opt);
+  ASSERT_TRUE(r.best);
+  EXPECT_EQ(r.best->family, ScheduleFamily::four_position);
+  EXPECT_NEAR(r.best->total_s, 40.0, 1e-9);
+  EXPECT_NEAR(r.curves[0].front().sigma_rad / r.curves[1].front().sigma_rad, 2.0, 0.01);
+}
+
+// The scenario's own schedule is evaluated beside the families, by the same estimator: a scenario
+// whose schedule is the four-position preset (150 s dwells, T = 600 s) has the sigma of the
+// four-position family point at a fixed total time of 600 s (two construction paths, one number).
+TEST(Design, ScenarioScheduleAndFixedTotalTime) {
+  Scenario sc = base(45.0, 0.005);
+  sc.noise.gauss_markov = {gauss_markov_preset("production")};
+  sc.schedule = four_position_schedule(150.0, 0.0, 1.0);
+  DesignOptions opt;
+  opt.total_s = 600.0;
+  opt.estimator = DesignEstimator::gls;
+  const DesignResult r = design_schedule(sc, 1000.0 * u::arcsec, opt);  // every point meets it
+  EXPECT_NEAR(r.scenario_schedule.total_s, 600.0, 1e-9);
+  EXPECT_EQ(r.scenario_schedule.positions, 4);
+  const auto four = std::find_if(r.curves.begin(), r.curves.end(), [](const auto& c) {
+    return !c.empty() && c.front().family == ScheduleFamily::four_position;
+  });
+  ASSERT_NE(four, r.curves.end());
+  ASSERT_EQ(four->size(), 1u);  // one length only
+  EXPECT_NEAR(four->front().total_s, 600.0, 1e-9);
+  EXPECT_NEAR(four->front().sigma_rad, r.scenario_schedule.sigma_rad, 1e-9 * r.scenario_schedule.sigma_rad);
+  ASSERT_TRUE(r.best);  // the lowest sigma at 600 s, every family evaluated there
+  for (const auto& c : r.curves)
+    for (const auto& p : c) EXPECT_GE(p.sigma_rad, r.best->sigma_rad * (1 - 1e-12));
 }

@@ -21,6 +21,7 @@
 #include "meridian/solve/solve_request.hpp"
 #include "meridian/io/text_list.hpp"
 #include "meridian/core/statistics.hpp"
+#include "meridian/estimate/least_squares.hpp"
 #include "meridian/core/units.hpp"
 
 using namespace meridian;
@@ -965,4 +966,31 @@ TEST(SingleAxis, SigmaInflatedWhenTheDataRejectIt) {
   EXPECT_LT(cover_plain, 0.3 * n_seeds);
   EXPECT_GT(cover_stated, 0.6 * n_seeds);
   EXPECT_GT(rejected, 0.9 * n_seeds);
+}
+
+// The GLS weights on the dwell means, dA/dm_k, against the estimate module's independent gain row
+// (least_squares.hpp azimuth_weights, the same exact dwell-mean covariance): equal on a noise-free
+// log of the report's four positions and of eight positions, and orthogonal to a common offset.
+TEST(SingleAxis, GlsWeightsOnDwellMeansMatchTheEstimator) {
+  for (const char* preset : {"four-position", "eight-position"}) {
+    Scenario sc = scenario_with(preset, 60, 10, 20.0);
+    sc.noise = drift_model(0.01 * u::deg_per_sqrt_h, 0.02 * u::deg_per_h, 600.0);
+    SimulationOptions opt;
+    opt.keep_samples = true;
+    const std::string path = tmp("weights.csv");
+    write_log(path, simulate(sc, opt));
+    SingleAxisConfig cfg = config_for(sc);
+    cfg.noise_model = sc.noise;
+    const AzimuthSolution s = solve_file(path, cfg);
+    const AzimuthWeights w =
+        azimuth_weights(sc, AzimuthEstimator::gls, schedule_mean_covariance(sc.noise, sc.schedule));
+    ASSERT_EQ(s.azimuth_weights_rad_per_rad_s.size(), w.weights.size()) << preset;
+    double sum = 0, scale = 0;
+    for (std::size_t k = 0; k < w.weights.size(); ++k) {
+      EXPECT_NEAR(s.azimuth_weights_rad_per_rad_s[k], w.weights[k], 1e-7 * std::abs(w.weights[0])) << preset << k;
+      sum += s.azimuth_weights_rad_per_rad_s[k];
+      scale += std::abs(w.weights[k]);
+    }
+    EXPECT_NEAR(sum, 0.0, 1e-12 * scale) << preset;  // a common offset (the bias) leaves A unchanged
+  }
 }

@@ -18,6 +18,7 @@ Runner register_design(CLI::App& app) {
   struct Opts {
     std::string file, plot, estimator = "ols";
     double target_arcsec = 0;
+    std::optional<double> total_s;
     double max_total_s = 4 * 3600.0, carousel_period_s = 60.0;
     std::vector<std::string> families;
     bool json = false;
@@ -34,6 +35,8 @@ Runner register_design(CLI::App& app) {
   cmd->add_option("--families", o->families, "subset of: two-position four-position eight-position carousel")
       ->delimiter(',');
   cmd->add_option("--max-total-s", o->max_total_s, "longest sequence considered (s)")->check(CLI::PositiveNumber);
+  cmd->add_option("--total-s", o->total_s, "fix the total time (s): every family at this length, lowest 1σ wins")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--carousel-period-s", o->carousel_period_s, "nominal carousel revolution time (s)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--plot", o->plot, "variance-versus-time curves (SVG or PNG, gnuplot)");
@@ -44,13 +47,14 @@ Runner register_design(CLI::App& app) {
     opt.estimator = o->estimator == "gls" ? DesignEstimator::gls : DesignEstimator::ols;
     opt.max_total_s = o->max_total_s;
     opt.carousel_period_s = o->carousel_period_s;
+    opt.total_s = o->total_s;
     if (!o->families.empty()) {
       opt.families.clear();
       for (const auto& f : o->families) opt.families.push_back(parse_schedule_family(f));
     }
     const DesignResult r = design_schedule(sc, o->target_arcsec * u::arcsec, opt);
     if (!o->plot.empty()) design_plot(o->plot, sc, r, opt, o->estimator);
-    std::cout << (o->json ? design_json(sc, r, o->estimator) + "\n" : design_table(sc, r, opt, o->estimator));
+    std::cout << (o->json ? design_json(sc, r, opt, o->estimator) + "\n" : design_table(sc, r, opt, o->estimator));
     return r.best ? 0 : 4;
   };
 }

@@ -128,16 +128,30 @@ std::string no_schedule_reason(const DesignResult& r, double target_rad, const D
 
 }  // namespace
 
-DesignResult design_schedule(const Scenario& sc, double target_rad, const DesignOptions& opt) {
+DesignResult design_schedule(const Scenario& sc, double target_rad, const DesignOptions& options) {
   if (!(target_rad > 0)) throw Error("design target must be a positive angle");
+  DesignOptions opt = options;
+  if (opt.total_s) {
+    if (!(*opt.total_s > 0 && std::isfinite(*opt.total_s))) throw Error("total_s: expected a positive time in s");
+    opt.min_total_s = opt.max_total_s = *opt.total_s;
+  }
   if (sc.noise.empty()) throw Error(sc.source + ": the scenario has no [gyro.noise]: design needs a noise model");
   DesignResult r;
   r.target_rad = target_rad;
+  {
+    const AzimuthVariance v = azimuth_variance(sc, opt.estimator);
+    r.scenario_schedule = {fmt::format("{} ({} positions)", sc.schedule.preset, sc.schedule.positions.size()),
+                           static_cast<int>(sc.schedule.positions.size()), sc.schedule.total_s(),
+                           std::sqrt(v.variance_rad2), std::sqrt(v.crb_variance_rad2)};
+  }
   for (ScheduleFamily f : opt.families) {
     std::vector<DesignPoint> curve = family_curve(sc, f, opt);
     for (std::size_t i = 0; i < curve.size(); ++i) {
       if (curve[i].sigma_rad <= target_rad) {
-        if (!r.best || curve[i].total_s < r.best->total_s) {
+        // Shorter wins; at the same length (or with a fixed total time) the lower sigma.
+        const bool same_length =
+            r.best && (opt.total_s || std::abs(curve[i].total_s - r.best->total_s) <= 1e-9 * r.best->total_s);
+        if (!r.best || (same_length ? curve[i].sigma_rad < r.best->sigma_rad : curve[i].total_s < r.best->total_s)) {
           r.best = curve[i];
           r.best_rejected = i > 0 ? std::optional<DesignPoint>(curve[i - 1]) : std::nullopt;
         }

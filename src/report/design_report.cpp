@@ -32,7 +32,8 @@ std::string describe(const DesignPoint& p, double slew) {
 }
 }  // namespace
 
-std::string design_json(const Scenario& sc, const DesignResult& r, const std::string& estimator) {
+std::string design_json(const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
+                        const std::string& estimator) {
   const double target_arcsec = r.target_rad / u::arcsec;
   detail::json j;
   j["scenario"] = sc.source;
@@ -48,6 +49,13 @@ std::string design_json(const Scenario& sc, const DesignResult& r, const std::st
   j["best"] = r.best ? point_json(*r.best) : detail::json(nullptr);
   j["best_rejected"] = r.best_rejected ? point_json(*r.best_rejected) : detail::json(nullptr);
   j["meets_target"] = r.best.has_value();
+  const ScheduleEvaluation& own = r.scenario_schedule;
+  j["scenario_schedule"] = {{"schedule", own.description},
+                            {"positions", own.positions},
+                            {"total_s", own.total_s},
+                            {"sigma_arcsec", own.sigma_rad / u::arcsec},
+                            {"crb_sigma_arcsec", own.crb_sigma_rad / u::arcsec}};
+  j["total_s_fixed"] = opt.total_s ? detail::json(*opt.total_s) : detail::json(nullptr);
   if (!r.reason.empty()) j["reason"] = r.reason;
   return j.dump(2);
 }
@@ -78,7 +86,10 @@ std::string design_table(const Scenario& sc, const DesignResult& r, const Design
                          "-", m / u::arcsec);
     }
   }
-  if (r.best && r.best_rejected)
+  if (r.best && opt.total_s)
+    out += fmt::format("\nlowest 1σ at {:.0f} s: {} — {:.0f} s, 1σ {:.3f}″\n", *opt.total_s,
+                       describe(*r.best, sc.schedule.slew_s), r.best->total_s, r.best->sigma_rad / u::arcsec);
+  else if (r.best && r.best_rejected)
     out += fmt::format("\nshortest: {} — {:.0f} s, 1σ {:.3f}″ (the next shorter grid point, {:.0f} s, gives {:.3f}″)\n",
                        describe(*r.best, sc.schedule.slew_s), r.best->total_s, r.best->sigma_rad / u::arcsec,
                        r.best_rejected->total_s, r.best_rejected->sigma_rad / u::arcsec);
@@ -88,6 +99,9 @@ std::string design_table(const Scenario& sc, const DesignResult& r, const Design
                        opt.min_total_s);
   else
     out += "\n" + r.reason + "\n";
+  const ScheduleEvaluation& own = r.scenario_schedule;
+  out += fmt::format("the scenario's own schedule, {}: {:.0f} s, 1σ {:.3f}″ (CRB {:.3f}″)\n", own.description,
+                     own.total_s, own.sigma_rad / u::arcsec, own.crb_sigma_rad / u::arcsec);
 
   return out;
 }

@@ -118,6 +118,19 @@ std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const 
         p["pendulosity_ira_meru_per_g"] = {{"value", v / u::meru_per_g}, {"sigma", e / u::meru_per_g}};
     }
     j["parameters"] = p;
+    // The full covariance as correlations, in parameter_names order (SI names).
+    j["parameter_names"] = s.parameter_names;
+    json corr = json::array();
+    const Eigen::Index np = s.covariance.rows();
+    for (Eigen::Index a = 0; a < np; ++a) {
+      json row = json::array();
+      for (Eigen::Index b = 0; b < np; ++b) {
+        const double d = std::sqrt(s.covariance(a, a) * s.covariance(b, b));
+        row.push_back(d > 0 ? json(s.covariance(a, b) / d) : json(nullptr));
+      }
+      corr.push_back(row);
+    }
+    j["correlation"] = corr;
     j["sample_sigma_dph"] = s.sample_sigma_rad_s / u::deg_per_h;
     j["white_noise_arw_dpsh"] = s.sample_sigma_rad_s * std::sqrt(s.sample_interval_s) / u::deg_per_sqrt_h;
     json pos = json::array();
@@ -133,6 +146,11 @@ std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const 
                      {"predicted_rate_dph", d.predicted_rate_rad_s / u::deg_per_h},
                      {"residual_meru", d.residual_rad_s / u::meru},
                      {"tilt_correction_meru", d.tilt_correction_rad_s / u::meru}});
+    // GLS: the azimuth's weight on each dwell mean (arcsec of azimuth per deg/h of that mean).
+    const auto& wts = s.azimuth_weights_rad_per_rad_s;
+    for (std::size_t k = 0; k < pos.size(); ++k)
+      pos[k]["azimuth_weight_arcsec_per_dph"] =
+          k < wts.size() ? json(wts[k] * u::deg_per_h / u::arcsec) : json(nullptr);
     j[s.method == "carousel" ? "angle_bins" : "positions"] = pos;
   }
   if (s.horizontal_rate_ratio) j["horizontal_rate_ratio"] = *s.horizontal_rate_ratio;

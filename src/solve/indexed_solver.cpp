@@ -265,6 +265,12 @@ ConstrainedAzimuthFit dwell_gls(const IndexedSolver::State& I, const Constrained
   sol.dof = static_cast<int>(nd) - nb;
   sol.chi2_basis = "dwell-mean residuals against the noise model's covariance";
   sol.method = "generalised-least-squares";
+  // The azimuth's gain on each dwell mean, dA/dm_k: row 0 of Cov J' C^-1, J = Z D the linearised
+  // design at the estimate (D = dc/dbeta; its data row is zero). Sum_k g_k J_kA = 1, and the gains
+  // are orthogonal to the bias column (a common offset of every mean leaves A unchanged).
+  const Eigen::MatrixXd J = dm.Z * detail::constraint_jacobian(I.H, gls.beta(0), I.nz, nb);
+  const Eigen::VectorXd g = (gls.normal * ldl.solve(J).transpose()).row(0).transpose();
+  sol.azimuth_weights_rad_per_rad_s.assign(g.data(), g.data() + g.size());
   return gls;
 }
 

@@ -76,6 +76,18 @@ struct DesignOptions {
   double max_total_s = 4.0 * 3600.0;
   int points_per_decade = 24;       ///< of the total-time grid
   double carousel_period_s = 60.0;  ///< nominal revolution time
+  /// Fix the total time (s): every family is evaluated at this one length (min = max = total; a
+  /// carousel's to whole revolutions and bins of whole samples) and the best is the lowest sigma
+  /// that meets the target.
+  std::optional<double> total_s;
+};
+
+/// The scenario's own schedule (any triads, table angles, order, dwells, slews), evaluated with the
+/// same estimator and noise model as the families.
+struct ScheduleEvaluation {
+  std::string description;  ///< preset name and positions
+  int positions = 0;
+  double total_s = 0.0, sigma_rad = 0.0, crb_sigma_rad = 0.0;
 };
 
 struct DesignResult {
@@ -84,8 +96,11 @@ struct DesignResult {
   std::optional<DesignPoint> best;               ///< shortest schedule meeting the target
   std::optional<DesignPoint> best_rejected;      ///< the next shorter grid point of the same family
   std::string reason;                            ///< why none meets the target, if none does
+  ScheduleEvaluation scenario_schedule;          ///< the scenario's own schedule, for comparison
 };
 
+/// The shortest schedule of the families meeting `target_rad` (with options.total_s: the lowest
+/// sigma at that length). Among points of equal total time the lower sigma wins.
 DesignResult design_schedule(const Scenario& sc, double target_rad, const DesignOptions& options = {});
 
 }  // namespace meridian::inline design

@@ -9,7 +9,8 @@
 namespace meridian::inline report {
 
 /// `estimator`: the name shown (ols or gls).
-std::string design_json(const Scenario& sc, const DesignResult& r, const std::string& estimator);
+std::string design_json(const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
+                        const std::string& estimator);
 std::string design_table(const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
                          const std::string& estimator);
 /// Sigma against total time for each family, with the target (gnuplot; SVG or PNG), atomically.

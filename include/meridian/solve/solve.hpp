@@ -138,6 +138,8 @@ struct AzimuthSolution {
   std::vector<std::string> parameter_names;             ///< azimuth_rad, bias_rad_s, drift_rad_s2, k_sra, k_ira
   Eigen::VectorXd parameters;
   Eigen::MatrixXd covariance;  ///< of the parameters (residual-scaled for OLS, model for GLS)
+  /// GLS on dwell means: the azimuth's weight on each dwell mean, dA/dm_k (rad per rad/s).
+  std::vector<double> azimuth_weights_rad_per_rad_s;
   double chi2 = 0.0;
   int dof = 0;
   std::string chi2_basis;           ///< what the chi-square tests
