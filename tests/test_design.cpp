@@ -7,6 +7,8 @@
 
 #include "meridian/sim/stochastic_noise.hpp"
 #include "meridian/design/design.hpp"
+#include "meridian/design/montecarlo.hpp"
+#include "meridian/design/optimize.hpp"
 #include "meridian/estimate/noise_budget.hpp"
 #include "meridian/sim/simulate.hpp"
 #include "meridian/core/units.hpp"
@@ -164,4 +166,47 @@ TEST(Design, ScenarioScheduleAndFixedTotalTime) {
   ASSERT_TRUE(r.best);  // the lowest sigma at 600 s, every family evaluated there
   for (const auto& c : r.curves)
     for (const auto& p : c) EXPECT_GE(p.sigma_rad, r.best->sigma_rad * (1 - 1e-12));
+}
+
+// design --optimize: for white noise plus the report's production Gauss-Markov drift, 5 s slews, at
+// a fixed 600 s, the optimised table schedule is never worse than the indexed families at that
+// length, beats the report's four positions, and the scenario written with it is confirmed by the
+// sample-level Monte Carlo (20,000 trials; the spread of the estimator within 5 % of its exact
+// sigma: the Monte Carlo sigma's own relative std is 1/sqrt(2 n) = 0.5 %).
+TEST(Design, OptimisedScheduleConfirmedByMonteCarlo) {
+  const std::string text = R"(
+[site]
+latitude_deg = 45.0
+longitude_deg = 0.0
+[gyro.noise.white]
+arw_dpsh = 0.002
+[gyro.noise.gauss_markov]
+preset = "production"
+[schedule]
+positions = "four-position"
+dwell_s = 146.0
+slew_s = 5.0
+sample_rate_hz = 2.0
+)";
+  const Scenario sc = parse_scenario(text, "<optimise>");
+  const OptimizedSchedule o = optimize_schedule(sc, 600.0, DesignEstimator::gls);
+  EXPECT_NEAR(o.total_s, 600.0, 1e-9);
+  EXPECT_GT(o.gain_vs_four_position, 1.0);
+  DesignOptions opt;
+  opt.estimator = DesignEstimator::gls;
+  opt.total_s = 600.0;
+  opt.families = {ScheduleFamily::two_position, ScheduleFamily::four_position, ScheduleFamily::eight_position};
+  const DesignResult fam = design_schedule(sc, INFINITY, opt);
+  for (const auto& c : fam.curves)
+    for (const auto& p : c) EXPECT_LE(o.sigma_rad, p.sigma_rad * (1 + 1e-9)) << to_string(p.family);
+  const Scenario written = parse_scenario(scenario_with_schedule(text, o), "<written>");
+  EXPECT_NEAR(written.schedule.total_s(), o.total_s, 1e-9);
+  MonteCarloOptions mc;
+  mc.trials = 20000;
+  mc.seed = 11;
+  mc.threads = 2;
+  mc.estimator = AzimuthEstimator::gls;
+  const MonteCarloResult r = run_montecarlo(written, mc);
+  EXPECT_NEAR(std::sqrt(r.exact_variance_rad2), o.sigma_rad, 1e-6 * o.sigma_rad);
+  EXPECT_NEAR(std::sqrt(r.error_variance_rad2) / o.sigma_rad, 1.0, 0.05);
 }

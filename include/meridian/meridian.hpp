@@ -48,6 +48,7 @@
 // design
 #include "meridian/design/budget.hpp"
 #include "meridian/design/design.hpp"
+#include "meridian/design/optimize.hpp"
 #include "meridian/design/error_budget.hpp"
 #include "meridian/design/gyrocompass.hpp"
 #include "meridian/design/montecarlo.hpp"

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "meridian/core/units.hpp"
@@ -33,7 +34,7 @@ std::string describe(const DesignPoint& p, double slew) {
 }  // namespace
 
 std::string design_json(const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
-                        const std::string& estimator) {
+                        const std::string& estimator, const OptimizedSchedule* optimized) {
   const double target_arcsec = r.target_rad / u::arcsec;
   detail::json j;
   j["scenario"] = sc.source;
@@ -56,12 +57,26 @@ std::string design_json(const Scenario& sc, const DesignResult& r, const DesignO
                             {"sigma_arcsec", own.sigma_rad / u::arcsec},
                             {"crb_sigma_arcsec", own.crb_sigma_rad / u::arcsec}};
   j["total_s_fixed"] = opt.total_s ? detail::json(*opt.total_s) : detail::json(nullptr);
+  if (optimized) {
+    const OptimizedSchedule& b = *optimized;
+    j["optimized"] = {{"sigma_arcsec", b.sigma_rad / u::arcsec},
+                      {"crb_sigma_arcsec", b.crb_sigma_rad / u::arcsec},
+                      {"positions", b.table_angles_deg.size()},
+                      {"table_angles_deg", b.table_angles_deg},
+                      {"dwell_s", b.schedule.dwell_s},
+                      {"slew_s", b.schedule.slew_s},
+                      {"total_s", b.total_s},
+                      {"four_position_sigma_arcsec", b.four_position_sigma_rad / u::arcsec},
+                      {"gain_vs_four_position", b.gain_vs_four_position},
+                      {"steps", b.steps},
+                      {"best_family", b.best_family ? point_json(*b.best_family) : detail::json(nullptr)}};
+  }
   if (!r.reason.empty()) j["reason"] = r.reason;
   return j.dump(2);
 }
 
 std::string design_table(const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
-                         const std::string& estimator) {
+                         const std::string& estimator, const OptimizedSchedule* optimized) {
   const double target_arcsec = r.target_rad / u::arcsec;
   std::string out;
   out += fmt::format("schedule design for {} — target 1σ {:g}″, estimator {}, latitude {:.3f}°\n\n", sc.source,
@@ -102,6 +117,36 @@ std::string design_table(const Scenario& sc, const DesignResult& r, const Design
   const ScheduleEvaluation& own = r.scenario_schedule;
   out += fmt::format("the scenario's own schedule, {}: {:.0f} s, 1σ {:.3f}″ (CRB {:.3f}″)\n", own.description,
                      own.total_s, own.sigma_rad / u::arcsec, own.crb_sigma_rad / u::arcsec);
+  if (optimized) {
+    const OptimizedSchedule& b = *optimized;
+    // A set visited several times is shown once, with the count; dwells as a range when many.
+    const std::size_t np = b.table_angles_deg.size();
+    std::size_t period = np;
+    for (std::size_t p = 1; p < np; ++p)
+      if (np % p == 0 &&
+          std::equal(b.table_angles_deg.begin() + p, b.table_angles_deg.end(), b.table_angles_deg.begin())) {
+        period = p;
+        break;
+      }
+    std::string angles = "[", dwells;
+    for (std::size_t k = 0; k < period; ++k) angles += fmt::format("{}{:g}", k ? " " : "", b.table_angles_deg[k]);
+    angles += "] deg";
+    if (period < np) angles += fmt::format(" visited {} times", np / period);
+    const auto [lo, hi] = std::minmax_element(b.schedule.dwell_s.begin(), b.schedule.dwell_s.end());
+    if (np <= 16)
+      for (std::size_t k = 0; k < np; ++k) dwells += fmt::format("{}{:g}", k ? " " : "", b.schedule.dwell_s[k]);
+    else
+      dwells = *lo == *hi ? fmt::format("{:g} each", *lo) : fmt::format("{:g} .. {:g}", *lo, *hi);
+    out += fmt::format(
+        "\noptimised in {:.0f} s: {} positions at table angles {}, dwells [{}] s, slew {:g} s\n"
+        "  1σ {:.3f}″ (CRB {:.3f}″) against {:.3f}″ for the report's four positions in the same time: {:.2f}× better\n",
+        b.total_s, b.table_angles_deg.size(), angles, dwells, b.schedule.slew_s, b.sigma_rad / u::arcsec,
+        b.crb_sigma_rad / u::arcsec, b.four_position_sigma_rad / u::arcsec, b.gain_vs_four_position);
+    for (const auto& s : b.steps) out += "  " + s + "\n";
+    if (b.best_family && b.best_family->sigma_rad < b.sigma_rad)
+      out += fmt::format("  the {} family reaches {:.3f}″ in this time (a scenario file cannot describe it)\n",
+                         to_string(b.best_family->family), b.best_family->sigma_rad / u::arcsec);
+  }
 
   return out;
 }

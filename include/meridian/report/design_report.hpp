@@ -4,15 +4,17 @@
 #include <string>
 
 #include "meridian/design/design.hpp"
+#include "meridian/design/optimize.hpp"
 #include "meridian/model/scenario.hpp"
 
 namespace meridian::inline report {
 
 /// `estimator`: the name shown (ols or gls).
+/// With `optimized` (design --optimize): also the optimised schedule (JSON key "optimized").
 std::string design_json(const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
-                        const std::string& estimator);
+                        const std::string& estimator, const OptimizedSchedule* optimized = nullptr);
 std::string design_table(const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
-                         const std::string& estimator);
+                         const std::string& estimator, const OptimizedSchedule* optimized = nullptr);
 /// Sigma against total time for each family, with the target (gnuplot; SVG or PNG), atomically.
 void design_plot(const std::string& path, const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
                  const std::string& estimator);
