@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "meridian/sim/stochastic_noise.hpp"
 #include "meridian/model/noise_model.hpp"
+#include "meridian/report/output.hpp"
 #include "meridian/report/run_report.hpp"
 
 namespace meridian::cli {
@@ -33,6 +34,7 @@ Runner register_demo(CLI::App& app) {
       opt.noise = noise.get();
     }
     const GyrocompassRun run = run_gyrocompass(sc, opt);
+    std::cerr << warning_lines(run.warnings);
     if (*json) {
       std::cout << run_json(sc, run, kDemoSeed) << "\n";
     } else {

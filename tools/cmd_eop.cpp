@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "meridian/report/geodesy_report.hpp"
+#include "meridian/report/output.hpp"
 
 namespace meridian::cli {
 
@@ -25,7 +26,7 @@ Runner register_eop(CLI::App& app) {
     const EopTable table =
         EopTable::load(resolve_eop_path(o->file, ""), o->bulletin == "B" ? EopBulletin::B : EopBulletin::A);
     const EopSample s = table.at(epoch);
-    if (const std::string w = eop_warning(table, s); !w.empty()) std::cerr << w << "\n";
+    std::cerr << warning_lines(eop_warnings(table, s));
     if (o->json)
       std::cout << eop_json(table, epoch, s) << "\n";
     else

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/report/geodesy_report.hpp"
+#include "meridian/report/output.hpp"
 #include "reduction_options.hpp"
 
 namespace meridian::cli {
@@ -46,7 +47,7 @@ Runner register_reduce(CLI::App& app) {
     } catch (const Error& e) {
       throw Error(o->flags.flags_in(e.what()));
     }
-    if (!res.prep.warning.empty()) std::cerr << res.prep.warning << "\n";
+    std::cerr << warning_lines(res.prep.warnings);
     std::cout << (o->json ? reduce_json(res) + "\n" : reduce_table(res));
     return 0;
   };

@@ -8,6 +8,7 @@
 #include "meridian/sim/stochastic_noise.hpp"
 #include "meridian/model/noise_model.hpp"
 #include "meridian/core/error.hpp"
+#include "meridian/report/output.hpp"
 #include "meridian/report/run_report.hpp"
 
 namespace meridian::cli {
@@ -50,6 +51,7 @@ Runner register_simulate(CLI::App& app) {
     }
     const GyrocompassRun run = run_gyrocompass(sc, opt);
     if (!o->log.empty()) write_sample_log(o->log, sc, run.sim, seed);
+    std::cerr << warning_lines(run.warnings);
     if (o->json)
       std::cout << run_json(sc, run, seed) << "\n";
     else

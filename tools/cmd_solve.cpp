@@ -12,6 +12,7 @@
 #include "reduction_options.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/solve/solve_request.hpp"
+#include "meridian/report/output.hpp"
 #include "meridian/report/solve_report.hpp"
 
 namespace meridian::cli {
@@ -161,6 +162,7 @@ int run(const Opts& o, const CLI::App* cmd) {
     if (sol.dwells.empty() && sol.windows.empty()) throw Error("--plot: nothing to plot");
     solve_plot(o.plot, ctx, sol);
   }
+  std::cerr << warning_lines(sol.warnings);
   std::cout << (o.json ? solve_json(ctx, sol, out.heading ? &*out.heading : nullptr) + "\n" : solve_table(ctx, sol));
   return 0;
 }

@@ -59,6 +59,7 @@
 #include "meridian/report/design_report.hpp"
 #include "meridian/report/geodesy_report.hpp"
 #include "meridian/report/noise_report.hpp"
+#include "meridian/report/output.hpp"
 #include "meridian/report/plot.hpp"
 #include "meridian/report/reproduction_report.hpp"
 #include "meridian/report/run_report.hpp"

@@ -455,19 +455,16 @@ std::string resolve_eop_path(const std::string& value, const std::string& base_d
   return (std::filesystem::path(base_dir) / p).string();
 }
 
-std::string eop_warning(const EopTable& table, const EopSample& s) {
-  std::string gap;
+std::vector<std::string> eop_warnings(const EopTable& table, const EopSample& s) {
+  std::vector<std::string> w;
   if (s.row_gap_days > kEopWarnGapDays)
-    gap = fmt::format(
-        "meridian: warning: {}: interpolated across a gap of {:g} days (rows at lines {} and {}; "
-        "more than {:g} days)",
-        table.source(), s.row_gap_days, s.row_line[0], s.row_line[1], kEopWarnGapDays);
-  if (!s.predicted()) return gap;
-  return gap + (gap.empty() ? "" : "\n") +
-         fmt::format("meridian: warning: {}: predicted (P) {} used: values are IERS predictions, not observations",
-                     table.source(),
-                     s.pm_predicted && s.ut1_predicted ? "polar motion and UT1-UTC"
-                                                       : (s.pm_predicted ? "polar motion" : "UT1-UTC"));
+    w.push_back(fmt::format("{}: interpolated across a gap of {:g} days (rows at lines {} and {}; more than {:g} days)",
+                            table.source(), s.row_gap_days, s.row_line[0], s.row_line[1], kEopWarnGapDays));
+  if (s.predicted())
+    w.push_back(fmt::format("{}: predicted (P) {} used: values are IERS predictions, not observations", table.source(),
+                            s.pm_predicted && s.ut1_predicted ? "polar motion and UT1-UTC"
+                                                              : (s.pm_predicted ? "polar motion" : "UT1-UTC")));
+  return w;
 }
 
 }  // namespace meridian::inline geodesy

@@ -43,7 +43,7 @@ void set_polar_motion(const ReductionRequest& o, bool require, const std::option
     in.polar_motion = {s.xp_rad, s.yp_rad};
     if (std::isfinite(s.xp_sigma_rad)) p.sigmas.xp_rad = s.xp_sigma_rad;  // the file's own errors
     if (std::isfinite(s.yp_sigma_rad)) p.sigmas.yp_rad = s.yp_sigma_rad;
-    p.warning = eop_warning(*table, s);
+    p.warnings = eop_warnings(*table, s);
     p.eop = EopLookup{std::move(table), t, s};
     p.have_polar_motion = true;
     p.polar_motion_source = "eop";

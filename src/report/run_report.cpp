@@ -142,7 +142,6 @@ std::string run_table(const Scenario& sc, const GyrocompassRun& run, std::option
     line(fmt::format("      difference (second-order terms)                          {:>+12.6f}",
                      (run.error_linear_rad - b.total_rad) / u::arcsec));
   }
-  for (const auto& w : run.warnings) line("warning: " + w);
   return o;
 }
 

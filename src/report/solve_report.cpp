@@ -237,7 +237,6 @@ std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s) {
       line(fmt::format("azimuth, grid                             {:14.8f}°{}", *s.reductions.azimuth_grid_rad / u::deg,
                        pm(s.reductions.sigma_grid_rad)));
   }
-  for (const auto& w : s.warnings) line("warning: " + w);
   return o;
 }
 

@@ -277,7 +277,7 @@ void reduce_solution(const ReductionRequest& opts, SolveOutcome& out) {
   AzimuthSolution& sol = out.solution;
   PreparedReduction prep =
       prepare_reduction(opts, sol.azimuth_rad, out.latitude_rad, out.longitude_rad, false, out.scenario_polar_motion);
-  if (!prep.warning.empty()) sol.warnings.push_back(prep.warning);
+  sol.warnings.insert(sol.warnings.end(), prep.warnings.begin(), prep.warnings.end());
   sol.polar_motion_source = prep.polar_motion_source;
   if (prep.calibration) {  // A = A_gyro - E, its sigma in quadrature (geodesy/calibration.hpp)
     sol.azimuth_rad = wrap_2pi(sol.azimuth_rad - prep.calibration->constant_rad);

@@ -193,3 +193,16 @@ set_tests_properties(cli.simulate_imu_deterministic PROPERTIES ENVIRONMENT "MERI
 # A plot interrupted by a signal leaves no private folder and no half-written picture.
 add_test(NAME cli.plot_signal_cleanup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plot_signal_cleanup.sh ${CLI_DATA})
 set_tests_properties(cli.plot_signal_cleanup PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 120)
+# Warnings go to stderr, one line each with the one prefix "meridian: warning: ", never to stdout.
+meridian_cli_test(warnings_solve_stderr --stderr "^meridian: warning: .*predicted \\(P\\) polar motion"
+  --no-stderr "warning: meridian: warning" --no-stdout "warning"
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800
+     --eop builtin --at 2026-09-01T00:00:00Z)
+meridian_cli_test(warnings_solve_json_stderr --stderr "^meridian: warning: .*predicted" --no-stderr "warning: meridian: warning"
+  --stdout "\"warnings\": .$" --no-stdout "\"meridian: warning"
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800
+     --eop builtin --at 2026-09-01T00:00:00Z --json)
+meridian_cli_test(warnings_reduce_stderr --stderr "^meridian: warning: .*predicted" --no-stderr "warning: meridian: warning"
+  -- reduce --azimuth-deg 30 --latitude-deg 45 --longitude-deg -71 --eop builtin --at 2026-09-01T00:00:00Z)
+meridian_cli_test(warnings_eop_stderr --stderr "^meridian: warning: .*predicted" --no-stderr "warning: meridian: warning"
+  --no-stdout "warning" -- eop builtin --at 2026-09-01T00:00:00Z)

@@ -3,17 +3,21 @@
 #   --exit N          expected exit status (default 0)
 #   --stdout REGEX    stdout must match (grep -E); may repeat
 #   --stderr REGEX    stderr must match (grep -E); may repeat
+#   --no-stdout REGEX stdout must not match (grep -E); may repeat
+#   --no-stderr REGEX stderr must not match (grep -E); may repeat
 #   --absent FILE     FILE must not exist afterwards (checked also for FILE.tmp.*)
 #   --exists FILE     FILE must exist afterwards
 #   --json-key KEY    stdout must be JSON with this top-level key (python3 -c json); may repeat
 #   --workdir DIR     run in DIR (created fresh)
 set -u
-exp_exit=0; outs=(); errs=(); absent=(); exists=(); keys=(); workdir=""
+exp_exit=0; outs=(); errs=(); nouts=(); nerrs=(); absent=(); exists=(); keys=(); workdir=""
 while [[ $# -gt 0 && "$1" != "--" ]]; do
   case "$1" in
     --exit) exp_exit=$2; shift 2 ;;
     --stdout) outs+=("$2"); shift 2 ;;
     --stderr) errs+=("$2"); shift 2 ;;
+    --no-stdout) nouts+=("$2"); shift 2 ;;
+    --no-stderr) nerrs+=("$2"); shift 2 ;;
     --absent) absent+=("$2"); shift 2 ;;
     --exists) exists+=("$2"); shift 2 ;;
     --json-key) keys+=("$2"); shift 2 ;;
@@ -31,6 +35,8 @@ say() { echo "FAIL: $*"; fail=1; }
 [[ $rc -eq $exp_exit ]] || say "exit status $rc, expected $exp_exit"
 for r in "${outs[@]+"${outs[@]}"}"; do grep -Eq -- "$r" "$out" || say "stdout does not match /$r/"; done
 for r in "${errs[@]+"${errs[@]}"}"; do grep -Eq -- "$r" "$err" || say "stderr does not match /$r/"; done
+for r in "${nouts[@]+"${nouts[@]}"}"; do grep -Eq -- "$r" "$out" && say "stdout matches /$r/ but must not"; done
+for r in "${nerrs[@]+"${nerrs[@]}"}"; do grep -Eq -- "$r" "$err" && say "stderr matches /$r/ but must not"; done
 for f in "${absent[@]+"${absent[@]}"}"; do
   [[ -e "$f" ]] && say "$f exists but must not"
   compgen -G "$f.tmp.*" >/dev/null && say "temporary $f.tmp.* left behind"

@@ -112,8 +112,8 @@ std::string builtin_c04_path();
 /// `base_dir` (the folder of the file that named it; empty = current directory).
 std::string resolve_eop_path(const std::string& value, const std::string& base_dir);
 
-/// The warning to show when a predicted value was used or a gap of more than kEopWarnGapDays was
-/// interpolated across (empty if neither): "meridian: warning: FILE: ...".
-std::string eop_warning(const EopTable& table, const EopSample& s);
+/// The warnings to show when a predicted value was used or a gap of more than kEopWarnGapDays was
+/// interpolated across (empty if neither): "FILE: ..." each (the CLI adds its warning prefix).
+std::vector<std::string> eop_warnings(const EopTable& table, const EopSample& s);
 
 }  // namespace meridian::inline geodesy

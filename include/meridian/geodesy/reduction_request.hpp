@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "meridian/geodesy/calibration.hpp"
 #include "meridian/geodesy/eop.hpp"
@@ -41,11 +42,11 @@ struct EopLookup {
 
 struct PreparedReduction {
   ReductionInputs in;
-  bool have_polar_motion = false;   ///< from the request or the fallback
-  std::string polar_motion_source;  ///< "fixed", "eop", "scenario" or "none"
-  std::optional<EopLookup> eop;     ///< eop source only
-  std::string warning;              ///< predicted EOP values used, etc. (eop_warning)
-  ReductionSigmas sigmas;           ///< the inputs' 1 sigma (azimuth: set by the caller)
+  bool have_polar_motion = false;     ///< from the request or the fallback
+  std::string polar_motion_source;    ///< "fixed", "eop", "scenario" or "none"
+  std::optional<EopLookup> eop;       ///< eop source only
+  std::vector<std::string> warnings;  ///< predicted EOP values used, etc. (eop_warnings)
+  ReductionSigmas sigmas;             ///< the inputs' 1 sigma (azimuth: set by the caller)
   std::optional<InstrumentCalibration> calibration;
 };
 
