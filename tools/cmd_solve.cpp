@@ -42,7 +42,8 @@ void add_site_options(CLI::App* cmd, Opts& o) {
   cmd->add_option(f("--latitude-deg", "latitude_deg"), r.latitude_deg,
                   "astronomic latitude (deg); overrides the scenario's")
       ->check(in_range(-90, 90));
-  cmd->add_option("--longitude-deg", r.longitude_deg, "east longitude (deg)")->check(in_range(-360, 360));
+  cmd->add_option(f("--longitude-deg", "longitude_deg"), r.longitude_deg, "east longitude (deg)")
+      ->check(in_range(-360, 360));
   cmd->add_option("--height-m", r.height_m, "ellipsoidal height (m), for normal gravity");
   cmd->add_flag(f("--strapdown", "strapdown"), o.strapdown,
                 "3-axis IMU record: level from accelerometers, azimuth from the Earth rate");

@@ -49,7 +49,7 @@ std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const 
   j["method"] = s.method;
   j["schedule"] = ctx.schedule;
   j["latitude_deg"] = ctx.latitude_rad / u::deg;
-  j["longitude_deg"] = ctx.longitude_rad / u::deg;
+  j["longitude_deg"] = opt_deg(ctx.longitude_rad);
   j["azimuth_deg"] = s.azimuth_rad / u::deg;
   j["azimuth_arcsec"] = wrap_pi(s.azimuth_rad) / u::arcsec;
   const double sig = primary_sigma(s);
@@ -153,8 +153,9 @@ std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s) {
   std::string o;
   auto line = [&](const std::string& x) { o += x + "\n"; };
   line(fmt::format("Meridian solve — {} ({})", ctx.log, s.method));
-  line(fmt::format("site: latitude {:.6f}°, longitude {:.6f}°;  {}", ctx.latitude_rad / u::deg,
-                   ctx.longitude_rad / u::deg, ctx.schedule));
+  line(fmt::format("site: latitude {:.6f}°{};  {}", ctx.latitude_rad / u::deg,
+                   ctx.longitude_rad ? fmt::format(", longitude {:.6f}°", *ctx.longitude_rad / u::deg) : "",
+                   ctx.schedule));
   line(fmt::format("data: {} samples used of {} rows, t = {:.3f} … {:.3f} s, estimate epoch {:.3f} s", s.samples_used,
                    s.rows_read, s.t_first_s, s.t_last_s, s.epoch_s));
   if (is_strapdown(s)) {

@@ -62,7 +62,8 @@ struct Resolved {
   std::optional<Scenario> scenario;
   TextTableOptions table;
   LogColumns columns;
-  double lat = 0, lon = 0, g = 0, earth_rate = u::earth_rate;
+  double lat = 0, g = 0, earth_rate = u::earth_rate;
+  std::optional<double> lon;
   std::vector<Triad> triads;
   std::string schedule_text;
   std::optional<NoiseModel> noise;
@@ -275,8 +276,10 @@ AzimuthSolution run_single_axis(Resolved& r) {
 // The reduction chain (conventional pole, geodetic, grid) when its inputs are given.
 void reduce_solution(const ReductionRequest& opts, SolveOutcome& out) {
   AzimuthSolution& sol = out.solution;
-  PreparedReduction prep =
-      prepare_reduction(opts, sol.azimuth_rad, out.latitude_rad, out.longitude_rad, false, out.scenario_polar_motion);
+  PreparedReduction prep = prepare_reduction(opts, sol.azimuth_rad, out.latitude_rad, out.longitude_rad.value_or(0.0),
+                                             false, out.scenario_polar_motion);
+  if (prep.have_polar_motion && !out.longitude_rad)  // the polar-motion correction depends on it
+    throw Error("longitude_deg: the polar-motion reduction needs the site's longitude (longitude_deg)");
   sol.warnings.insert(sol.warnings.end(), prep.warnings.begin(), prep.warnings.end());
   sol.polar_motion_source = prep.polar_motion_source;
   if (prep.calibration) {  // A = A_gyro - E, its sigma in quadrature (geodesy/calibration.hpp)

@@ -206,3 +206,11 @@ meridian_cli_test(warnings_reduce_stderr --stderr "^meridian: warning: .*predict
   -- reduce --azimuth-deg 30 --latitude-deg 45 --longitude-deg -71 --eop builtin --at 2026-09-01T00:00:00Z)
 meridian_cli_test(warnings_eop_stderr --stderr "^meridian: warning: .*predicted" --no-stderr "warning: meridian: warning"
   --no-stdout "warning" -- eop builtin --at 2026-09-01T00:00:00Z)
+# No longitude given: none printed (null in JSON); a polar-motion reduction without it is refused.
+meridian_cli_test(solve_no_longitude_table --stdout "^site: latitude 45\\.000000°;" --no-stdout "longitude"
+  -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45)
+meridian_cli_test(solve_no_longitude_json --stdout "\"longitude_deg\": null" -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --json)
+meridian_cli_test(solve_longitude_table --stdout "^site: latitude 45\\.000000°, longitude 10\\.000000°"
+  -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --longitude-deg 10)
+meridian_cli_test(solve_polar_motion_needs_longitude --exit 1 --stderr "--longitude-deg: the polar-motion reduction needs the site's longitude"
+  -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --xp-arcsec 0.1 --yp-arcsec 0.2)

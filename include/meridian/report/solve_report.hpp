@@ -1,6 +1,7 @@
 #pragma once
 // Presentation of a solve (meridian solve): JSON text for scripts, a table for people, a gnuplot
 // picture. Units appear only here.
+#include <optional>
 #include <string>
 
 #include "meridian/solve/alignment.hpp"
@@ -10,9 +11,10 @@ namespace meridian::inline report {
 
 struct SolveContext {
   std::string log;
-  double latitude_rad = 0, longitude_rad = 0;
-  std::string noise_source;  ///< where the noise model came from ("" = none)
-  std::string schedule;      ///< preset name / "scenario FILE" / "strapdown axes RFU"
+  double latitude_rad = 0;
+  std::optional<double> longitude_rad;  ///< none when not given: not printed, null in JSON
+  std::string noise_source;             ///< where the noise model came from ("" = none)
+  std::string schedule;                 ///< preset name / "scenario FILE" / "strapdown axes RFU"
 };
 
 /// One JSON object; with a heading history (strapdown inertial|kalman), also heading_deg and

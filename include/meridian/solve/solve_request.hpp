@@ -67,9 +67,10 @@ struct SolveRequest {
 /// The solution and what it was solved with, for reports.
 struct SolveOutcome {
   AzimuthSolution solution;
-  double latitude_rad = 0.0, longitude_rad = 0.0;  ///< the site used
-  std::string schedule;                            ///< description: preset, scenario schedule, table or strapdown axes
-  std::string noise_source;                        ///< "" (none), "<scenario> [gyro.noise]" or gyro_noise_source
+  double latitude_rad = 0.0;            ///< the site used
+  std::optional<double> longitude_rad;  ///< the site's longitude, if given (flag or scenario)
+  std::string schedule;                 ///< description: preset, scenario schedule, table or strapdown axes
+  std::string noise_source;             ///< "" (none), "<scenario> [gyro.noise]" or gyro_noise_source
   std::optional<PolarMotion> scenario_polar_motion;  ///< the scenario's [earth] x_p, y_p, if non-zero
   std::optional<HeadingHistory> heading;             ///< strapdown: the heading against time
 };
