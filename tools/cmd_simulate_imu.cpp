@@ -25,7 +25,7 @@ Runner register_simulate_imu(CLI::App& app) {
     // base motion (solve/imu_motion.hpp): any of these selects the base-motion simulator
     std::vector<double> sway_amp_deg, sway_period_s, vib_band_hz, bump_at_s, bump_tilt_deg, lever_arm_m;
     double vib_rate_psd = 0, vib_accel_psd_g2 = 0, bump_relax_s = 2, seismic_db = 0;
-    bool seismic = false;
+    bool seismic = false, no_noise = false;
     std::string truth;
   };
   auto o = std::make_shared<Opts>();
@@ -68,7 +68,17 @@ Runner register_simulate_imu(CLI::App& app) {
   cmd->add_flag("--seismic", o->seismic, "seismic ground motion: Peterson's NLNM acceleration spectrum on each axis");
   cmd->add_option("--seismic-db-above-nlnm", o->seismic_db, "seismic level above the NLNM (dB; implies --seismic)");
   cmd->add_option("--truth", o->truth, "true attitude history CSV (base motion; default OUTPUT.truth.csv)");
-  return [o]() {
+  cmd->add_flag("--no-noise", o->no_noise,
+                "a noise-free record (otherwise --arw-dpsh, --vrw-m-s-sqrt-h or --gm-sigma-dph)");
+  return [o, cmd]() {
+    // No unstated defaults: the site and the sensor noise (or --no-noise) must be given.
+    const bool noise = o->arw > 0 || o->vrw > 0 || o->gm_sigma > 0;
+    if (cmd->count("--latitude-deg") == 0 || (!noise && !o->no_noise) || (noise && o->no_noise))
+      throw Error(noise && o->no_noise
+                      ? "simulate-imu: --no-noise contradicts the noise flags given"
+                      : "simulate-imu: give the site latitude (--latitude-deg) and the sensor noise "
+                        "(--arw-dpsh, --vrw-m-s-sqrt-h, --gm-sigma-dph with --gm-tau-s), or --no-noise "
+                        "for a noise-free record");
     ImuSimConfig c;
     c.latitude_rad = o->lat * u::deg;
     c.longitude_rad = o->lon * u::deg;

@@ -166,7 +166,7 @@ meridian_cli_test(simulate_imu_sway --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_si
      --sway-period-s 5 6 7 --vibration-rate-psd-rad2-s2-hz 1e-7 --vibration-accel-psd-g2-hz 1e-7 --vibration-band-hz 2 20
      --bump-at-s 60 --bump-tilt-deg 0.5 0.3 0 --lever-arm-m 0.2 0.1 0.5 --seismic --seed 7)
 meridian_cli_test(simulate_imu_sway_needs_period --exit 1 --stderr "needs --sway-period-s" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_sway2
-  --absent s.csv -- simulate-imu s.csv --sway-amplitude-deg 1 1 1)
+  --absent s.csv -- simulate-imu s.csv --latitude-deg 34 --no-noise --sway-amplitude-deg 1 1 1)
 # The azimuth a surveyor uses: calibration written and applied, every reduced azimuth with its sigma.
 meridian_cli_test(calibrate_write --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_cal_write --exists cal.toml
   --stdout "instrument constant \\+20\\.163\" ± 1\\.272\" \\(1 sigma: internal"
@@ -188,7 +188,7 @@ add_test(NAME cli.uncertainty_walkthrough COMMAND bash ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(cli.uncertainty_walkthrough PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
 # simulate-imu draws from the project's generator: the same seed gives the same bytes.
 add_test(NAME cli.simulate_imu_deterministic COMMAND bash -c
-  "d=$(mktemp -d) && trap 'rm -rf $d' EXIT && \"$MERIDIAN\" simulate-imu $d/a.csv --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 11 && \"$MERIDIAN\" simulate-imu $d/b.csv --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 11 && cmp $d/a.csv $d/b.csv && \"$MERIDIAN\" simulate-imu $d/c.csv --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 12 && ! cmp -s $d/a.csv $d/c.csv")
+  "d=$(mktemp -d) && trap 'rm -rf $d' EXIT && \"$MERIDIAN\" simulate-imu $d/a.csv --latitude-deg 45 --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 11 && \"$MERIDIAN\" simulate-imu $d/b.csv --latitude-deg 45 --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 11 && cmp $d/a.csv $d/b.csv && \"$MERIDIAN\" simulate-imu $d/c.csv --latitude-deg 45 --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 12 && ! cmp -s $d/a.csv $d/c.csv")
 set_tests_properties(cli.simulate_imu_deterministic PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}")
 # A plot interrupted by a signal leaves no private folder and no half-written picture.
 add_test(NAME cli.plot_signal_cleanup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plot_signal_cleanup.sh ${CLI_DATA})
@@ -214,3 +214,12 @@ meridian_cli_test(solve_longitude_table --stdout "^site: latitude 45\\.000000°,
   -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --longitude-deg 10)
 meridian_cli_test(solve_polar_motion_needs_longitude --exit 1 --stderr "--longitude-deg: the polar-motion reduction needs the site's longitude"
   -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --xp-arcsec 0.1 --yp-arcsec 0.2)
+# simulate-imu assumes no site and no noise: without them it refuses, naming what is required.
+meridian_cli_test(simulate_imu_no_arguments --exit 1 --stderr "give the site latitude \\(--latitude-deg\\) and the sensor noise.*or --no-noise"
+  --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_imu_bare --absent out.csv -- simulate-imu out.csv)
+meridian_cli_test(simulate_imu_no_noise_flag --exit 1 --stderr "give the site latitude" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_imu_bare2
+  --absent out.csv -- simulate-imu out.csv --latitude-deg 45 --duration-s 2)
+meridian_cli_test(simulate_imu_noise_free --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_imu_clean --exists out.csv
+  -- simulate-imu out.csv --latitude-deg 45 --duration-s 2 --sample-rate-hz 10 --no-noise)
+meridian_cli_test(simulate_imu_no_noise_contradiction --exit 1 --stderr "--no-noise contradicts" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_imu_bad
+  --absent out.csv -- simulate-imu out.csv --latitude-deg 45 --arw-dpsh 0.01 --no-noise)
