@@ -135,6 +135,25 @@ TEST(Scenario, MisspelledRequiredKeyIsNamed) {
   EXPECT_NE(d.find("unknown key(s) dwel_s"), std::string::npos) << d;
 }
 
+// The hint lists only the keys that are not valid in the table, not the valid ones read later.
+TEST(Scenario, MissingKeyHintListsOnlyUnknownKeys) {
+  const std::string e = error_of(with("latitude_deg = 45.0", "latitude_degs = 45.0\nheight_m = 100\nfoo = 1"));
+  EXPECT_NE(e.find("key 'site.latitude_deg': missing required key (a number); the table has unknown key(s) foo, "
+                   "latitude_degs — misspelled?"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(e.find("height_m"), std::string::npos) << e;
+  EXPECT_EQ(e.find("longitude_deg"), std::string::npos) << e;
+  const std::string d = error_of(with("dwell_s = 150", "dwells_s = 150\nslew_s = 2"));
+  EXPECT_NE(d.find("unknown key(s) dwells_s — misspelled?"), std::string::npos) << d;
+  EXPECT_EQ(d.find("sample_rate_hz"), std::string::npos) << d;
+  const std::string t = error_of(with("[site]", "[sites]"));
+  EXPECT_NE(t.find("missing required table [site]; the table has unknown key(s) sites — misspelled?"),
+            std::string::npos)
+      << t;
+  EXPECT_EQ(t.find("schedule"), std::string::npos) << t;
+}
+
 TEST(Scenario, LogTableForSolve) {
   // [log]: the solve flags as keys; every one is read (column lists as a string or an array).
   const Scenario sc = parse_scenario(std::string(kMinimal) + R"([log]

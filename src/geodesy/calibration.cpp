@@ -143,6 +143,8 @@ InstrumentCalibration parse_instrument_calibration(std::string_view toml_text, c
     throw_input_error({file, 0, "calibration"},
                       "missing table [calibration] (written by `meridian calibrate --write`)");
   io::TableReader r(*c, file, "calibration");
+  r.expect({"instrument_constant_arcsec", "sigma_arcsec", "sigma_basis", "observations", "from_latitude_deg",
+            "from_longitude_deg", "to_latitude_deg", "to_longitude_deg", "epoch_utc"});
   InstrumentCalibration k;
   k.source = file;
   k.constant_rad = r.required_number("instrument_constant_arcsec") * u::arcsec;
@@ -185,6 +187,7 @@ CalibrationInput parse_calibration(std::string_view toml_text, const std::string
                       "missing required table [baseline] (from_/to_ latitude_deg, longitude_deg)");
   {
     io::TableReader r(*b, file, "baseline");
+    r.expect({"from_latitude_deg", "from_longitude_deg", "to_latitude_deg", "to_longitude_deg", "zenith_deg"});
     in.from_lat_rad = read_lat(r, "from_latitude_deg");
     in.from_lon_rad = read_lon(r, "from_longitude_deg");
     in.to_lat_rad = read_lat(r, "to_latitude_deg");
@@ -241,6 +244,7 @@ CalibrationInput parse_calibration(std::string_view toml_text, const std::string
     if (!t)
       throw_input_error({file, static_cast<int>(e.source().begin.line), prefix}, "expected a table [[observation]]");
     io::TableReader r(*t, file, prefix);
+    r.expect({"azimuth_deg", "sigma_arcsec", "label"});
     const double a = r.required_number("azimuth_deg");
     if (!(a >= -360.0 && a <= 360.0))
       r.fail("azimuth_deg", fmt::format("expected an azimuth in degrees in [-360, 360], got {}", a));

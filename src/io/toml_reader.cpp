@@ -101,6 +101,10 @@ void TableReader::allow(std::initializer_list<const char*> keys) {
   for (const char* k : keys) declare(k);
 }
 
+void TableReader::expect(std::initializer_list<const char*> keys) {
+  for (const char* k : keys) valid_.emplace_back(k);
+}
+
 SourceLocation TableReader::where(const std::string& key) const {
   int line = 0;
   if (const toml::node* n = table_.get(key)) line = static_cast<int>(n->source().begin.line);
@@ -143,7 +147,9 @@ std::string TableReader::undeclared_keys() const {
   std::string out;
   for (auto&& [k, v] : table_) {
     const std::string key(k.str());
-    if (std::find(known_.begin(), known_.end(), key) == known_.end()) out += (out.empty() ? "" : ", ") + key;
+    const bool valid = std::find(known_.begin(), known_.end(), key) != known_.end() ||
+                       std::find(valid_.begin(), valid_.end(), key) != valid_.end();
+    if (!valid) out += (out.empty() ? "" : ", ") + key;
   }
   return out;
 }

@@ -55,6 +55,10 @@ class TableReader {
   const toml::table* table(const std::string& key);
   /// Declares keys that are read elsewhere.
   void allow(std::initializer_list<const char*> keys);
+  /// Names every valid key of the table before any is read, for the "missing required key" hint
+  /// only: the hint then lists just the keys that are not valid. (A key is still accepted only when
+  /// it is read or allowed, so a key valid in another context stays an error in finish().)
+  void expect(std::initializer_list<const char*> keys);
   /// For "missing required key" messages: names keys present but not (yet) declared, which are
   /// usually the misspelled spelling of the missing one.
   std::string hint_for_missing() const { return missing_hint(); }
@@ -70,6 +74,7 @@ class TableReader {
   std::string file_;
   std::string prefix_;
   std::vector<std::string> known_;
+  std::vector<std::string> valid_;  ///< expect(): valid keys not (yet) declared
   void declare(const std::string& key);
   std::string undeclared_keys() const;
   std::string missing_hint() const;

@@ -38,6 +38,7 @@ double read_latitude(io::TableReader& r, const std::string& key, bool required, 
 }
 
 Site parse_site(io::TableReader& r) {
+  r.expect({"latitude_deg", "longitude_deg", "height_m", "latitude_used_deg", "gravity_m_s2"});
   Site s;
   s.latitude_rad = read_latitude(r, "latitude_deg", true, 0.0);
   const double lon = r.required_number("longitude_deg");
@@ -169,6 +170,7 @@ std::vector<double> read_table_angles(io::TableReader& r) {
 }
 
 Schedule parse_schedule(io::TableReader& r) {
+  r.expect({"positions", "dwell_s", "slew_s", "sample_rate_hz", "table_mount", "table_angles_deg"});
   Schedule s;
   const toml::node* pos = r.node("positions");
   if (!pos)
@@ -330,9 +332,11 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file) {
   sc.source = file;
   sc.name = top.string("name").value_or("");
 
+  top.expect({"name", "site", "earth", "platform", "gyro", "schedule", "log"});
   auto section = [&](const char* key) -> const toml::table& {
     const toml::table* t = top.table(key);
-    if (!t) throw_input_error({file, 0, key}, std::string("missing required table [") + key + "]");
+    if (!t)
+      throw_input_error({file, 0, key}, std::string("missing required table [") + key + "]" + top.hint_for_missing());
     return *t;
   };
   {

@@ -223,3 +223,7 @@ meridian_cli_test(simulate_imu_noise_free --workdir ${CMAKE_CURRENT_BINARY_DIR}/
   -- simulate-imu out.csv --latitude-deg 45 --duration-s 2 --sample-rate-hz 10 --no-noise)
 meridian_cli_test(simulate_imu_no_noise_contradiction --exit 1 --stderr "--no-noise contradicts" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_imu_bad
   --absent out.csv -- simulate-imu out.csv --latitude-deg 45 --arw-dpsh 0.01 --no-noise)
+# A misspelled required key: the hint names only the unknown key present, not the valid ones.
+meridian_cli_test(simulate_misspelled_required_key --exit 1
+  --stderr "bad_misspelled_latitude.toml:2: key 'site.latitude_deg': missing required key \\(a number\\). the table has unknown key\\(s\\) latitude_degs — misspelled\\?$"
+  -- simulate ${CLI_DATA}/bad_misspelled_latitude.toml)
