@@ -30,7 +30,7 @@ meridian_module(core SOURCES core/units.cpp core/error.cpp core/frames.cpp core/
 target_link_libraries(meridian_core PRIVATE fmt::fmt)
 # io: atomic files, text tables, the log reader, the strict TOML reader (detail).
 meridian_module(io DEPENDS core
-  SOURCES io/atomic_file.cpp io/input_file.cpp io/text_table.cpp io/log.cpp io/text_list.cpp io/toml_reader.cpp)
+  SOURCES io/atomic_file.cpp io/input_file.cpp io/text_table.cpp io/log.cpp io/text_list.cpp io/toml_reader.cpp io/text_width.cpp)
 target_link_libraries(meridian_io PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 # geodesy: UTC epochs, IERS EOP, polar motion, deflection (Laplace), grid, reduction, calibration.
 meridian_module(geodesy DEPENDS core io

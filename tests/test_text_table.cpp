@@ -1,4 +1,5 @@
-// The streaming log reader: formats, header detection, and errors that name file, line and column.
+// The streaming log reader: formats, header detection, and errors that name file, line and column;
+// the display width of table cells (io/text_width.hpp).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -8,6 +9,7 @@
 
 #include "meridian/core/error.hpp"
 #include "meridian/io/text_table.hpp"
+#include "meridian/io/text_width.hpp"
 
 using namespace meridian;
 
@@ -159,4 +161,42 @@ TEST(TextTable, LongFieldIsNotEchoedWhole) {
 TEST(TextTable, DirectoriesAndDevicesAreRefusedByName) {
   EXPECT_NE(error_of(temp_dir().string()).find("is a directory"), std::string::npos);
   EXPECT_NE(error_of("/dev/zero").find("is a character device"), std::string::npos);
+}
+
+// Table cells are padded and truncated by display width, at whole code points.
+TEST(TextWidth, CountsCodePointsNotBytes) {
+  EXPECT_EQ(display_width("abc"), 3u);
+  EXPECT_EQ(display_width("0.008333°"), 9u);  // ° is two bytes, one column
+  EXPECT_EQ(display_width("ε̇_E"), 3u);        // ε + combining dot above: one column
+  EXPECT_EQ(display_width("北"), 2u);         // wide
+  EXPECT_EQ(display_width(std::string("a\xff"
+                                      "b")),
+            3u);  // a stray byte: one column, kept
+}
+
+TEST(TextWidth, TruncatesAtWholeCodePoints) {
+  const std::string cause = "latitude error 0″ with azimuth 0.008333°";
+  for (std::size_t w = 0; w <= display_width(cause) + 2; ++w) {
+    const std::string t = truncate_to_width(cause, w);
+    EXPECT_LE(display_width(t), w) << w;
+    // valid UTF-8: every lead byte is followed by its continuation bytes
+    for (std::size_t i = 0; i < t.size();) {
+      const auto c = static_cast<unsigned char>(t[i]);
+      const std::size_t n = c < 0x80 ? 1 : c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : 2;
+      ASSERT_LE(i + n, t.size()) << w << ": " << t;
+      for (std::size_t k = 1; k < n; ++k) ASSERT_EQ(static_cast<unsigned char>(t[i + k]) & 0xC0, 0x80) << t;
+      i += n;
+    }
+  }
+  EXPECT_EQ(truncate_to_width(cause, 100), cause);
+  EXPECT_EQ(truncate_to_width("0.008333°x", 9), "0.008333…");
+  EXPECT_EQ(truncate_to_width("ε̇_E", 2), "ε̇…");  // the combining mark stays with its letter
+  EXPECT_EQ(truncate_to_width("北京", 3), "北…");
+}
+
+TEST(TextWidth, PadsToExactWidth) {
+  EXPECT_EQ(pad_right("1σ", 4), "1σ  ");
+  EXPECT_EQ(pad_left("1σ", 4), "  1σ");
+  EXPECT_EQ(display_width(pad_right("polar motion x_p 0.1″, y_p 0.3″ at longitude -71°", 20)), 20u);
+  EXPECT_EQ(pad_right("abc", 0), "");
 }

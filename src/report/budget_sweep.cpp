@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "meridian/io/atomic_file.hpp"
+#include "meridian/io/text_width.hpp"
 #include "meridian/core/units.hpp"
 #include "meridian/report/plot.hpp"
 #include "report/detail/json.hpp"
@@ -17,7 +18,7 @@ std::string sweep_table(const BudgetSweep& s) {
       fmt::format("error budget against {} (arcsec; deterministic terms signed, random terms 1σ)\n\n", s.resolved_key);
   if (s.budgets.empty()) return o;
   o += fmt::format("{:>14}", s.key);
-  for (const auto& t : s.budgets.front().terms) o += fmt::format(" {:>13}", t.name.substr(0, 13));
+  for (const auto& t : s.budgets.front().terms) o += " " + pad_left(t.name, 13);
   o += fmt::format(" {:>13} {:>13}  dominant\n", "random RSS", "total RSS");
   for (std::size_t i = 0; i < s.values.size(); ++i) {
     const ErrorBudget& b = s.budgets[i];
@@ -43,11 +44,11 @@ void detail::add_error_budget(json& j, const ErrorBudget& b) {
 }
 
 std::string error_budget_lines(const ErrorBudget& b) {
-  std::string o = "\ncombined budget (deterministic signed, random 1σ)                     arcsec\n";
+  std::string o = "\ncombined budget (deterministic signed, random 1σ)                             arcsec\n";
   for (const auto& t : b.terms)
-    o += fmt::format("  {:<22} {:<42} {:>+12.6f}\n", t.name + (t.random ? " (1σ)" : ""), t.cause.substr(0, 42),
+    o += fmt::format("  {} {} {:>+12.6f}\n", pad_right(t.name + (t.random ? " (1σ)" : ""), 22), pad_right(t.cause, 50),
                      t.value_rad / u::arcsec);
-  o += fmt::format("  total RSS {:>66.6f}\n  dominant term: {}\n", b.total_rss_rad / u::arcsec, b.dominant);
+  o += fmt::format("  total RSS {:>74.6f}\n  dominant term: {}\n", b.total_rss_rad / u::arcsec, b.dominant);
   return o;
 }
 

@@ -227,3 +227,6 @@ meridian_cli_test(simulate_imu_no_noise_contradiction --exit 1 --stderr "--no-no
 meridian_cli_test(simulate_misspelled_required_key --exit 1
   --stderr "bad_misspelled_latitude.toml:2: key 'site.latitude_deg': missing required key \\(a number\\). the table has unknown key\\(s\\) latitude_degs — misspelled\\?$"
   -- simulate ${CLI_DATA}/bad_misspelled_latitude.toml)
+# Every command's table, --help and stderr is valid UTF-8 (tables pad and truncate by display width).
+add_test(NAME cli.tables_utf8 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_utf8_tables.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.tables_utf8 PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
