@@ -146,13 +146,13 @@ py::dict montecarlo(const Scenario& sc, std::uint64_t trials, std::uint64_t seed
   d["threads"] = r.threads;
   d["method"] = to_string(r.method);
   d["confidence"] = r.confidence;
-  d["deterministic_error_arcsec"] = r.deterministic_error_rad / as;
+  d["noise_free_error_arcsec"] = r.deterministic_error_rad / as;
   d["error_mean_arcsec"] = r.error_mean_rad / as;
   d["error_mean_ci_arcsec"] = py::make_tuple(r.error_mean_ci_rad.lo / as, r.error_mean_ci_rad.hi / as);
   d["error_sigma_arcsec"] = std::sqrt(r.error_variance_rad2) / as;
   d["error_sigma_ci_arcsec"] =
       py::make_tuple(std::sqrt(r.error_variance_ci_rad2.lo) / as, std::sqrt(r.error_variance_ci_rad2.hi) / as);
-  d["exact_sigma_arcsec"] = std::sqrt(r.exact_variance_rad2) / as;
+  d["random_total_sigma_arcsec"] = std::sqrt(r.exact_variance_rad2) / as;
   d["elapsed_s"] = r.elapsed_s;
   return d;
 }

@@ -68,7 +68,7 @@ py::dict solution_dict(const AzimuthSolution& s) {
   d["sigma_residual_arcsec"] = s.sigma_residual_rad / as;
   d["sigma_model_arcsec"] = o(s.sigma_model_rad, as);
   d["sigma_bias_arcsec"] = o(s.sigma_bias_rad, as);
-  d["crb_arcsec"] = o(s.crb_rad, as);
+  d["crb_sigma_arcsec"] = o(s.crb_rad, as);
   d["report_difference_azimuth_arcsec"] = o(s.report_difference_azimuth_rad, as);
   d["report_difference_sigma_arcsec"] = o(s.report_difference_sigma_rad, as);
   d["parameter_names"] = s.parameter_names;

@@ -88,6 +88,7 @@ std::string allan_json(const allan::AllanAnalysis& a, const AllanUnits& u, const
   j["noise_alpha"] = alpha;
   j["noise_type"] = type;
   j["noise_id_method"] = method;
+  j["n_terms"] = j["edf"] = j["confidence_bounds"] = j["estimator_tau_s"] = nlohmann::json::object();
   for (const auto& c : a.curves) {
     const std::string name(allan::estimator_name(c.estimator));
     const double s = scale_for(c.estimator, u);
@@ -102,8 +103,8 @@ std::string allan_json(const allan::AllanAnalysis& a, const AllanUnits& u, const
       j["estimator_tau_s"][name] = t;
     }
   }
-  if (fit) j["gyro"] = fit_json(*fit);
-  return j.dump(1);
+  j["gyro"] = fit ? fit_json(*fit) : nlohmann::json(nullptr);
+  return detail::document(std::move(j), 1);
 }
 
 std::string allan_table(const allan::AllanAnalysis& a, const AllanUnits& u, const allan::GyroNoiseFit* fit) {

@@ -65,7 +65,7 @@ std::string sweep_json(const BudgetSweep& s) {
     rows.push_back(r);
   }
   j["budgets"] = rows;
-  return j.dump(2);
+  return detail::document(std::move(j));
 }
 
 void write_sweep_csv(const std::string& path, const BudgetSweep& s) {

@@ -15,13 +15,14 @@ namespace u = units;
 
 namespace {
 detail::json point_json(const DesignPoint& p) {
-  detail::json j = {{"family", to_string(p.family)},
-                    {"positions", p.positions},
-                    {"dwell_s", p.dwell_s},
-                    {"total_s", p.total_s},
-                    {"sigma_arcsec", p.sigma_rad / u::arcsec},
-                    {"crb_sigma_arcsec", p.crb_sigma_rad / u::arcsec}};
-  if (p.family == ScheduleFamily::carousel) j["revolutions"] = p.revolutions;
+  detail::json j = {
+      {"family", to_string(p.family)},
+      {"positions", p.family == ScheduleFamily::carousel ? detail::json(nullptr) : detail::json(p.positions)},
+      {"dwell_s", p.dwell_s},
+      {"total_s", p.total_s},
+      {"sigma_arcsec", p.sigma_rad / u::arcsec},
+      {"crb_sigma_arcsec", p.crb_sigma_rad / u::arcsec}};
+  j["revolutions"] = p.family == ScheduleFamily::carousel ? detail::json(p.revolutions) : detail::json(nullptr);
   return j;
 }
 std::string describe(const DesignPoint& p, double slew) {
@@ -48,8 +49,8 @@ std::string design_json(const Scenario& sc, const DesignResult& r, const std::st
   j["best"] = r.best ? point_json(*r.best) : detail::json(nullptr);
   j["best_rejected"] = r.best_rejected ? point_json(*r.best_rejected) : detail::json(nullptr);
   j["meets_target"] = r.best.has_value();
-  if (!r.reason.empty()) j["reason"] = r.reason;
-  return j.dump(2);
+  j["reason"] = r.reason.empty() ? detail::json(nullptr) : detail::json(r.reason);
+  return detail::document(std::move(j));
 }
 
 std::string design_table(const Scenario& sc, const DesignResult& r, const DesignOptions& opt,

@@ -16,7 +16,8 @@ detail::json detail::eop_value(const EopTable& table, const UtcEpoch& epoch, con
   detail::json j;
   j["file"] = table.source();
   j["kind"] = eop_kind_key(table.kind());
-  if (table.kind() == EopKind::Finals2000A) j["bulletin"] = table.bulletin() == EopBulletin::A ? "A" : "B";
+  j["bulletin"] = table.kind() == EopKind::Finals2000A ? detail::json(table.bulletin() == EopBulletin::A ? "A" : "B")
+                                                       : detail::json(nullptr);
   j["epoch_utc"] = epoch.iso();
   j["mjd_utc"] = s.mjd_utc;
   j["xp_arcsec"] = s.xp_rad / u::arcsec;
@@ -33,11 +34,12 @@ detail::json detail::eop_value(const EopTable& table, const UtcEpoch& epoch, con
   j["interpolation"] = "linear (x_p, y_p, UT1-TAI) between daily rows";
   j["rows_mjd"] = {s.row_mjd[0], s.row_mjd[1]};
   j["rows_line"] = {s.row_line[0], s.row_line[1]};
+  j["warnings"] = eop_warnings(table, s);
   return j;
 }
 
 std::string eop_json(const EopTable& table, const UtcEpoch& epoch, const EopSample& s) {
-  return detail::eop_value(table, epoch, s).dump(2);
+  return detail::document(detail::eop_value(table, epoch, s));
 }
 
 std::string eop_table(const EopTable& table, const UtcEpoch& epoch, const EopSample& s) {
@@ -78,21 +80,26 @@ std::string reduce_json(const ReduceResult& res) {
   j["azimuth_ctp_sigma_arcsec"] = un.ctp_sigma_rad / u::arcsec;
   j["azimuth_geodetic_sigma_arcsec"] = opt_arcsec(un.geodetic_sigma_rad);
   j["azimuth_grid_sigma_arcsec"] = opt_arcsec(un.grid_sigma_rad);
-  if (prep.calibration) {
-    j["instrument_constant_arcsec"] = prep.calibration->constant_rad / u::arcsec;
-    j["instrument_constant_sigma_arcsec"] = prep.calibration->sigma_rad / u::arcsec;
-    j["calibration_file"] = prep.calibration->source;
-  }
+  const detail::json null;
+  j["instrument_constant_arcsec"] = prep.calibration ? detail::json(prep.calibration->constant_rad / u::arcsec) : null;
+  j["instrument_constant_sigma_arcsec"] =
+      prep.calibration ? detail::json(prep.calibration->sigma_rad / u::arcsec) : null;
+  j["calibration_file"] = prep.calibration ? detail::json(prep.calibration->source) : null;
   j["latitude_instantaneous_deg"] = res.latitude_deg;
   j["longitude_instantaneous_deg"] = res.longitude_deg;
   j["xp_arcsec"] = in.polar_motion.xp_rad / u::arcsec;
   j["yp_arcsec"] = in.polar_motion.yp_rad / u::arcsec;
   j["polar_motion_source"] = fixed ? "fixed" : "eop";
-  if (prep.eop) j["eop"] = detail::eop_value(*prep.eop->table, prep.eop->epoch, prep.eop->sample);
+  j["eop"] = prep.eop ? detail::eop_value(*prep.eop->table, prep.eop->epoch, prep.eop->sample) : null;
   j["azimuth_ctp_deg"] = r.ctp.azimuth_rad / u::deg;
   j["latitude_ctp_deg"] = r.ctp.latitude_rad / u::deg;
   j["longitude_ctp_deg"] = r.ctp.longitude_rad / u::deg;
   j["polar_motion_correction_arcsec"] = r.polar_motion_correction_rad / u::arcsec;
+  for (const char* k :
+       {"xi_arcsec", "eta_arcsec", "zenith_deg", "azimuth_geodetic_deg", "latitude_geodetic_deg",
+        "longitude_geodetic_deg", "laplace_correction_arcsec", "grid", "azimuth_grid_deg", "convergence_deg",
+        "easting_m", "northing_m", "scale_factor", "arc_to_chord_arcsec", "chord_bearing_deg"})
+    j[k] = null;  // filled below when the stage was asked for
   if (r.geodetic) {
     j["xi_arcsec"] = in.deflection->xi_rad / u::arcsec;
     j["eta_arcsec"] = in.deflection->eta_rad / u::arcsec;
@@ -114,7 +121,8 @@ std::string reduce_json(const ReduceResult& res) {
       j["chord_bearing_deg"] = (r.grid->azimuth_rad + *t_minus_T) / u::deg;
     }
   }
-  return j.dump(2);
+  j["warnings"] = prep.warnings;
+  return detail::document(std::move(j));
 }
 
 std::string reduce_table(const ReduceResult& res) {
@@ -170,24 +178,24 @@ std::string calibration_json(const std::string& file, const CalibrationResult& r
   j["reference"] = r.reference;
   j["n"] = r.n;
   j["instrument_constant_arcsec"] = r.headline_constant_rad / u::arcsec;
-  j["sigma_arcsec"] = r.sigma_rad / u::arcsec;
+  j["instrument_constant_sigma_arcsec"] = r.sigma_rad / u::arcsec;
   j["sigma_basis"] = r.sigma_basis;
   j["student_t_factor"] = r.student_t_factor;
   j["constant_arcsec"] = r.constant_rad / u::arcsec;
   j["std_dev_arcsec"] = r.std_dev_rad / u::arcsec;
   j["std_error_arcsec"] = r.std_error_rad / u::arcsec;
-  if (r.weighted) {
-    j["weighted_constant_arcsec"] = r.weighted_constant_rad / u::arcsec;
-    j["weighted_internal_error_arcsec"] = r.weighted_internal_error_rad / u::arcsec;
-    j["weighted_external_error_arcsec"] = r.weighted_external_error_rad / u::arcsec;
-    j["chi2"] = r.chi2;
-    j["dof"] = r.dof;
-    j["reduced_chi2"] = r.chi2 / r.dof;
-  }
+  // Without a sigma per observation there is no weighted solution: its keys are null.
+  auto w = [&](double v) { return r.weighted ? detail::json(v) : detail::json(nullptr); };
+  j["weighted_constant_arcsec"] = w(r.weighted_constant_rad / u::arcsec);
+  j["weighted_internal_error_arcsec"] = w(r.weighted_internal_error_rad / u::arcsec);
+  j["weighted_external_error_arcsec"] = w(r.weighted_external_error_rad / u::arcsec);
+  j["chi2"] = w(r.chi2);
+  j["dof"] = r.weighted ? detail::json(r.dof) : detail::json(nullptr);
+  j["reduced_chi2"] = w(r.weighted ? r.chi2 / r.dof : 0.0);
   detail::json res = detail::json::array();
   for (double v : r.residual_rad) res.push_back(v / u::arcsec);
   j["residuals_arcsec"] = res;
-  return j.dump(2);
+  return detail::document(std::move(j));
 }
 
 std::string calibration_table(const CalibrationInput& in, const CalibrationResult& r, const std::string& written) {

@@ -54,26 +54,26 @@ std::string budget_json(const Scenario& sc, const NoiseBudget& nb, const FirstOr
     c["sigma_arcsec"] = t.sigma_rad / u::arcsec;
     c["variance_arcsec2"] = t.variance_rad2 / arcsec2;
     c["description"] = describe(sc, t.name);
-    if (t.report_formula_variance_rad2)
-      c["report_formula_variance_arcsec2"] = *t.report_formula_variance_rad2 / arcsec2;
-    if (t.report_printed_variance_arcsec2) c["report_printed_variance_arcsec2"] = *t.report_printed_variance_arcsec2;
+    c["report_formula_variance_arcsec2"] = detail::optional_scaled(t.report_formula_variance_rad2, arcsec2);
+    c["report_printed_variance_arcsec2"] = detail::optional_scaled(t.report_printed_variance_arcsec2, 1.0);
     comps[t.name] = c;
   }
   j["components"] = comps;
   j["random_total_variance_arcsec2"] = nb.random_total_variance_rad2 / arcsec2;
   j["random_total_sigma_arcsec"] = nb.random_total_sigma_rad / u::arcsec;
-  if (nb.noise_free_error_rad) {
-    j["deterministic"] = {{"noise_free_error_arcsec", *nb.noise_free_error_rad / u::arcsec}};
-  } else {
-    j["deterministic"] = {{"e1_arcsec", fb.e1_rad / u::arcsec},
-                          {"e3_arcsec", fb.e3_rad / u::arcsec},
-                          {"e4_arcsec", fb.e4_rad / u::arcsec},
-                          {"e5_arcsec", fb.e5_rad / u::arcsec},
-                          {"total_first_order_arcsec", fb.total_rad / u::arcsec}};
-  }
+  // The report's four positions: e1, e3, e4, e5 and their sum (the same deterministic_first_order
+  // as simulate's); other schedules: the estimator's noise-free error from the exact simulation.
+  const bool first_order = !nb.noise_free_error_rad;
+  auto fo = [&](double v) { return first_order ? json(v / u::arcsec) : json(nullptr); };
+  j["deterministic"] = {{"e1_arcsec", fo(fb.e1_rad)},
+                        {"e3_arcsec", fo(fb.e3_rad)},
+                        {"e4_arcsec", fo(fb.e4_rad)},
+                        {"e5_arcsec", fo(fb.e5_rad)},
+                        {"deterministic_first_order_arcsec", fo(fb.e1_rad + fb.e3_rad + fb.e4_rad + fb.e5_rad)},
+                        {"noise_free_error_arcsec", detail::optional_scaled(nb.noise_free_error_rad, u::arcsec)}};
   j["total_rss_arcsec"] = total_rss(nb, fb) / u::arcsec;
   if (eb) detail::add_error_budget(j, *eb);
-  return j.dump(2);
+  return detail::document(std::move(j));
 }
 
 std::string budget_table(const Scenario& sc, const NoiseBudget& nb, const FirstOrderBudget& fb) {
@@ -132,17 +132,17 @@ std::string montecarlo_json(const Scenario& sc, const MonteCarloResult& r) {
   j["method"] = to_string(r.method);
   j["estimator"] = to_string(r.estimator);
   j["confidence"] = r.confidence;
-  j["deterministic_error_arcsec"] = r.deterministic_error_rad / u::arcsec;
+  j["noise_free_error_arcsec"] = r.deterministic_error_rad / u::arcsec;
   j["error_mean_arcsec"] = r.error_mean_rad / u::arcsec;
   j["error_mean_ci_arcsec"] = {r.error_mean_ci_rad.lo / u::arcsec, r.error_mean_ci_rad.hi / u::arcsec};
   j["error_variance_arcsec2"] = r.error_variance_rad2 / arcsec2;
   j["error_variance_ci_arcsec2"] = {r.error_variance_ci_rad2.lo / arcsec2, r.error_variance_ci_rad2.hi / arcsec2};
   j["error_sigma_arcsec"] = std::sqrt(r.error_variance_rad2) / u::arcsec;
-  j["exact_variance_arcsec2"] = r.exact_variance_rad2 / arcsec2;
-  j["exact_sigma_arcsec"] = std::sqrt(r.exact_variance_rad2) / u::arcsec;
+  j["random_total_variance_arcsec2"] = r.exact_variance_rad2 / arcsec2;
+  j["random_total_sigma_arcsec"] = std::sqrt(r.exact_variance_rad2) / u::arcsec;
   j["elapsed_s"] = r.elapsed_s;
   j["sequences_per_s"] = static_cast<double>(r.trials) / r.elapsed_s;
-  return j.dump(2);
+  return detail::document(std::move(j));
 }
 
 std::string montecarlo_table(const Scenario& sc, const MonteCarloResult& r) {

@@ -1,5 +1,10 @@
 #include "meridian/report/output.hpp"
 
+#include <cmath>
+
+#include "meridian/version.hpp"
+#include "report/detail/json.hpp"
+
 namespace meridian::inline report {
 
 std::string warning_lines(const std::vector<std::string>& warnings) {
@@ -18,6 +23,24 @@ std::string warning_lines(const std::vector<std::string>& warnings) {
     }
   }
   return out;
+}
+
+namespace {
+// -0.0 prints as "-0.0": a zero is written unsigned.
+void unsign_zeros(detail::json& j) {
+  if (j.is_number_float()) {
+    if (j.get<double>() == 0.0) j = 0.0;
+  } else if (j.is_structured()) {
+    for (auto& x : j) unsign_zeros(x);
+  }
+}
+}  // namespace
+
+std::string detail::document(json j, int indent) {
+  unsign_zeros(j);
+  j["meridian_version"] = version_string;
+  j["schema_version"] = json_schema_version;
+  return j.dump(indent);
 }
 
 }  // namespace meridian::inline report

@@ -1,9 +1,11 @@
 #include "meridian/report/run_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
 #include "meridian/io/atomic_file.hpp"
+#include "meridian/io/text_width.hpp"
 #include "meridian/core/units.hpp"
 #include "report/detail/json.hpp"
 
@@ -15,12 +17,13 @@ std::string run_json(const Scenario& sc, const GyrocompassRun& run, std::optiona
   using detail::json;
   json j;
   j["scenario"] = sc.source;
-  if (!sc.name.empty()) j["name"] = sc.name;
+  j["name"] = sc.name.empty() ? json(nullptr) : json(sc.name);
   j["latitude_deg"] = sc.site.latitude_rad / u::deg;
   j["longitude_deg"] = sc.site.longitude_rad / u::deg;
   j["latitude_used_deg"] = sc.site.latitude_used_rad / u::deg;
-  j["polar_motion_x_arcsec"] = sc.earth.xp_rad / u::arcsec;
-  j["polar_motion_y_arcsec"] = sc.earth.yp_rad / u::arcsec;
+  j["xp_arcsec"] = sc.earth.xp_rad / u::arcsec;
+  j["yp_arcsec"] = sc.earth.yp_rad / u::arcsec;
+  j["earth_orientation"] = nullptr;
   if (!sc.earth_orientation.epoch_utc.empty())
     j["earth_orientation"] = {{"epoch_utc", sc.earth_orientation.epoch_utc},
                               {"eop_file", sc.earth_orientation.eop_file},
@@ -47,26 +50,34 @@ std::string run_json(const Scenario& sc, const GyrocompassRun& run, std::optiona
     j["error_arcsec"] = run.error_linear_rad / u::arcsec;
     j["error_exact_arcsec"] = run.error_exact_rad / u::arcsec;
   } else {
+    j["W_rad_s"] = nullptr;
     j["azimuth_estimate_arcsec"] = nullptr;
     j["azimuth_estimate_exact_arcsec"] = nullptr;
     j["error_arcsec"] = nullptr;
     j["error_exact_arcsec"] = nullptr;
   }
+  // The report's first-order budget (design/budget.hpp) applies to its four positions only.
+  // total_first_order = e1 + e2 + e3 + e4 + e5 with e2 the realised drift term (0 without noise);
+  // deterministic_first_order = e1 + e3 + e4 + e5, as in `budget` (docs/json.md).
   const FirstOrderBudget& b = run.budget;
-  j["budget"] = {{"e1_arcsec", b.e1_rad / u::arcsec},
-                 {"e2_arcsec", b.e2_rad / u::arcsec},
-                 {"e3_arcsec", b.e3_rad / u::arcsec},
-                 {"e3_geometric_arcsec", b.e3_geometric_rad / u::arcsec},
-                 {"e3_pendulous_arcsec", b.e3_pendulous_rad / u::arcsec},
-                 {"e4_arcsec", b.e4_rad / u::arcsec},
-                 {"e5_arcsec", b.e5_rad / u::arcsec},
-                 {"total_first_order_arcsec", b.total_rad / u::arcsec}};
-  if (run.estimate) j["budget"]["second_order_residual_arcsec"] = (run.error_linear_rad - b.total_rad) / u::arcsec;
-  j["budget"]["e2_sigma_arcsec"] = run.e2_sigma_rad ? json(*run.e2_sigma_rad / u::arcsec) : json(nullptr);
+  j["budget"] = nullptr;
+  if (run.estimate) {
+    j["budget"] = {{"e1_arcsec", b.e1_rad / u::arcsec},
+                   {"e2_arcsec", run.e2_realised_rad ? json(*run.e2_realised_rad / u::arcsec) : json(nullptr)},
+                   {"e3_arcsec", b.e3_rad / u::arcsec},
+                   {"e3_geometric_arcsec", b.e3_geometric_rad / u::arcsec},
+                   {"e3_pendulous_arcsec", b.e3_pendulous_rad / u::arcsec},
+                   {"e4_arcsec", b.e4_rad / u::arcsec},
+                   {"e5_arcsec", b.e5_rad / u::arcsec},
+                   {"total_first_order_arcsec", b.total_rad / u::arcsec},
+                   {"deterministic_first_order_arcsec", (b.e1_rad + b.e3_rad + b.e4_rad + b.e5_rad) / u::arcsec},
+                   {"second_order_residual_arcsec", (run.error_linear_rad - b.total_rad) / u::arcsec},
+                   {"e2_sigma_arcsec", run.e2_sigma_rad ? json(*run.e2_sigma_rad / u::arcsec) : json(nullptr)}};
+  }
   j["noise_drawn"] = run.e2_realised_rad.has_value();
   j["seed"] = seed ? json(*seed) : json(nullptr);
   j["warnings"] = run.warnings;
-  return j.dump(2);
+  return detail::document(std::move(j));
 }
 
 std::string run_table(const Scenario& sc, const GyrocompassRun& run, std::optional<std::uint64_t> seed) {
@@ -96,11 +107,15 @@ std::string run_table(const Scenario& sc, const GyrocompassRun& run, std::option
   line(fmt::format("schedule: {}, {} positions, slew {:g} s, {:g} Hz, T = {:g} s (estimate refers to t = {:g} s)",
                    sch.preset, sch.size(), sch.slew_s, sch.sample_rate_hz, sch.total_s(), sch.midpoint_s()));
   line("");
-  line(" pos  IRA ORA SRA     start_s    end_s   samples   indicated rate °/h      meru");
+  std::size_t label_width = 12;  // "+E +D +N"; a table position "+N +E +D @ 315 deg" is wider
+  for (const Triad& t : sch.positions) label_width = std::max(label_width, display_width(t.label));
+  line(" pos  " + pad_right("IRA ORA SRA", label_width) +
+       "   start_s    end_s   samples   indicated rate °/h      meru");
   for (std::size_t k = 0; k < sch.size(); ++k) {
     const double w = run.sim.position_rates_rad_s[k];
-    line(fmt::format(" {:>3}  {:<12} {:>9.1f} {:>8.1f} {:>9}   {:>+18.12f} {:>+10.4f}", k + 1, sch.positions[k].label,
-                     sch.start_s(k), sch.end_s(k), sch.samples_in(k), w / u::deg_per_h, w / u::meru));
+    line(fmt::format(" {:>3}  {} {:>9.1f} {:>8.1f} {:>9}   {:>+18.12f} {:>+10.4f}", k + 1,
+                     pad_right(sch.positions[k].label, label_width), sch.start_s(k), sch.end_s(k), sch.samples_in(k),
+                     w / u::deg_per_h, w / u::meru));
   }
   line("");
   if (run.estimate) {
@@ -113,6 +128,11 @@ std::string run_table(const Scenario& sc, const GyrocompassRun& run, std::option
                      e.azimuth_exact_rad / u::arcsec, run.error_exact_rad / u::arcsec));
   }
   line("");
+  if (!run.estimate) {
+    line("error budget, first order: the report's e1..e5 apply to its four positions only (`meridian budget` gives");
+    line("this schedule's budget, `meridian solve` its least-squares azimuth)");
+    return o;
+  }
   const FirstOrderBudget& b = run.budget;
   line("error budget, first order (Rhoades 1972 Sec. 2, corrected; estimate − truth)   arcsec");
   line(fmt::format("  e1  East tilt rate     −sec L ε̇_E / W_z                      {:>+12.6f}", b.e1_rad / u::arcsec));

@@ -38,13 +38,15 @@ void detail::add_heading(json& j, const HeadingHistory& h) {
     sig.push_back(h.heading_sigma_rad[k] / u::deg);
   }
   j["heading_t0_s"] = h.t_s.empty() ? json(nullptr) : json(h.t_s.front());
-  j["heading_interval_s"] = h.interval_s;
+  j["heading_interval_s"] = h.interval_s > 0 ? json(h.interval_s) : json(nullptr);  // one heading: none
   j["heading_deg"] = deg;
   j["heading_sigma_deg"] = sig;
 }
 
+// Every key is present for every method; one that does not apply to the method is null (docs/json.md).
 std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const HeadingHistory* heading) {
   json j;
+  const json null;
   j["log"] = ctx.log;
   j["method"] = s.method;
   j["schedule"] = ctx.schedule;
@@ -53,15 +55,14 @@ std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const 
   j["azimuth_deg"] = s.azimuth_rad / u::deg;
   j["azimuth_arcsec"] = wrap_pi(s.azimuth_rad) / u::arcsec;
   const double sig = primary_sigma(s);
-  j["sigma_deg"] = std::isfinite(sig) ? json(sig / u::deg) : json(nullptr);
-  j["sigma_arcsec"] = std::isfinite(sig) ? json(sig / u::arcsec) : json(nullptr);
+  j["sigma_deg"] = std::isfinite(sig) ? json(sig / u::deg) : null;
+  j["sigma_arcsec"] = std::isfinite(sig) ? json(sig / u::arcsec) : null;
   j["sigma_basis"] = sigma_basis(s);
-  j["noise_model"] = ctx.noise_source.empty() ? json(nullptr) : json(ctx.noise_source);
-  j["sigma_residual_arcsec"] =
-      std::isfinite(s.sigma_residual_rad) ? json(s.sigma_residual_rad / u::arcsec) : json(nullptr);
+  j["noise_model"] = ctx.noise_source.empty() ? null : json(ctx.noise_source);
+  j["sigma_residual_arcsec"] = std::isfinite(s.sigma_residual_rad) ? json(s.sigma_residual_rad / u::arcsec) : null;
   j["sigma_model_arcsec"] = opt_arcsec(s.sigma_model_rad);
   j["sigma_bias_arcsec"] = opt_arcsec(s.sigma_bias_rad);
-  j["crb_arcsec"] = opt_arcsec(s.crb_rad);
+  j["crb_sigma_arcsec"] = opt_arcsec(s.crb_rad);
   j["report_difference_azimuth_arcsec"] = opt_arcsec(s.report_difference_azimuth_rad);
   j["report_difference_sigma_arcsec"] = opt_arcsec(s.report_difference_sigma_rad);
   j["epoch_s"] = s.epoch_s;
@@ -69,26 +70,39 @@ std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const 
   j["t_last_s"] = s.t_last_s;
   j["samples_used"] = s.samples_used;
   j["rows_read"] = s.rows_read;
-  j["chi2"] = s.chi2;
-  j["dof"] = s.dof;
-  j["chi2_basis"] = s.chi2_basis;
+  // strapdown and carousel have no chi-square ("n/a (...)" basis, 0 dof): null, not 0.
+  const bool chi2 = s.dof > 0 && s.chi2_basis.rfind("n/a", 0) != 0;
+  j["chi2"] = chi2 ? json(s.chi2) : null;
+  j["dof"] = chi2 ? json(s.dof) : null;
+  j["chi2_basis"] = chi2 ? json(s.chi2_basis) : null;
+  const bool pm = s.polar_motion_source != "none";
   j["reductions"] = {
-      {"azimuth_astronomic_instantaneous_deg", s.reductions.azimuth_astronomic_instantaneous_rad / u::deg},
-      {"azimuth_astronomic_conventional_deg", opt_deg(s.reductions.azimuth_astronomic_conventional_rad)},
+      {"azimuth_instantaneous_deg", s.reductions.azimuth_astronomic_instantaneous_rad / u::deg},
+      {"azimuth_ctp_deg", opt_deg(s.reductions.azimuth_astronomic_conventional_rad)},
       {"azimuth_geodetic_deg", opt_deg(s.reductions.azimuth_geodetic_rad)},
       {"azimuth_grid_deg", opt_deg(s.reductions.azimuth_grid_rad)},
       {"azimuth_ctp_sigma_arcsec", opt_arcsec(s.reductions.sigma_conventional_rad)},
       {"azimuth_geodetic_sigma_arcsec", opt_arcsec(s.reductions.sigma_geodetic_rad)},
       {"azimuth_grid_sigma_arcsec", opt_arcsec(s.reductions.sigma_grid_rad)},
       {"instrument_constant_arcsec", opt_arcsec(s.reductions.instrument_constant_rad)},
-      {"sigma_calibration_arcsec", opt_arcsec(s.sigma_calibration_rad)},
+      {"instrument_constant_sigma_arcsec", opt_arcsec(s.sigma_calibration_rad)},
+      {"calibration_file", s.reductions.instrument_constant_rad ? json(s.reductions.calibration_source) : null},
       {"polar_motion_source", s.polar_motion_source},
-      {"xp_arcsec", s.xp_rad / u::arcsec},
-      {"yp_arcsec", s.yp_rad / u::arcsec}};
-  if (is_strapdown(s)) {
-    j["pitch_deg"] = *s.pitch_rad / u::deg;
-    j["roll_deg"] = *s.roll_rad / u::deg;
-    j["implied_latitude_deg"] = opt_deg(s.implied_latitude_rad);
+      {"xp_arcsec", pm ? json(s.xp_rad / u::arcsec) : null},
+      {"yp_arcsec", pm ? json(s.yp_rad / u::arcsec) : null}};
+  const bool strapdown = is_strapdown(s);
+  j["pitch_deg"] = strapdown ? json(*s.pitch_rad / u::deg) : null;
+  j["roll_deg"] = strapdown ? json(*s.roll_rad / u::deg) : null;
+  j["implied_latitude_deg"] = strapdown ? opt_deg(s.implied_latitude_rad) : null;
+  j["mean_rate_frd_dph"] = null;
+  j["mean_force_frd_m_s2"] = null;
+  j["tilt_rate_frd_arcsec_per_h"] = null;
+  j["parameters"] = null;
+  j["sample_sigma_dph"] = null;
+  j["white_noise_arw_dpsh"] = null;
+  j["positions"] = null;
+  j["angle_bins"] = null;
+  if (strapdown) {
     j["mean_rate_frd_dph"] = {s.mean_rate_b_rad_s->x() / u::deg_per_h, s.mean_rate_b_rad_s->y() / u::deg_per_h,
                               s.mean_rate_b_rad_s->z() / u::deg_per_h};
     j["mean_force_frd_m_s2"] = {s.mean_force_b_m_s2->x(), s.mean_force_b_m_s2->y(), s.mean_force_b_m_s2->z()};
@@ -97,9 +111,10 @@ std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const 
                                          s.tilt_rate_b_rad_s->y() / u::arcsec_per_h,
                                          s.tilt_rate_b_rad_s->z() / u::arcsec_per_h};
   } else {
-    j["pitch_deg"] = nullptr;
-    j["roll_deg"] = nullptr;
-    json p = json::object();
+    json p = {{"bias_dph", null},
+              {"drift_dph_per_h", null},
+              {"pendulosity_sra_meru_per_g", null},
+              {"pendulosity_ira_meru_per_g", null}};
     for (std::size_t k = 0; k < s.parameter_names.size(); ++k) {
       const std::string& n = s.parameter_names[k];
       const double v = s.parameters(static_cast<Eigen::Index>(k));
@@ -133,7 +148,7 @@ std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const 
                      {"tilt_correction_meru", d.tilt_correction_rad_s / u::meru}});
     j[s.method == "carousel" ? "angle_bins" : "positions"] = pos;
   }
-  if (s.horizontal_rate_ratio) j["horizontal_rate_ratio"] = *s.horizontal_rate_ratio;
+  j["horizontal_rate_ratio"] = s.horizontal_rate_ratio ? json(*s.horizontal_rate_ratio) : null;
   json dist = json::array();
   for (const auto& d : s.disturbances)
     dist.push_back({{"t_start_s", d.t_start_s},
@@ -145,8 +160,9 @@ std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const 
                     {"channel", d.channel}});
   j["disturbances"] = dist;
   j["warnings"] = s.warnings;
+  j["heading_t0_s"] = j["heading_interval_s"] = j["heading_deg"] = j["heading_sigma_deg"] = null;
   if (heading) detail::add_heading(j, *heading);
-  return j.dump(2);
+  return detail::document(std::move(j));
 }
 
 std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s) {

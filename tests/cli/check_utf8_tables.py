@@ -13,7 +13,8 @@ import cli_runs  # noqa: E402
 meridian, src = os.path.abspath(os.environ["MERIDIAN"]), os.path.abspath(sys.argv[1])
 fails, n = [], 0
 with tempfile.TemporaryDirectory() as tmp:
-    todo = list(cli_runs.runs(src))
+    cli_runs.setup(meridian, src, tmp)
+    todo = list(cli_runs.runs(src, tmp))
     subs = subprocess.run([meridian, "--help"], capture_output=True, text=True, check=True).stdout
     for name in sorted({c for c, _, _ in todo} | {"reproduce", "simulate-imu", "completion"}):
         todo.append((name, ["--help"], 0))

@@ -5,8 +5,20 @@ import os
 import subprocess
 
 
-def runs(src):
-    """Runs for the source tree `src` (paths into tests/cli/data and examples/)."""
+def setup(meridian, src, tmp):
+    """Writes the inputs the runs need that are not checked in (into the scratch folder tmp)."""
+    gm = os.path.join(src, "tests", "cli", "data", "gm_static.toml")
+    subprocess.run([meridian, "simulate", gm, "--log", os.path.join(tmp, "gm.csv")], check=True,
+                   capture_output=True)
+    # a strapdown record with a bump at 300 s: solve reports disturbances
+    subprocess.run([meridian, "simulate-imu", os.path.join(tmp, "bump.csv"), "--latitude-deg", "34", "--duration-s",
+                    "600", "--sample-rate-hz", "10", "--arw-dpsh", "0.002", "--vrw-m-s-sqrt-h", "0.01", "--bump-at-s",
+                    "300", "--bump-tilt-deg", "0.5", "0.3", "0", "--seed", "3"], check=True, capture_output=True)
+
+
+def runs(src, tmp):
+    """Runs for the source tree `src` (paths into tests/cli/data and examples/) and the scratch
+    folder `tmp` that setup() filled."""
     d = os.path.join(src, "tests", "cli", "data")
     ex = os.path.join(src, "examples")
     data = lambda f: os.path.join(d, f)
@@ -33,11 +45,13 @@ def runs(src):
         ("solve", [data("four.csv"), "--schedule", "four-position", "--latitude-deg", "45"], 0),
         ("solve", [data("four.csv"), "--scenario", os.path.join(ex, "rhoades-production-45.toml"), "--fit-drift"], 0),
         ("solve", [data("carousel.csv"), "--carousel", "--latitude-deg", "45", "--longitude-deg", "10"], 0),
-        ("solve", imu + ["--longitude-deg", "108.9", "--compensate-tilt-rate"] + reduce_full
+        ("solve", imu + ["--longitude-deg", "108.9", "--compensate-tilt-rate", "--gyro-bias-sigma-dph", "0.01",
+                         "--accel-bias-sigma-ug", "100"] + reduce_full
          + ["--calibration", data("instrument_calibration.toml")], 0),
         ("solve", imu + ["--method", "kalman", "--arw-dpsh", "0.005", "--vrw-m-s-sqrt-h", "0.01",
                          "--heading-interval-s", "300", "--gyro-bias-sigma-dph", "0.01"], 0),
         ("solve", imu + ["--longitude-deg", "108.9", "--eop", "builtin", "--at", "2026-09-01T00:00:00Z"], 0),
+        ("solve", [os.path.join(tmp, "bump.csv"), "--strapdown", "--latitude-deg", "34", "--exclude-disturbed"], 0),
         ("eop", ["builtin", "--at", "2020-01-01T00:00:00Z"], 0),
         ("eop", [os.path.join(src, "data", "eop", "eopc04_IAU2000.2019-2022"), "--at", "2020-01-01T12:00:00Z"], 0),
         ("reduce", ["--azimuth-deg", "30", "--latitude-deg", "45", "--longitude-deg", "-71", "--xp-arcsec", "0.1",
@@ -50,6 +64,8 @@ def runs(src):
         ("calibrate", [data("calibration_unweighted.toml")], 0),
         ("allan", [data("allan_nbs14_1000.csv"), "--rate-hz", "1", "--estimators", "oadev,mdev,theo1,mtie",
                    "--gm-terms", "1"], 0),
+        ("allan", [os.path.join(tmp, "gm.csv"), "--column", "rate_rad_s", "--rate-hz", "10", "--gm-terms", "1"], 0),
+        ("allan", [os.path.join(tmp, "gm.csv"), "--column", "rate_rad_s", "--rate-hz", "10", "--taus", "1"], 0),
         ("allan", [data("allan_nbs14_phase.txt"), "--input", "angle", "--rate-hz", "1", "--taus", "1,2",
                    "--estimators", "adev,tdev,totdev"], 0),
     ]

@@ -46,7 +46,7 @@ meridian_cli_test(solve_bad_short --exit 1 --stderr "bad_short.csv:17: the log e
 meridian_cli_test(budget_table --stdout "gauss_markov \\(production\\)" --stdout "report's own formula N T/16" --stdout "report's printed table value" --stdout "random total" -- budget ${CLI_DATA}/noise_mixed.toml)
 meridian_cli_test(budget_json --json-key random_total_sigma_arcsec --json-key random_total_variance_arcsec2 --json-key components --json-key total_rss_arcsec -- budget ${CLI_DATA}/noise_mixed.toml --json)
 meridian_cli_test(budget_bad_key --exit 1 --stderr "noise_bad_key.toml:7: key 'gyro.noise.gauss_markov.correlation_time_hours': unknown key" -- budget ${CLI_DATA}/noise_bad_key.toml)
-meridian_cli_test(montecarlo_json --json-key trials --json-key seed --json-key error_mean_arcsec --json-key error_variance_arcsec2 --json-key error_variance_ci_arcsec2 --json-key exact_variance_arcsec2 -- montecarlo ${CLI_DATA}/noise_mixed.toml --trials 200 --seed 3 --threads 2 --json)
+meridian_cli_test(montecarlo_json --json-key trials --json-key seed --json-key error_mean_arcsec --json-key error_variance_arcsec2 --json-key error_variance_ci_arcsec2 --json-key random_total_variance_arcsec2 -- montecarlo ${CLI_DATA}/noise_mixed.toml --trials 200 --seed 3 --threads 2 --json)
 meridian_cli_test(montecarlo_dwell_means_table --stdout "exact variance" --stdout "chi-square" -- montecarlo ${CLI_DATA}/noise_mixed.toml --trials 10000 --seed 3 --method dwell-means)
 meridian_cli_test(montecarlo_bad_method --exit 2 --stderr "method" -- montecarlo ${CLI_DATA}/noise_mixed.toml --trials 10 --seed 1 --method fast)
 meridian_cli_test(montecarlo_bad_key --exit 1 --stderr "noise_bad_key.toml:7: key 'gyro.noise.gauss_markov.correlation_time_hours'" -- montecarlo ${CLI_DATA}/noise_bad_key.toml --trials 10 --seed 1)
@@ -86,7 +86,7 @@ meridian_cli_test(budget_dominant --json-key dominant_term --json-key total_rss_
 foreach(ex rhoades-production-45 rhoades-state-of-the-art-45 rhoades-future-45 fog-north-finder mems-north-finder high-latitude-70n)
   meridian_cli_test(example_${ex}_simulate --json-key error_arcsec -- simulate ${PROJECT_SOURCE_DIR}/examples/${ex}.toml --json)
   meridian_cli_test(example_${ex}_budget --json-key dominant_term -- budget ${PROJECT_SOURCE_DIR}/examples/${ex}.toml --json)
-  meridian_cli_test(example_${ex}_montecarlo --json-key exact_variance_arcsec2
+  meridian_cli_test(example_${ex}_montecarlo --json-key random_total_variance_arcsec2
     -- montecarlo ${PROJECT_SOURCE_DIR}/examples/${ex}.toml --trials 200 --seed 7 --method dwell-means --json)
 endforeach()
 # meridian allan (issue 5): NBS14 published values (NIST SP 1065 Sec. 12), JSON, plot, noise block, bad input.
@@ -120,7 +120,7 @@ meridian_cli_test(solve_no_latitude --exit 1 --stderr "give the site latitude" -
 meridian_cli_test(solve_strapdown_plot --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_plot_sd --exists imu.svg -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from 600 --to 1800 --plot imu.svg)
 meridian_cli_test(solve_carousel --json-key angle_bins --stdout "\"azimuth_deg\": 69\\." --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_car --exists car.svg -- solve ${CLI_DATA}/carousel.csv --carousel --latitude-deg 45 --json --plot car.svg)
 # solve reports the reduction chain side by side when its inputs are given (issue 4 wired into issue 7).
-meridian_cli_test(solve_reductions --stdout "\"azimuth_astronomic_conventional_deg\": (199|200)" --stdout "\"azimuth_geodetic_deg\": (199|200)"
+meridian_cli_test(solve_reductions --stdout "\"azimuth_ctp_deg\": (199|200)" --stdout "\"azimuth_geodetic_deg\": (199|200)"
   --stdout "\"azimuth_grid_deg\": (19|20)" --stdout "\"polar_motion_source\": \"fixed\""
   -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFU --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800
      --xp-arcsec 0.2 --yp-arcsec 0.3 --xi-arcsec 3 --eta-arcsec -5 --utm --json)
@@ -230,3 +230,14 @@ meridian_cli_test(simulate_misspelled_required_key --exit 1
 # Every command's table, --help and stderr is valid UTF-8 (tables pad and truncate by display width).
 add_test(NAME cli.tables_utf8 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_utf8_tables.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.tables_utf8 PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
+# docs/json.md is the schema of every command's --json (keys, types, nulls, version keys).
+add_test(NAME cli.json_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_json_schema.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.json_schema PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
+# Not applicable is null, never 0: strapdown has no chi-square, a noise-free run no realised e2.
+meridian_cli_test(json_strapdown_chi2_null --stdout "\"chi2\": null" --stdout "\"dof\": null" --stdout "\"positions\": null"
+  --stdout "\"schema_version\": 1" --stdout "\"meridian_version\": \"[0-9]+\\.[0-9]+\\.[0-9]+\""
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from 600 --to 1800 --json)
+meridian_cli_test(json_simulate_no_noise_e2_null --stdout "\"e2_arcsec\": null" --stdout "\"seed\": null"
+  --stdout "\"deterministic_first_order_arcsec\"" -- simulate ${CLI_DATA}/noise_mixed.toml --no-noise --json)
+meridian_cli_test(json_reduce_no_grid_null --stdout "\"grid\": null" --stdout "\"eop\": null" --stdout "\"warnings\": \\[\\]"
+  -- reduce --azimuth-deg 30 --latitude-deg 45 --longitude-deg -71 --xp-arcsec 0.1 --yp-arcsec 0.3 --json)

@@ -98,7 +98,7 @@ def test_montecarlo_matches_cli(cli):
     path = EXAMPLES / "rhoades-production-45.toml"
     j = run_json(cli, "montecarlo", path, "--trials", 2000, "--seed", 5, "--method", "dwell-means")
     r = meridian.montecarlo(path, trials=2000, seed=5, method="dwell-means", threads=2)
-    for k in ["error_mean_arcsec", "error_sigma_arcsec", "exact_sigma_arcsec", "deterministic_error_arcsec"]:
+    for k in ["error_mean_arcsec", "error_sigma_arcsec", "random_total_sigma_arcsec", "noise_free_error_arcsec"]:
         assert r[k] == pytest.approx(j[k], rel=1e-12), k
     lo, hi = r["error_sigma_ci_arcsec"]
     assert lo < r["error_sigma_arcsec"] < hi

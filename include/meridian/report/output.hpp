@@ -1,5 +1,6 @@
 #pragma once
-// What every command prints the same way: warnings, one line each on stderr with one prefix.
+// What every command prints the same way: warnings (one line each on stderr, one prefix) and the
+// version keys of every JSON object (docs/json.md).
 #include <string>
 #include <string_view>
 #include <vector>
@@ -8,6 +9,10 @@ namespace meridian::inline report {
 
 /// The prefix of every warning line (stderr); errors use "meridian: error: ".
 inline constexpr std::string_view warning_prefix = "meridian: warning: ";
+
+/// Version of the JSON schema of docs/json.md: every JSON object a command prints carries it as
+/// `schema_version`, beside `meridian_version`. Raised when a key is renamed or removed.
+inline constexpr int json_schema_version = 1;
 
 /// One line "meridian: warning: TEXT\n" per warning (a warning that already carries the prefix
 /// keeps one; a multi-line text gives one prefixed line per line).
