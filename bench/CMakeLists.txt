@@ -3,12 +3,12 @@ add_executable(bench_noise bench_noise.cpp)
 target_link_libraries(bench_noise PRIVATE meridian::meridian benchmark::benchmark)
 target_include_directories(bench_noise PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
-# Allan toolkit (issue 5): Google Benchmark program, and the raw-file runner used by compare_allan.sh.
+# Allan toolkit: Google Benchmark program, and the raw-file runner used by compare_allan.sh.
 add_executable(bench_allan bench_allan.cpp)
 target_link_libraries(bench_allan PRIVATE meridian::meridian benchmark::benchmark)
 add_executable(allan_compare allan_compare.cpp)
 target_link_libraries(allan_compare PRIVATE meridian::meridian)
-# bench_solve (issue 7): streaming solve throughput (lines/s) on generated logs.
+# bench_solve: streaming solve throughput (lines/s) on generated logs.
 add_executable(bench_solve bench_solve.cpp)
 target_link_libraries(bench_solve PRIVATE meridian::meridian benchmark::benchmark fmt::fmt)
 # bench_alignment (north on a base that moves): inertial fit and Kalman filter + smoother, epochs/s.

@@ -1,7 +1,7 @@
 // Alignment throughput (solve/alignment.hpp): IMU epochs per second of the inertial-frame fit and of
 // the Kalman filter + RTS smoother (which includes the streaming pre-integration and the inertial
 // fit it starts from), on one core, from a record in memory: 10 min at 100 Hz of a navigation-grade
-// IMU on a base swaying 1 deg at 5 s on all axes with random vibration (the scenario), and a
+// IMU on a base swaying 1 deg at 5 s on all axes with random vibration (the alignment's reference scenario), and a
 // 1-h record for the scaling. Targets (docs/alignment.md): inertial >= 2e6 epochs/s, kalman >= 2e5.
 #include <benchmark/benchmark.h>
 

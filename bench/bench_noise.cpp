@@ -1,4 +1,4 @@
-// Noise generation and Monte Carlo throughput (issue 3 targets; results in docs/performance.md).
+// Noise generation and Monte Carlo throughput (targets and results in docs/performance.md).
 //   BM_Normal                 ns per N(0,1) variate (ziggurat + xoshiro256++), the floor
 //   BM_VariatesPerSample      the variates alone of white + Gauss-Markov samples (2 per sample:
 //                             the GM state variate, and one for white + the GM mean innovation)

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Regenerates data/eop/ (the small offline EOP extract shipped with Meridian) from the verbatim IERS files
-# in ../shared/data/eop (see data/eop/SOURCE.md). Lines are copied verbatim, selected by MJD:
+# in SOURCE_DIR (see data/eop/SOURCE.md for their provenance and sha256). Lines are copied verbatim, selected by MJD:
 #   finals2000A.2018-2027 : every line of finals2000A.all with MJD >= 58119 (2018-01-01) to the end
 #   eopc04_IAU2000.2019-2022 : the 14 header lines of eopc04_IAU2000.62-now, then rows with MJD >= 58484
 #                              (2019-01-01) to the end (2022-11-29, MJD 59912)
-# Usage: scripts/make_eop_extract.sh [SOURCE_DIR]   (default: <repo>/../shared/data/eop)
+# Usage: scripts/make_eop_extract.sh SOURCE_DIR   (the folder holding finals2000A.all and eopc04_IAU2000.62-now)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-src=${1:-$repo/../shared/data/eop}
+src=${1:?usage: scripts/make_eop_extract.sh SOURCE_DIR (the folder holding finals2000A.all and eopc04_IAU2000.62-now)}
 out=$repo/data/eop
 mkdir -p "$out"
 

@@ -76,3 +76,7 @@ target_link_libraries(test_alignment PRIVATE fmt::fmt)
 # The code follows .clang-format (skipped when clang-format is missing).
 add_test(NAME architecture.format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture.format PROPERTIES SKIP_RETURN_CODE 77)
+
+# No doc, header, source or test refers to a path outside the repository or to an issue number.
+add_test(NAME architecture.no_outside_references
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_references.py ${PROJECT_SOURCE_DIR})

@@ -201,9 +201,9 @@ TEST(Alignment, NoiseFreeRecordsGiveTheTrueHeading) {
   }
 }
 
-// --- the issue's statistical test ----------------------------------------------------------------
+// --- the statistical test of the alignment's sigma ----------------------------------------------------------------
 
-// 400 seeded runs (the issue asks for >= 200; 400 halve the sampling noise of the coverage): 10 min at 100 Hz, sway 1 deg at 5 s on all three axes plus random angular and
+// 400 seeded runs (>= 200 required; 400 halve the sampling noise of the coverage): 10 min at 100 Hz, sway 1 deg at 5 s on all three axes plus random angular and
 // linear vibration, random biases drawn from their stated 1 sigma. The heading error's RMS is within
 // 25 % of the mean stated sigma and within 1.5x the static solver's sigma on a still base; 68 +- 5 %
 // of the runs fall inside +-1 sigma.

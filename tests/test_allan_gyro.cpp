@@ -1,5 +1,5 @@
 // Synthetic noise with known Allan variance, gyro parameters recovered from Meridian's own noise
-// generator (noise_model.hpp, issue 3), and the [gyro.noise] block read back by the scenario loader.
+// generator (noise_model.hpp), and the [gyro.noise] block read back by the scenario loader.
 #include <gtest/gtest.h>
 
 #include <cmath>

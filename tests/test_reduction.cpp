@@ -27,7 +27,7 @@ namespace u = units;
 
 TEST(PolarMotion, FormulaAgreesWithEraPom00AroundTheGlobe) {
   // The first-order formulas drop O(alpha^2 tan^2 P) terms: alpha = 0.6" = 2.9e-6 rad gives
-  // alpha^2 (1 + tan^2 70 deg) = 7e-11 rad = 1.4e-5" at worst at 70 deg; the issue asks for < 1e-5"
+  // alpha^2 (1 + tan^2 70 deg) = 7e-11 rad = 1.4e-5" at worst at 70 deg; the requirement is < 1e-5"
   // at sites around the globe, which holds up to |P| = 60 deg (1.8e-6"). Measured max is printed.
   const std::array<PolarMotion, 4> pms{{{0.25 * u::arcsec, 0.45 * u::arcsec},
                                         {-0.3 * u::arcsec, 0.1 * u::arcsec},

@@ -29,7 +29,7 @@ Runner register_simulate(CLI::App& app) {
   cmd->add_flag("--no-noise", o->no_noise, "ignore [gyro.noise] (noise-free run)");
   return [o]() {
     const Scenario sc = load_scenario(o->file);
-    if (sc.earth_orientation.predicted)  // [earth] epoch_utc + eop_file used an IERS prediction (issue 4)
+    if (sc.earth_orientation.predicted)  // [earth] epoch_utc + eop_file used an IERS prediction
       std::cerr << "meridian: warning: " << sc.earth_orientation.eop_file << ": predicted (P) polar motion used at "
                 << sc.earth_orientation.epoch_utc << "\n";
     SimulationOptions opt;

@@ -56,7 +56,7 @@ Site parse_site(io::TableReader& r) {
   return s;
 }
 
-// Polar motion from an IERS EOP file at an epoch (issue 4, docs/geodesy.md), else fixed values.
+// Polar motion from an IERS EOP file at an epoch (docs/geodesy.md), else fixed values.
 void read_earth_orientation(io::TableReader& r, EarthRotation& e, EarthOrientationSource& src) {
   const auto epoch = r.string("epoch_utc");
   const auto file = r.string("eop_file");

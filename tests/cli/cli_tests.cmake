@@ -23,7 +23,7 @@ meridian_cli_test(design_json --json-key best --json-key curves --stdout "\"meet
 meridian_cli_test(design_none --exit 4 --stdout "no schedule up to 600 s meets"
   -- design ${CLI_DATA}/noisy.toml --target-arcsec 1 --max-total-s 600)
 meridian_cli_test(design_needs_noise --exit 1 --stderr "has no \\[gyro.noise\\]" -- design ${CLI_DATA}/good.toml --target-arcsec 10)
-# meridian solve (issue 7): a small four-position log, the strapdown record of the issue, bad logs.
+# meridian solve: a small four-position log, the strapdown record of docs/solve.md, bad logs.
 meridian_cli_test(solve_four_table --stdout "azimuth 0\\.00833" --stdout "report's difference" -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45)
 meridian_cli_test(solve_four_json --json-key azimuth_deg --json-key sigma_deg --json-key warnings --json-key positions -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --json)
 meridian_cli_test(solve_four_plot --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_plot --exists out.svg -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --plot out.svg)
@@ -42,7 +42,7 @@ meridian_cli_test(solve_bad_repeat --exit 1 --stderr "bad_repeat.csv:13: time .*
 meridian_cli_test(solve_bad_gap --exit 1 --stderr "bad_gap.csv:13: gap in time" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad6 --absent out.svg -- solve ${CLI_DATA}/bad_gap.csv --schedule four-position --latitude-deg 45 --plot out.svg)
 meridian_cli_test(solve_bad_columns --exit 1 --stderr "bad_columns.csv: no column 'rate_rad_s'.*the columns are: t_s, position, gyro" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad7 --absent out.svg -- solve ${CLI_DATA}/bad_columns.csv --schedule four-position --latitude-deg 45 --plot out.svg)
 meridian_cli_test(solve_bad_short --exit 1 --stderr "bad_short.csv:17: the log ends within its first position" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad8 --absent out.svg -- solve ${CLI_DATA}/bad_short.csv --schedule four-position --latitude-deg 45 --plot out.svg)
-# issue 3: noise budget, Monte Carlo, noisy simulate
+# Noise budget, Monte Carlo, noisy simulate
 meridian_cli_test(budget_table --stdout "gauss_markov \\(production\\)" --stdout "report's own formula N T/16" --stdout "report's printed table value" --stdout "random total" -- budget ${CLI_DATA}/noise_mixed.toml)
 meridian_cli_test(budget_json --json-key random_total_sigma_arcsec --json-key random_total_variance_arcsec2 --json-key components --json-key total_rss_arcsec -- budget ${CLI_DATA}/noise_mixed.toml --json)
 meridian_cli_test(budget_bad_key --exit 1 --stderr "noise_bad_key.toml:7: key 'gyro.noise.gauss_markov.correlation_time_hours': unknown key" -- budget ${CLI_DATA}/noise_bad_key.toml)
@@ -53,7 +53,7 @@ meridian_cli_test(montecarlo_bad_key --exit 1 --stderr "noise_bad_key.toml:7: ke
 meridian_cli_test(simulate_noise_log --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_noise_log --exists noisy.csv --stdout "realised" --stdout "seed 11" -- simulate ${CLI_DATA}/noise_mixed.toml --seed 11 --log noisy.csv)
 meridian_cli_test(simulate_noise_bad_key_no_log --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_noise_bad --exit 1 --stderr "noise_bad_key.toml:7" --absent noisy.csv -- simulate ${CLI_DATA}/noise_bad_key.toml --seed 11 --log noisy.csv)
 meridian_cli_test(demo_noise_seed --stdout "e2  random drift .*realised.*seed 1972" --stdout "fixed seed 1972" -- demo)
-# issue 4: EOP, reductions, calibration
+# EOP, reductions, calibration
 meridian_cli_test(eop_builtin_json --json-key xp_arcsec --json-key yp_arcsec --json-key ut1_utc_s --json-key predicted
   --stdout "\"xp_arcsec\": 0.076577" --stdout "\"kind\": \"finals2000A\"" -- eop builtin --at 2020-01-01T00:00:00Z --json)
 meridian_cli_test(eop_table --stdout "x_p +\\+0.076609 arcsec" --stdout "predicted +no" -- eop ${PROJECT_SOURCE_DIR}/data/eop/eopc04_IAU2000.2019-2022 --at 2020-01-01T00:00:00Z)
@@ -89,7 +89,7 @@ foreach(ex rhoades-production-45 rhoades-state-of-the-art-45 rhoades-future-45 f
   meridian_cli_test(example_${ex}_montecarlo --json-key random_total_variance_arcsec2
     -- montecarlo ${PROJECT_SOURCE_DIR}/examples/${ex}.toml --trials 200 --seed 7 --method dwell-means --json)
 endforeach()
-# meridian allan (issue 5): NBS14 published values (NIST SP 1065 Sec. 12), JSON, plot, noise block, bad input.
+# meridian allan: NBS14 published values (NIST SP 1065 Sec. 12), JSON, plot, noise block, bad input.
 meridian_cli_test(allan_nbs14_table --stdout "9\\.122945e\\+01" --stdout "1\\.158082e\\+02" --stdout "8\\.595287e\\+01"
   --stdout "9\\.390379e\\+01" --stdout "8\\.635831e\\+01"
   -- allan ${CLI_DATA}/allan_nbs14.txt --time-column t --taus 1,2 --estimators adev,oadev,mdev,tdev,hdev,ohdev,totdev)
@@ -119,7 +119,7 @@ meridian_cli_test(solve_g_unobservable --exit 1 --stderr "four.csv:82: k_sra_rad
 meridian_cli_test(solve_no_latitude --exit 1 --stderr "give the site latitude" -- solve ${CLI_DATA}/four.csv --schedule four-position)
 meridian_cli_test(solve_strapdown_plot --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_plot_sd --exists imu.svg -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from 600 --to 1800 --plot imu.svg)
 meridian_cli_test(solve_carousel --json-key angle_bins --stdout "\"azimuth_deg\": 69\\." --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_car --exists car.svg -- solve ${CLI_DATA}/carousel.csv --carousel --latitude-deg 45 --json --plot car.svg)
-# solve reports the reduction chain side by side when its inputs are given (issue 4 wired into issue 7).
+# solve reports the reduction chain side by side when its inputs are given.
 meridian_cli_test(solve_reductions --stdout "\"azimuth_ctp_deg\": (199|200)" --stdout "\"azimuth_geodetic_deg\": (199|200)"
   --stdout "\"azimuth_grid_deg\": (19|20)" --stdout "\"polar_motion_source\": \"fixed\""
   -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFU --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800

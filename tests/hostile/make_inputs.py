@@ -22,7 +22,7 @@ def sub(text, old, new):
     return text.replace(old, new, 1)
 
 
-# Counts and sizes (item 2)
+# Counts and sizes
 w("rate_1e308.toml", sub(good, "sample_rate_hz = 50", "sample_rate_hz = 1e308"))
 w("rate_1e12.toml", sub(good, "sample_rate_hz = 50", "sample_rate_hz = 1e12"))
 w("dwell_1e15.toml", sub(sub(good, "sample_rate_hz = 50", "sample_rate_hz = 1e5"), "dwell_s = 60", "dwell_s = 1e15"))
@@ -41,7 +41,7 @@ w("big_eop.txt", "".join(finals) + ("#" + "x" * 1023 + "\n") * (65 * 1024))
 w("long_line.csv", "t_s,position,rate_rad_s\n0.05,1," + "1" * (2 << 20) + "\n")
 w("wide_6mb.csv", ",".join(["c"] * (3 << 20)) + "\n1\n")
 w("many_columns.csv", ",".join("c%d" % i for i in range(20000)) + "\n")
-# Plausibility and finiteness (item 3)
+# Plausibility and finiteness
 w("arw_1e300.toml", noisy.replace("arw_dpsh = ", "arw_dpsh = 1e300 #", 1) if "arw_dpsh" in noisy else good + "[gyro.noise.white]\narw_dpsh = 1e300\n")
 w("bi_band.toml", good + "[gyro.noise.bias_instability]\nbias_instability_dph = 0.01\ntau_min_s = 1e-300\ntau_max_h = 1e300\n")
 w("tilt_1e10.toml", sub(good, "tilt_north_arcsec = 4", "tilt_north_deg = 1e10"))
@@ -66,7 +66,7 @@ w("eop_gap390.txt", "".join(finals[:400] + finals[790:]))
 w("eop_gap4.txt", "".join(finals[:400] + finals[403:]))
 w("eop_c04_gap.txt", open(os.path.join(here, "..", "data", "eop", "eopc04_IAU2000.leap2016")).read())
 w("eop_notes.txt", "just some notes\nabout a gyro\n")
-# Messages and binary data (item 4)
+# Messages and binary data
 w("field_10mb.csv", "t_s,position,rate_rad_s\n0.05,1," + "x" * (10 << 20) + "\n")
 w("field_long.csv", "t_s,position,rate_rad_s\n0.05,1," + "x" * 100000 + "\n")
 w("binary.csv", four[:300] + "\0\1\2" + four[300:], "w")
