@@ -9,6 +9,7 @@ add_executable(meridian_cli
   cmd_eop.cpp cmd_reduce.cpp cmd_calibrate.cpp reduction_options.cpp
   cmd_allan.cpp
   cmd_solve.cpp cmd_simulate_imu.cpp
+  cmd_completion.cpp
 )
 set_target_properties(meridian_cli PROPERTIES OUTPUT_NAME meridian)
 target_link_libraries(meridian_cli PRIVATE meridian::meridian CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

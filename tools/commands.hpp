@@ -19,5 +19,6 @@ Runner register_eop(CLI::App& app);
 Runner register_reduce(CLI::App& app);
 Runner register_calibrate(CLI::App& app);
 Runner register_allan(CLI::App& app);
+Runner register_completion(CLI::App& app);
 
 }  // namespace meridian::cli

@@ -54,7 +54,8 @@ std::string subcommand_list(CLI::App& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"meridian — multiple-position gyrocompassing: simulate, solve, reduce, budget, characterise"};
+  CLI::App app{"meridian — multiple-position gyrocompassing: simulate, solve, reduce, budget, characterise",
+               "meridian"};
   app.set_version_flag("--version", std::string("meridian ") + meridian::version_string);
   app.require_subcommand(1);
   app.footer(
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
   add(meridian::cli::register_reduce);
   add(meridian::cli::register_calibrate);
   add(meridian::cli::register_allan);
+  add(meridian::cli::register_completion);
   meridian::cli::make_numbers_strict(app);
 
   // meridian help [CMD]; an unknown subcommand is named as such.
@@ -89,7 +91,7 @@ int main(int argc, char** argv) {
     }
     for (CLI::App* sub : app.get_subcommands({}))
       if (sub->get_name() == argv[2]) {
-        std::cout << sub->help();
+        std::cout << sub->help(app.get_name());
         return 0;
       }
     std::cerr << "meridian: error: unknown subcommand '" << meridian::io::quote_input(argv[2])

@@ -19,6 +19,7 @@ with tempfile.TemporaryDirectory() as tmp:
     for name in sorted({c for c, _, _ in todo} | {"reproduce", "simulate-imu", "completion"}):
         todo.append((name, ["--help"], 0))
     todo.append(("reproduce", ["--output", os.path.join(tmp, "repro"), "--no-plots"], 0))
+    todo.append(("completion", ["bash"], 0))
     todo.append(("simulate-imu", [os.path.join(tmp, "imu.csv"), "--latitude-deg", "45", "--duration-s", "5",
                                   "--sample-rate-hz", "10", "--arw-dpsh", "0.01"], 0))
     for command, args, want in todo:

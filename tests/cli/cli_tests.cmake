@@ -241,3 +241,10 @@ meridian_cli_test(json_simulate_no_noise_e2_null --stdout "\"e2_arcsec\": null" 
   --stdout "\"deterministic_first_order_arcsec\"" -- simulate ${CLI_DATA}/noise_mixed.toml --no-noise --json)
 meridian_cli_test(json_reduce_no_grid_null --stdout "\"grid\": null" --stdout "\"eop\": null" --stdout "\"warnings\": \\[\\]"
   -- reduce --azimuth-deg 30 --latitude-deg 45 --longitude-deg -71 --xp-arcsec 0.1 --yp-arcsec 0.3 --json)
+# meridian help [CMD] and --version; bash completion generated from the CLI definition.
+meridian_cli_test(help_lists_subcommands --stdout "^Usage: meridian \\[OPTIONS\\] SUBCOMMAND" --stdout "^  simulate-imu " --stdout "^  completion "
+  -- help)
+meridian_cli_test(help_subcommand --stdout "^Usage: meridian solve \\[OPTIONS\\] log" --stdout "--strapdown" -- help solve)
+meridian_cli_test(help_unknown_subcommand --exit 2 --stderr "unknown subcommand 'nope'.*completion" -- help nope)
+add_test(NAME cli.completion_bash COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_completion.sh)
+set_tests_properties(cli.completion_bash PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}")
