@@ -248,3 +248,6 @@ meridian_cli_test(help_subcommand --stdout "^Usage: meridian solve \\[OPTIONS\\]
 meridian_cli_test(help_unknown_subcommand --exit 2 --stderr "unknown subcommand 'nope'.*completion" -- help nope)
 add_test(NAME cli.completion_bash COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_completion.sh)
 set_tests_properties(cli.completion_bash PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}")
+# The README's command table lists every subcommand of `meridian --help`.
+add_test(NAME cli.readme_command_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_readme_commands.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.readme_command_table PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}")
