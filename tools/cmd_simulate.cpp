@@ -8,6 +8,7 @@
 #include "meridian/sim/stochastic_noise.hpp"
 #include "meridian/model/noise_model.hpp"
 #include "meridian/core/error.hpp"
+#include "meridian/report/output.hpp"
 #include "meridian/report/run_report.hpp"
 
 namespace meridian::cli {
@@ -28,7 +29,7 @@ Runner register_simulate(CLI::App& app) {
   cmd->add_flag("--no-noise", o->no_noise, "ignore [gyro.noise] (noise-free run)");
   return [o]() {
     const Scenario sc = load_scenario(o->file);
-    if (sc.earth_orientation.predicted)  // [earth] epoch_utc + eop_file used an IERS prediction (issue 4)
+    if (sc.earth_orientation.predicted)  // [earth] epoch_utc + eop_file used an IERS prediction
       std::cerr << "meridian: warning: " << sc.earth_orientation.eop_file << ": predicted (P) polar motion used at "
                 << sc.earth_orientation.epoch_utc << "\n";
     SimulationOptions opt;
@@ -50,6 +51,7 @@ Runner register_simulate(CLI::App& app) {
     }
     const GyrocompassRun run = run_gyrocompass(sc, opt);
     if (!o->log.empty()) write_sample_log(o->log, sc, run.sim, seed);
+    std::cerr << warning_lines(run.warnings);
     if (o->json)
       std::cout << run_json(sc, run, seed) << "\n";
     else

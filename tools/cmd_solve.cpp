@@ -12,6 +12,7 @@
 #include "reduction_options.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/solve/solve_request.hpp"
+#include "meridian/report/output.hpp"
 #include "meridian/report/solve_report.hpp"
 
 namespace meridian::cli {
@@ -41,7 +42,8 @@ void add_site_options(CLI::App* cmd, Opts& o) {
   cmd->add_option(f("--latitude-deg", "latitude_deg"), r.latitude_deg,
                   "astronomic latitude (deg); overrides the scenario's")
       ->check(in_range(-90, 90));
-  cmd->add_option("--longitude-deg", r.longitude_deg, "east longitude (deg)")->check(in_range(-360, 360));
+  cmd->add_option(f("--longitude-deg", "longitude_deg"), r.longitude_deg, "east longitude (deg)")
+      ->check(in_range(-360, 360));
   cmd->add_option("--height-m", r.height_m, "ellipsoidal height (m), for normal gravity");
   cmd->add_flag(f("--strapdown", "strapdown"), o.strapdown,
                 "3-axis IMU record: level from accelerometers, azimuth from the Earth rate");
@@ -161,6 +163,7 @@ int run(const Opts& o, const CLI::App* cmd) {
     if (sol.dwells.empty() && sol.windows.empty()) throw Error("--plot: nothing to plot");
     solve_plot(o.plot, ctx, sol);
   }
+  std::cerr << warning_lines(sol.warnings);
   std::cout << (o.json ? solve_json(ctx, sol, out.heading ? &*out.heading : nullptr) + "\n" : solve_table(ctx, sol));
   return 0;
 }

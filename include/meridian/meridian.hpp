@@ -12,6 +12,7 @@
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/io/log.hpp"
 #include "meridian/io/text_table.hpp"
+#include "meridian/io/text_width.hpp"
 // geodesy
 #include "meridian/geodesy/calibration.hpp"
 #include "meridian/geodesy/deflection.hpp"
@@ -60,6 +61,7 @@
 #include "meridian/report/design_report.hpp"
 #include "meridian/report/geodesy_report.hpp"
 #include "meridian/report/noise_report.hpp"
+#include "meridian/report/output.hpp"
 #include "meridian/report/plot.hpp"
 #include "meridian/report/reproduction_report.hpp"
 #include "meridian/report/run_report.hpp"

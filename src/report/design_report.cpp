@@ -16,13 +16,14 @@ namespace u = units;
 
 namespace {
 detail::json point_json(const DesignPoint& p) {
-  detail::json j = {{"family", to_string(p.family)},
-                    {"positions", p.positions},
-                    {"dwell_s", p.dwell_s},
-                    {"total_s", p.total_s},
-                    {"sigma_arcsec", p.sigma_rad / u::arcsec},
-                    {"crb_sigma_arcsec", p.crb_sigma_rad / u::arcsec}};
-  if (p.family == ScheduleFamily::carousel) j["revolutions"] = p.revolutions;
+  detail::json j = {
+      {"family", to_string(p.family)},
+      {"positions", p.family == ScheduleFamily::carousel ? detail::json(nullptr) : detail::json(p.positions)},
+      {"dwell_s", p.dwell_s},
+      {"total_s", p.total_s},
+      {"sigma_arcsec", p.sigma_rad / u::arcsec},
+      {"crb_sigma_arcsec", p.crb_sigma_rad / u::arcsec}};
+  j["revolutions"] = p.family == ScheduleFamily::carousel ? detail::json(p.revolutions) : detail::json(nullptr);
   return j;
 }
 std::string describe(const DesignPoint& p, double slew) {
@@ -57,6 +58,7 @@ std::string design_json(const Scenario& sc, const DesignResult& r, const DesignO
                             {"sigma_arcsec", own.sigma_rad / u::arcsec},
                             {"crb_sigma_arcsec", own.crb_sigma_rad / u::arcsec}};
   j["total_s_fixed"] = opt.total_s ? detail::json(*opt.total_s) : detail::json(nullptr);
+  j["optimized"] = nullptr;  // design --optimize only
   if (optimized) {
     const OptimizedSchedule& b = *optimized;
     j["optimized"] = {{"sigma_arcsec", b.sigma_rad / u::arcsec},
@@ -71,8 +73,8 @@ std::string design_json(const Scenario& sc, const DesignResult& r, const DesignO
                       {"steps", b.steps},
                       {"best_family", b.best_family ? point_json(*b.best_family) : detail::json(nullptr)}};
   }
-  if (!r.reason.empty()) j["reason"] = r.reason;
-  return j.dump(2);
+  j["reason"] = r.reason.empty() ? detail::json(nullptr) : detail::json(r.reason);
+  return detail::document(std::move(j));
 }
 
 std::string design_table(const Scenario& sc, const DesignResult& r, const DesignOptions& opt,

@@ -23,7 +23,7 @@ meridian_cli_test(design_json --json-key best --json-key curves --stdout "\"meet
 meridian_cli_test(design_none --exit 4 --stdout "no schedule up to 600 s meets"
   -- design ${CLI_DATA}/noisy.toml --target-arcsec 1 --max-total-s 600)
 meridian_cli_test(design_needs_noise --exit 1 --stderr "has no \\[gyro.noise\\]" -- design ${CLI_DATA}/good.toml --target-arcsec 10)
-# meridian solve (issue 7): a small four-position log, the strapdown record of the issue, bad logs.
+# meridian solve: a small four-position log, the strapdown record of docs/solve.md, bad logs.
 meridian_cli_test(solve_four_table --stdout "azimuth 0\\.00833" --stdout "report's difference" -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45)
 meridian_cli_test(solve_four_json --json-key azimuth_deg --json-key sigma_deg --json-key warnings --json-key positions -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --json)
 meridian_cli_test(solve_four_plot --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_plot --exists out.svg -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --plot out.svg)
@@ -42,18 +42,18 @@ meridian_cli_test(solve_bad_repeat --exit 1 --stderr "bad_repeat.csv:13: time .*
 meridian_cli_test(solve_bad_gap --exit 1 --stderr "bad_gap.csv:13: gap in time" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad6 --absent out.svg -- solve ${CLI_DATA}/bad_gap.csv --schedule four-position --latitude-deg 45 --plot out.svg)
 meridian_cli_test(solve_bad_columns --exit 1 --stderr "bad_columns.csv: no column 'rate_rad_s'.*the columns are: t_s, position, gyro" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad7 --absent out.svg -- solve ${CLI_DATA}/bad_columns.csv --schedule four-position --latitude-deg 45 --plot out.svg)
 meridian_cli_test(solve_bad_short --exit 1 --stderr "bad_short.csv:17: the log ends within its first position" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad8 --absent out.svg -- solve ${CLI_DATA}/bad_short.csv --schedule four-position --latitude-deg 45 --plot out.svg)
-# issue 3: noise budget, Monte Carlo, noisy simulate
+# Noise budget, Monte Carlo, noisy simulate
 meridian_cli_test(budget_table --stdout "gauss_markov \\(production\\)" --stdout "report's own formula N T/16" --stdout "report's printed table value" --stdout "random total" -- budget ${CLI_DATA}/noise_mixed.toml)
 meridian_cli_test(budget_json --json-key random_total_sigma_arcsec --json-key random_total_variance_arcsec2 --json-key components --json-key total_rss_arcsec -- budget ${CLI_DATA}/noise_mixed.toml --json)
 meridian_cli_test(budget_bad_key --exit 1 --stderr "noise_bad_key.toml:7: key 'gyro.noise.gauss_markov.correlation_time_hours': unknown key" -- budget ${CLI_DATA}/noise_bad_key.toml)
-meridian_cli_test(montecarlo_json --json-key trials --json-key seed --json-key error_mean_arcsec --json-key error_variance_arcsec2 --json-key error_variance_ci_arcsec2 --json-key exact_variance_arcsec2 -- montecarlo ${CLI_DATA}/noise_mixed.toml --trials 200 --seed 3 --threads 2 --json)
+meridian_cli_test(montecarlo_json --json-key trials --json-key seed --json-key error_mean_arcsec --json-key error_variance_arcsec2 --json-key error_variance_ci_arcsec2 --json-key random_total_variance_arcsec2 -- montecarlo ${CLI_DATA}/noise_mixed.toml --trials 200 --seed 3 --threads 2 --json)
 meridian_cli_test(montecarlo_dwell_means_table --stdout "exact variance" --stdout "chi-square" -- montecarlo ${CLI_DATA}/noise_mixed.toml --trials 10000 --seed 3 --method dwell-means)
 meridian_cli_test(montecarlo_bad_method --exit 2 --stderr "method" -- montecarlo ${CLI_DATA}/noise_mixed.toml --trials 10 --seed 1 --method fast)
 meridian_cli_test(montecarlo_bad_key --exit 1 --stderr "noise_bad_key.toml:7: key 'gyro.noise.gauss_markov.correlation_time_hours'" -- montecarlo ${CLI_DATA}/noise_bad_key.toml --trials 10 --seed 1)
 meridian_cli_test(simulate_noise_log --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_noise_log --exists noisy.csv --stdout "realised" --stdout "seed 11" -- simulate ${CLI_DATA}/noise_mixed.toml --seed 11 --log noisy.csv)
 meridian_cli_test(simulate_noise_bad_key_no_log --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_noise_bad --exit 1 --stderr "noise_bad_key.toml:7" --absent noisy.csv -- simulate ${CLI_DATA}/noise_bad_key.toml --seed 11 --log noisy.csv)
 meridian_cli_test(demo_noise_seed --stdout "e2  random drift .*realised.*seed 1972" --stdout "fixed seed 1972" -- demo)
-# issue 4: EOP, reductions, calibration
+# EOP, reductions, calibration
 meridian_cli_test(eop_builtin_json --json-key xp_arcsec --json-key yp_arcsec --json-key ut1_utc_s --json-key predicted
   --stdout "\"xp_arcsec\": 0.076577" --stdout "\"kind\": \"finals2000A\"" -- eop builtin --at 2020-01-01T00:00:00Z --json)
 meridian_cli_test(eop_table --stdout "x_p +\\+0.076609 arcsec" --stdout "predicted +no" -- eop ${PROJECT_SOURCE_DIR}/data/eop/eopc04_IAU2000.2019-2022 --at 2020-01-01T00:00:00Z)
@@ -86,10 +86,10 @@ meridian_cli_test(budget_dominant --json-key dominant_term --json-key total_rss_
 foreach(ex rhoades-production-45 rhoades-state-of-the-art-45 rhoades-future-45 fog-north-finder mems-north-finder high-latitude-70n)
   meridian_cli_test(example_${ex}_simulate --json-key error_arcsec -- simulate ${PROJECT_SOURCE_DIR}/examples/${ex}.toml --json)
   meridian_cli_test(example_${ex}_budget --json-key dominant_term -- budget ${PROJECT_SOURCE_DIR}/examples/${ex}.toml --json)
-  meridian_cli_test(example_${ex}_montecarlo --json-key exact_variance_arcsec2
+  meridian_cli_test(example_${ex}_montecarlo --json-key random_total_variance_arcsec2
     -- montecarlo ${PROJECT_SOURCE_DIR}/examples/${ex}.toml --trials 200 --seed 7 --method dwell-means --json)
 endforeach()
-# meridian allan (issue 5): NBS14 published values (NIST SP 1065 Sec. 12), JSON, plot, noise block, bad input.
+# meridian allan: NBS14 published values (NIST SP 1065 Sec. 12), JSON, plot, noise block, bad input.
 meridian_cli_test(allan_nbs14_table --stdout "9\\.122945e\\+01" --stdout "1\\.158082e\\+02" --stdout "8\\.595287e\\+01"
   --stdout "9\\.390379e\\+01" --stdout "8\\.635831e\\+01"
   -- allan ${CLI_DATA}/allan_nbs14.txt --time-column t --taus 1,2 --estimators adev,oadev,mdev,tdev,hdev,ohdev,totdev)
@@ -119,8 +119,8 @@ meridian_cli_test(solve_g_unobservable --exit 1 --stderr "four.csv:82: k_sra_rad
 meridian_cli_test(solve_no_latitude --exit 1 --stderr "give the site latitude" -- solve ${CLI_DATA}/four.csv --schedule four-position)
 meridian_cli_test(solve_strapdown_plot --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_plot_sd --exists imu.svg -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from 600 --to 1800 --plot imu.svg)
 meridian_cli_test(solve_carousel --json-key angle_bins --stdout "\"azimuth_deg\": 69\\." --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_car --exists car.svg -- solve ${CLI_DATA}/carousel.csv --carousel --latitude-deg 45 --json --plot car.svg)
-# solve reports the reduction chain side by side when its inputs are given (issue 4 wired into issue 7).
-meridian_cli_test(solve_reductions --stdout "\"azimuth_astronomic_conventional_deg\": (199|200)" --stdout "\"azimuth_geodetic_deg\": (199|200)"
+# solve reports the reduction chain side by side when its inputs are given.
+meridian_cli_test(solve_reductions --stdout "\"azimuth_ctp_deg\": (199|200)" --stdout "\"azimuth_geodetic_deg\": (199|200)"
   --stdout "\"azimuth_grid_deg\": (19|20)" --stdout "\"polar_motion_source\": \"fixed\""
   -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFU --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800
      --xp-arcsec 0.2 --yp-arcsec 0.3 --xi-arcsec 3 --eta-arcsec -5 --utm --json)
@@ -166,7 +166,7 @@ meridian_cli_test(simulate_imu_sway --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_si
      --sway-period-s 5 6 7 --vibration-rate-psd-rad2-s2-hz 1e-7 --vibration-accel-psd-g2-hz 1e-7 --vibration-band-hz 2 20
      --bump-at-s 60 --bump-tilt-deg 0.5 0.3 0 --lever-arm-m 0.2 0.1 0.5 --seismic --seed 7)
 meridian_cli_test(simulate_imu_sway_needs_period --exit 1 --stderr "needs --sway-period-s" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_sway2
-  --absent s.csv -- simulate-imu s.csv --sway-amplitude-deg 1 1 1)
+  --absent s.csv -- simulate-imu s.csv --latitude-deg 34 --no-noise --sway-amplitude-deg 1 1 1)
 # The azimuth a surveyor uses: calibration written and applied, every reduced azimuth with its sigma.
 meridian_cli_test(calibrate_write --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_cal_write --exists cal.toml
   --stdout "instrument constant \\+20\\.163\" ± 1\\.272\" \\(1 sigma: internal"
@@ -188,8 +188,66 @@ add_test(NAME cli.uncertainty_walkthrough COMMAND bash ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(cli.uncertainty_walkthrough PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
 # simulate-imu draws from the project's generator: the same seed gives the same bytes.
 add_test(NAME cli.simulate_imu_deterministic COMMAND bash -c
-  "d=$(mktemp -d) && trap 'rm -rf $d' EXIT && \"$MERIDIAN\" simulate-imu $d/a.csv --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 11 && \"$MERIDIAN\" simulate-imu $d/b.csv --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 11 && cmp $d/a.csv $d/b.csv && \"$MERIDIAN\" simulate-imu $d/c.csv --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 12 && ! cmp -s $d/a.csv $d/c.csv")
+  "d=$(mktemp -d) && trap 'rm -rf $d' EXIT && \"$MERIDIAN\" simulate-imu $d/a.csv --latitude-deg 45 --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 11 && \"$MERIDIAN\" simulate-imu $d/b.csv --latitude-deg 45 --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 11 && cmp $d/a.csv $d/b.csv && \"$MERIDIAN\" simulate-imu $d/c.csv --latitude-deg 45 --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 12 && ! cmp -s $d/a.csv $d/c.csv")
 set_tests_properties(cli.simulate_imu_deterministic PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}")
 # A plot interrupted by a signal leaves no private folder and no half-written picture.
 add_test(NAME cli.plot_signal_cleanup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plot_signal_cleanup.sh ${CLI_DATA})
 set_tests_properties(cli.plot_signal_cleanup PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 120)
+# Warnings go to stderr, one line each with the one prefix "meridian: warning: ", never to stdout.
+meridian_cli_test(warnings_solve_stderr --stderr "^meridian: warning: .*predicted \\(P\\) polar motion"
+  --no-stderr "warning: meridian: warning" --no-stdout "warning"
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800
+     --eop builtin --at 2026-09-01T00:00:00Z)
+meridian_cli_test(warnings_solve_json_stderr --stderr "^meridian: warning: .*predicted" --no-stderr "warning: meridian: warning"
+  --stdout "\"warnings\": .$" --no-stdout "\"meridian: warning"
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800
+     --eop builtin --at 2026-09-01T00:00:00Z --json)
+meridian_cli_test(warnings_reduce_stderr --stderr "^meridian: warning: .*predicted" --no-stderr "warning: meridian: warning"
+  -- reduce --azimuth-deg 30 --latitude-deg 45 --longitude-deg -71 --eop builtin --at 2026-09-01T00:00:00Z)
+meridian_cli_test(warnings_eop_stderr --stderr "^meridian: warning: .*predicted" --no-stderr "warning: meridian: warning"
+  --no-stdout "warning" -- eop builtin --at 2026-09-01T00:00:00Z)
+# No longitude given: none printed (null in JSON); a polar-motion reduction without it is refused.
+meridian_cli_test(solve_no_longitude_table --stdout "^site: latitude 45\\.000000°;" --no-stdout "longitude"
+  -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45)
+meridian_cli_test(solve_no_longitude_json --stdout "\"longitude_deg\": null" -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --json)
+meridian_cli_test(solve_longitude_table --stdout "^site: latitude 45\\.000000°, longitude 10\\.000000°"
+  -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --longitude-deg 10)
+meridian_cli_test(solve_polar_motion_needs_longitude --exit 1 --stderr "--longitude-deg: the polar-motion reduction needs the site's longitude"
+  -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --xp-arcsec 0.1 --yp-arcsec 0.2)
+# simulate-imu assumes no site and no noise: without them it refuses, naming what is required.
+meridian_cli_test(simulate_imu_no_arguments --exit 1 --stderr "give the site latitude \\(--latitude-deg\\) and the sensor noise.*or --no-noise"
+  --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_imu_bare --absent out.csv -- simulate-imu out.csv)
+meridian_cli_test(simulate_imu_no_noise_flag --exit 1 --stderr "give the site latitude" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_imu_bare2
+  --absent out.csv -- simulate-imu out.csv --latitude-deg 45 --duration-s 2)
+meridian_cli_test(simulate_imu_noise_free --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_imu_clean --exists out.csv
+  -- simulate-imu out.csv --latitude-deg 45 --duration-s 2 --sample-rate-hz 10 --no-noise)
+meridian_cli_test(simulate_imu_no_noise_contradiction --exit 1 --stderr "--no-noise contradicts" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_imu_bad
+  --absent out.csv -- simulate-imu out.csv --latitude-deg 45 --arw-dpsh 0.01 --no-noise)
+# A misspelled required key: the hint names only the unknown key present, not the valid ones.
+meridian_cli_test(simulate_misspelled_required_key --exit 1
+  --stderr "bad_misspelled_latitude.toml:2: key 'site.latitude_deg': missing required key \\(a number\\). the table has unknown key\\(s\\) latitude_degs — misspelled\\?$"
+  -- simulate ${CLI_DATA}/bad_misspelled_latitude.toml)
+# Every command's table, --help and stderr is valid UTF-8 (tables pad and truncate by display width).
+add_test(NAME cli.tables_utf8 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_utf8_tables.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.tables_utf8 PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
+# docs/json.md is the schema of every command's --json (keys, types, nulls, version keys).
+add_test(NAME cli.json_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_json_schema.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.json_schema PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
+# Not applicable is null, never 0: strapdown has no chi-square, a noise-free run no realised e2.
+meridian_cli_test(json_strapdown_chi2_null --stdout "\"chi2\": null" --stdout "\"dof\": null" --stdout "\"positions\": null"
+  --stdout "\"schema_version\": 1" --stdout "\"meridian_version\": \"[0-9]+\\.[0-9]+\\.[0-9]+\""
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from 600 --to 1800 --json)
+meridian_cli_test(json_simulate_no_noise_e2_null --stdout "\"e2_arcsec\": null" --stdout "\"seed\": null"
+  --stdout "\"deterministic_first_order_arcsec\"" -- simulate ${CLI_DATA}/noise_mixed.toml --no-noise --json)
+meridian_cli_test(json_reduce_no_grid_null --stdout "\"grid\": null" --stdout "\"eop\": null" --stdout "\"warnings\": \\[\\]"
+  -- reduce --azimuth-deg 30 --latitude-deg 45 --longitude-deg -71 --xp-arcsec 0.1 --yp-arcsec 0.3 --json)
+# meridian help [CMD] and --version; bash completion generated from the CLI definition.
+meridian_cli_test(help_lists_subcommands --stdout "^Usage: meridian \\[OPTIONS\\] SUBCOMMAND" --stdout "^  simulate-imu " --stdout "^  completion "
+  -- help)
+meridian_cli_test(help_subcommand --stdout "^Usage: meridian solve \\[OPTIONS\\] log" --stdout "--strapdown" -- help solve)
+meridian_cli_test(help_unknown_subcommand --exit 2 --stderr "unknown subcommand 'nope'.*completion" -- help nope)
+add_test(NAME cli.completion_bash COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_completion.sh)
+set_tests_properties(cli.completion_bash PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}")
+# The README's command table lists every subcommand of `meridian --help`.
+add_test(NAME cli.readme_command_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_readme_commands.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.readme_command_table PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}")
