@@ -8,7 +8,7 @@
 #include <map>
 
 #include "meridian/model/earth.hpp"
-#include "meridian/solve/imu_motion.hpp"
+#include "meridian/sim/imu_motion.hpp"
 #include "meridian/solve/alignment.hpp"
 #include "meridian/core/units.hpp"
 

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "meridian/solve/solve.hpp"
+#include "meridian/sim/imu_sim.hpp"
 #include "meridian/solve/strapdown.hpp"
 
 using namespace meridian;

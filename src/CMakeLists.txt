@@ -47,9 +47,9 @@ meridian_module(model DEPENDS core io geodesy
   SOURCES model/earth.cpp model/gyro.cpp model/schedule.cpp model/noise_model.cpp
           model/scenario.cpp model/detail/noise_config.cpp)
 target_link_libraries(meridian_model PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
-# sim: exact simulation of a schedule or a carousel; the stochastic noise generator.
+# sim: exact simulation of a schedule or a carousel; the stochastic noise generator; the IMU simulators.
 meridian_module(sim DEPENDS core io model
-  SOURCES sim/simulate.cpp sim/carousel.cpp sim/stochastic_noise.cpp)
+  SOURCES sim/simulate.cpp sim/carousel.cpp sim/stochastic_noise.cpp sim/imu_sim.cpp sim/imu_motion.cpp)
 target_link_libraries(meridian_sim PRIVATE fmt::fmt)
 # estimate: the report's estimator and the exact variance of a linear estimator.
 meridian_module(estimate DEPENDS core model sim
@@ -63,7 +63,7 @@ target_link_libraries(meridian_allan PRIVATE fmt::fmt)
 # solve: recorded logs to an azimuth (indexed schedules, carousel, strapdown).
 meridian_module(solve DEPENDS core io geodesy model estimate
   SOURCES solve/single_axis.cpp solve/strapdown.cpp solve/solve_request.cpp solve/detail/solve_detail.cpp solve/detail/disturbance.cpp
-          solve/alignment.cpp solve/alignment_kalman.cpp solve/imu_motion.cpp)
+          solve/alignment.cpp solve/alignment_kalman.cpp)
 target_link_libraries(meridian_solve PRIVATE fmt::fmt)
 # design: the report's budget e1..e5, the whole error budget, runs, Monte Carlo, sweeps, design.
 meridian_module(design DEPENDS core io model sim estimate

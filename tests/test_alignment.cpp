@@ -14,7 +14,7 @@
 #include "meridian/model/earth.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/core/gaussian.hpp"
-#include "meridian/solve/imu_motion.hpp"
+#include "meridian/sim/imu_motion.hpp"
 #include "meridian/solve/alignment.hpp"
 #include "meridian/core/units.hpp"
 #include "solve/detail/alignment_detail.hpp"

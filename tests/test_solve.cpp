@@ -17,6 +17,7 @@
 #include "meridian/model/scenario.hpp"
 #include "meridian/sim/simulate.hpp"
 #include "meridian/solve/solve.hpp"
+#include "meridian/sim/imu_sim.hpp"
 #include "meridian/solve/strapdown.hpp"
 #include "meridian/solve/solve_request.hpp"
 #include "meridian/io/text_list.hpp"

@@ -1,11 +1,11 @@
-// meridian simulate-imu: a strapdown IMU record (increments per sample) for testing solve: static, or on a base that moves (solve/imu_motion.hpp).
+// meridian simulate-imu: a strapdown IMU record (increments per sample) for testing solve: static, or on a base that moves (sim/imu_motion.hpp).
 #include <iostream>
 
 #include "commands.hpp"
 #include "meridian/model/earth.hpp"
 #include "meridian/core/error.hpp"
-#include "meridian/solve/imu_motion.hpp"
-#include "meridian/solve/strapdown.hpp"
+#include "meridian/sim/imu_motion.hpp"
+#include "meridian/sim/imu_sim.hpp"
 #include "meridian/core/units.hpp"
 
 namespace meridian::cli {
@@ -22,7 +22,7 @@ Runner register_simulate_imu(CLI::App& app) {
     std::vector<double> accel_bias_ug;
     std::string axes = "RFU";
     unsigned long long seed = 1;
-    // base motion (solve/imu_motion.hpp): any of these selects the base-motion simulator
+    // base motion (sim/imu_motion.hpp): any of these selects the base-motion simulator
     std::vector<double> sway_amp_deg, sway_period_s, vib_band_hz, bump_at_s, bump_tilt_deg, lever_arm_m;
     double vib_rate_psd = 0, vib_accel_psd_g2 = 0, bump_relax_s = 2, seismic_db = 0;
     bool seismic = false;

@@ -30,6 +30,8 @@
 #include "meridian/model/schedule.hpp"
 // sim
 #include "meridian/sim/carousel.hpp"
+#include "meridian/sim/imu_motion.hpp"
+#include "meridian/sim/imu_sim.hpp"
 #include "meridian/sim/simulate.hpp"
 #include "meridian/sim/stochastic_noise.hpp"
 // estimate

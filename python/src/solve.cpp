@@ -15,6 +15,7 @@
 #include "meridian/model/schedule.hpp"
 #include "meridian/solve/solve.hpp"
 #include "meridian/solve/solve_request.hpp"
+#include "meridian/sim/imu_sim.hpp"
 #include "meridian/solve/strapdown.hpp"
 
 namespace meridian::python {

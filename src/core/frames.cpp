@@ -110,6 +110,46 @@ std::array<Triad, 4> report_four_positions() {
           make_triad("-E", "+D", "-N")};
 }
 
+Mat3 frd_R_body(const std::string& axes_in) {
+  std::string axes = axes_in;
+  if (axes == "NED") axes = "FRD";
+  if (axes == "ENU") axes = "RFU";
+  if (axes == "NWU") axes = "FLU";
+  if (axes.size() != 3)
+    throw Error(
+        fmt::format("axes '{}': expected three letters from R L F B U D (x y z of the IMU), or NED / ENU", axes_in));
+  Mat3 T;
+  for (int i = 0; i < 3; ++i) {
+    Vec3 d;
+    switch (axes[i]) {
+      case 'F':
+        d = Vec3(1, 0, 0);
+        break;
+      case 'B':
+        d = Vec3(-1, 0, 0);
+        break;
+      case 'R':
+        d = Vec3(0, 1, 0);
+        break;
+      case 'L':
+        d = Vec3(0, -1, 0);
+        break;
+      case 'D':
+        d = Vec3(0, 0, 1);
+        break;
+      case 'U':
+        d = Vec3(0, 0, -1);
+        break;
+      default:
+        throw Error(fmt::format("axes '{}': '{}' is not one of R L F B U D", axes_in, axes[i]));
+    }
+    T.col(i) = d;
+  }
+  if (std::abs(T.determinant() - 1.0) > 1e-12)
+    throw Error(fmt::format("axes '{}': expected three different directions forming a right-handed set", axes_in));
+  return T;
+}
+
 double wrap_2pi(double a) {
   double r = std::fmod(a, 2 * u::pi);
   if (r < 0) r += 2 * u::pi;

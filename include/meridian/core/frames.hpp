@@ -79,6 +79,13 @@ std::array<Triad, 4> report_four_positions();
 /// clockwise from above): each axis v -> R3(angle)^T v.
 Triad rotate_about_down(const Triad& mount, double angle_rad);
 
+/// Strapdown body axes (the frame convention of solve/strapdown.hpp and sim/imu_sim.hpp): FRD
+/// components of a vector given in the declared body axes, v_frd = frd_R_body * v_body (a signed
+/// permutation, exact). axes: three letters from R L F B U D naming the directions of the IMU's
+/// x, y, z ("RFU", "FRD", "FLU", ...), or "NED" (= FRD), "ENU" (= RFU), "NWU" (= FLU). Throws
+/// meridian::Error (naming the declaration) on a left-handed or malformed one.
+Mat3 frd_R_body(const std::string& axes);
+
 /// Wraps an angle to [0, 2 pi).
 double wrap_2pi(double a);
 /// Wraps an angle to (-pi, pi].

@@ -36,7 +36,7 @@
 #include <vector>
 
 #include "meridian/io/log.hpp"
-#include "meridian/solve/imu_motion.hpp"
+#include "meridian/sim/imu_motion.hpp"
 #include "meridian/solve/solve.hpp"
 #include "meridian/solve/strapdown.hpp"
 

@@ -27,7 +27,6 @@
 /// latitude disagrees). Tests: coverage of the stated sigma at headings 0..359.9 deg, latitudes
 /// -60..75 deg, and the constant-bias sensitivities to 1 % (tests/test_solve.cpp).
 
-#include <array>
 #include <optional>
 #include <string>
 
@@ -38,11 +37,9 @@
 
 namespace meridian::inline solve {
 
-/// FRD components of a vector given in the declared body axes: v_frd = frd_R_body * v_body (a
-/// signed permutation, exact). axes: "RFU", "FRD", "FLU", ..., or "NED" (= FRD), "ENU" (= RFU),
-/// "NWU" (= FLU). Throws meridian::Error (naming the field axes) on a left-handed or malformed
-/// declaration.
-Mat3 frd_R_body(const std::string& axes);
+/// The body-axes declaration parser is a frame convention (core/frames.hpp); the name stays
+/// visible here for solve's users.
+using core::frd_R_body;
 
 struct StrapdownConfig {
   double latitude_rad = 0.0;
@@ -80,24 +77,5 @@ class StrapdownSolver {
 
 /// Reads the whole log (three gyro and three accelerometer channels) through the solver.
 AzimuthSolution solve_strapdown(LogReader& reader, const StrapdownConfig& config);
-
-/// IMU simulator for test logs: a static IMU at a site with heading, pitch and roll (Z-Y-X, of the
-/// FRD body) and constant pitch/roll rates, with white gyro noise (ARW), Gauss–Markov gyro drift,
-/// constant gyro and accelerometer biases (per written axis) and white accelerometer noise (VRW). Writes increments per sample with the header
-/// time_s,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dv_x_m_s,dv_y_m_s,dv_z_m_s in the declared axes.
-struct ImuSimConfig {
-  double latitude_rad = 0, longitude_rad = 0, gravity_m_s2 = units::g0, earth_rate_rad_s = units::earth_rate;
-  double heading_rad = 0, pitch_rad = 0, roll_rad = 0;  ///< at the middle of the record
-  double pitch_rate_rad_s = 0, roll_rate_rad_s = 0;
-  std::string axes = "RFU";
-  double duration_s = 1800, sample_rate_hz = 100;
-  double arw_rad_sqrt_s = 0, gm_sigma_rad_s = 0, gm_tau_s = 0;
-  std::array<double, 3> gyro_bias_rad_s{0, 0, 0};  ///< constant, on the written x, y, z axes
-  std::array<double, 3> accel_bias_m_s2{0, 0, 0};  ///< constant, on the written x, y, z axes
-  double vrw_m_s_sqrt_s = 0;
-  unsigned long long seed = 1;
-};
-/// Writes the CSV atomically.
-void simulate_imu_log(const ImuSimConfig& config, const std::string& path);
 
 }  // namespace meridian::inline solve

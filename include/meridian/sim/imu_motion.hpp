@@ -5,7 +5,7 @@
 ///
 /// Model (docs/alignment.md, "Simulator"). Frames as frames.hpp: n = North-East-Down at the site,
 /// Earth-fixed (it turns with the Earth at w_ie_n); b = FRD body. The true attitude is analytic,
-///   n_R_b(t) = Rz(yaw(t)) Ry(pitch(t)) Rx(roll(t))          (Z-Y-X, passive sense as strapdown.hpp),
+///   n_R_b(t) = Rz(yaw(t)) Ry(pitch(t)) Rx(roll(t))          (Z-Y-X, passive sense as imu_sim.hpp),
 /// each Euler angle = its base value + sway a sin(2 pi t / P + phi) + vibration (a sum of sinusoids
 /// whose amplitudes follow the given PSD, random phases: the spectral representation of a Gaussian
 /// process, Shinozuka & Deodatis 1991) + bumps A (1 - e^{-x/tr})^2 e^{-x/tau}, x = t - t_bump >= 0
@@ -32,9 +32,9 @@
 #include <vector>
 
 #include "meridian/core/frames.hpp"
-#include "meridian/solve/strapdown.hpp"
+#include "meridian/sim/imu_sim.hpp"
 
-namespace meridian::inline solve {
+namespace meridian::inline sim {
 
 /// Sinusoidal sway of the Z-Y-X Euler angles (index 0 roll, 1 pitch, 2 yaw).
 struct SwayMotion {
@@ -121,4 +121,4 @@ void write_imu_motion(const ImuMotionConfig& config, const std::string& path, co
 /// Peterson (1993) NLNM: ground-acceleration PSD in dB re 1 (m/s^2)^2/Hz at period T (0.1 .. 1e5 s).
 double nlnm_db(double period_s);
 
-}  // namespace meridian::inline solve
+}  // namespace meridian::inline sim

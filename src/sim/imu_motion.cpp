@@ -1,5 +1,5 @@
-// Base-motion IMU simulator (solve/imu_motion.hpp; docs/alignment.md "Simulator").
-#include "meridian/solve/imu_motion.hpp"
+// Base-motion IMU simulator (sim/imu_motion.hpp; docs/alignment.md "Simulator").
+#include "meridian/sim/imu_motion.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/core/units.hpp"
 
-namespace meridian::inline solve {
+namespace meridian::inline sim {
 
 namespace {
 constexpr double kTwoPi = 2.0 * units::pi;
@@ -307,4 +307,4 @@ void write_imu_motion(const ImuMotionConfig& c, const std::string& path, const s
   truth.commit();
 }
 
-}  // namespace meridian::inline solve
+}  // namespace meridian::inline sim
