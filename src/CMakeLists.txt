@@ -45,11 +45,12 @@ file(COPY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${PROJECT_BINARY_DIR}/share/me
 # model: Earth, gyro (Eq. 1), schedules and presets, the noise model, scenarios.
 meridian_module(model DEPENDS core io geodesy
   SOURCES model/earth.cpp model/gyro.cpp model/schedule.cpp model/noise_model.cpp
-          model/scenario.cpp model/detail/noise_config.cpp)
+          model/scenario.cpp model/disturbance.cpp model/detail/noise_config.cpp model/detail/disturbance_config.cpp)
 target_link_libraries(meridian_model PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 # sim: exact simulation of a schedule or a carousel; the stochastic noise generator; the IMU simulators.
 meridian_module(sim DEPENDS core io model
-  SOURCES sim/simulate.cpp sim/carousel.cpp sim/stochastic_noise.cpp sim/imu_sim.cpp sim/imu_motion.cpp)
+  SOURCES sim/simulate.cpp sim/disturbance_motion.cpp sim/carousel.cpp sim/stochastic_noise.cpp sim/imu_sim.cpp
+          sim/imu_motion.cpp)
 target_link_libraries(meridian_sim PRIVATE fmt::fmt)
 # estimate: the report's estimator and the exact variance of a linear estimator.
 meridian_module(estimate DEPENDS core model sim

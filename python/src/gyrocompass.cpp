@@ -75,6 +75,10 @@ py::dict simulate(const Scenario& sc, std::uint64_t seed, bool noise, bool sampl
     s["rate_rad_s"] = to_numpy(std::move(run.sim.samples.rate_rad_s));
     s["truth_rate_rad_s"] = to_numpy(std::move(run.sim.samples.truth_rate_rad_s));
     s["input_rate_rad_s"] = to_numpy(std::move(run.sim.samples.input_rate_rad_s));
+    if (!run.sim.samples.tilt_north_rad.empty()) {  // [platform.disturbance]: the true tilt at t_s
+      s["tilt_north_rad"] = to_numpy(std::move(run.sim.samples.tilt_north_rad));
+      s["tilt_east_rad"] = to_numpy(std::move(run.sim.samples.tilt_east_rad));
+    }
     d["samples"] = s;
   }
   return d;

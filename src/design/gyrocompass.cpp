@@ -27,6 +27,10 @@ GyrocompassRun run_gyrocompass(const Scenario& sc, const SimulationOptions& opti
         "the schedule is not the report's four positions: the report's estimator does not "
         "apply (use `meridian solve` for least squares on any schedule)");
   }
+  if (sc.platform.disturbance)
+    run.warnings.push_back(
+        "[platform.disturbance] is simulated exactly but is not part of the first-order budget e1..e5: the "
+        "difference between the error and the budget total is mostly the disturbance (docs/disturbances.md)");
   return run;
 }
 

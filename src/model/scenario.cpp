@@ -10,6 +10,7 @@
 
 #include "io/toml_reader.hpp"
 #include "meridian/geodesy/eop.hpp"
+#include "model/detail/disturbance_config.hpp"
 #include "model/detail/noise_config.hpp"
 #include "meridian/core/units.hpp"
 
@@ -343,8 +344,9 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file) {
     io::TableReader r(*t, file, "earth");
     sc.earth = parse_earth(r, sc.earth_orientation);
   }
-  if (const toml::table* t = top.table("platform")) {
-    io::TableReader r(*t, file, "platform");
+  const toml::table* platform = top.table("platform");
+  if (platform) {
+    io::TableReader r(*platform, file, "platform");
     sc.platform = parse_platform(r);
   }
   if (const toml::table* t = top.table("gyro")) {
@@ -354,6 +356,14 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file) {
   {
     io::TableReader r(section("schedule"), file, "schedule");
     sc.schedule = parse_schedule(r);
+  }
+  if (const toml::node* n = platform ? platform->get("disturbance") : nullptr) {
+    const toml::table* t = n->as_table();
+    if (!t)
+      throw_input_error({file, static_cast<int>(n->source().begin.line), "platform.disturbance"},
+                        "expected a table ([platform.disturbance])");
+    io::TableReader r(*t, file, "platform.disturbance");
+    sc.platform.disturbance = detail::parse_disturbance(r, sc.schedule.sample_rate_hz);
   }
   if (const toml::table* t = top.table("log")) {
     io::TableReader r(*t, file, "log");

@@ -160,11 +160,22 @@ void write_sample_log(const std::string& path, const Scenario& sc, const Simulat
   out << "#          truth_rate_rad_s = Eq. (1) without noise (rad/s);\n";
   out << "#          input_rate_rad_s = IRA component of the case's inertial rate (rad/s);\n";
   out << "#          noise_rad_s = rate_rad_s - truth_rate_rad_s (rad/s)\n";
-  out << "t_s,position,rate_rad_s,truth_rate_rad_s,input_rate_rad_s,noise_rad_s\n";
   const auto& s = sim.samples;
-  for (std::size_t i = 0; i < s.t_s.size(); ++i)
-    out << fmt::format("{:.6f},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", s.t_s[i], s.position[i], s.rate_rad_s[i],
+  // With [platform.disturbance]: a tiltmeter reading the true tilt at the stamp (docs/disturbances.md).
+  const bool tilt = !s.tilt_north_rad.empty();
+  if (tilt) {
+    out << "#          tilt_north_arcsec, tilt_east_arcsec = true platform tilt (eps_N, eps_E with the\n";
+    out << "#          [platform.disturbance]) at t_s (arcsec; solve --tilt-north-column/--tilt-east-column)\n";
+  }
+  out << "t_s,position,rate_rad_s,truth_rate_rad_s,input_rate_rad_s,noise_rad_s"
+      << (tilt ? ",tilt_north_arcsec,tilt_east_arcsec" : "") << "\n";
+  for (std::size_t i = 0; i < s.t_s.size(); ++i) {
+    out << fmt::format("{:.6f},{},{:.17g},{:.17g},{:.17g},{:.17g}", s.t_s[i], s.position[i], s.rate_rad_s[i],
                        s.truth_rate_rad_s[i], s.input_rate_rad_s[i], s.rate_rad_s[i] - s.truth_rate_rad_s[i]);
+    if (tilt)
+      out << fmt::format(",{:.17g},{:.17g}", s.tilt_north_rad[i] / units::arcsec, s.tilt_east_rad[i] / units::arcsec);
+    out << "\n";
+  }
   f.commit();
 }
 

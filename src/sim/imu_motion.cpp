@@ -26,30 +26,12 @@ Mat3 euler_zyx(double roll, double pitch, double yaw) {
   return m;
 }
 
-// Peterson (1993), USGS Open-File Report 93-322, NLNM: PSD = A + B log10(T) dB for P[i] <= T < P[i+1].
-constexpr std::array<double, 22> kNlnmP{0.10,   0.17,   0.40,   0.80,   1.24,     2.40,     4.30,  5.00,
-                                        6.00,   10.00,  12.00,  15.60,  21.90,    31.60,    45.00, 70.00,
-                                        101.00, 154.00, 328.00, 600.00, 10000.00, 100000.00};
-constexpr std::array<double, 21> kNlnmA{-162.36, -166.70, -170.00, -166.40, -168.60, -159.98, -141.10,
-                                        -71.36,  -97.26,  -132.18, -205.27, -37.65,  -114.37, -160.58,
-                                        -187.50, -216.47, -185.00, -168.34, -217.43, -258.28, -346.88};
-constexpr std::array<double, 21> kNlnmB{5.64,   0.00,   -8.30,  28.90, 52.48,   29.81,  0.00,
-                                        -99.77, -66.49, -31.57, 36.16, -104.33, -47.10, -16.28,
-                                        0.00,   15.70,  0.00,   -7.61, 11.90,   26.60,  48.75};
-
 // Three-point Gauss–Legendre on [0, 1]: nodes and weights.
 constexpr double kGlX[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};
 constexpr double kGlW[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
 
 using ChannelValues = std::array<std::array<double, 3>, 6>;
 }  // namespace
-
-double nlnm_db(double T) {
-  T = std::clamp(T, kNlnmP.front(), kNlnmP.back() * (1 - 1e-12));
-  std::size_t i = 0;
-  while (i + 1 < kNlnmA.size() && T >= kNlnmP[i + 1]) ++i;
-  return kNlnmA[i] + kNlnmB[i] * std::log10(T);
-}
 
 BaseMotion::BaseMotion(const ImuMotionConfig& c) {
   const ImuSimConfig& s = c.sensor;

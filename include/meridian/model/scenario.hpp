@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include "meridian/model/disturbance.hpp"
 #include "meridian/model/earth.hpp"
 #include "meridian/core/frames.hpp"
 #include "meridian/model/gyro.hpp"
@@ -34,6 +35,9 @@ struct Site {
 struct PlatformMotion {
   Attitude321 attitude_mid;  ///< eps_N, eps_E, eps_D at t = T/2, rad
   Attitude321 rate;          ///< their time derivatives, rad/s
+  /// [platform.disturbance] (disturbance.hpp): sway, bumps, seismic tilt added to the angles; the
+  /// simulator applies it exactly (sim/simulate.hpp); absent = none.
+  std::optional<PlatformDisturbance> disturbance;
 };
 
 /// Where x_p, y_p came from when [earth] gives epoch_utc and eop_file (all empty for fixed values).

@@ -23,7 +23,8 @@
 /// included. Sensor errors (ImuSimConfig): white gyro noise (ARW), Gauss–Markov drift, constant
 /// biases, white accelerometer noise (VRW), drawn with meridian::Rng (gaussian.hpp).
 /// Seismic ground motion: each NED axis an acceleration with PSD = NLNM(f) + offset dB, Peterson
-/// (1993, USGS OFR 93-322) New Low Noise Model, A + B log10(T) dB re 1 (m/s^2)^2/Hz.
+/// (1993, USGS OFR 93-322) New Low Noise Model, A + B log10(T) dB re 1 (m/s^2)^2/Hz (nlnm_db,
+/// model/disturbance.hpp).
 /// Valid for |pitch| < 80 deg (Euler kinematics), sway and vibration below the Nyquist frequency.
 
 #include <array>
@@ -32,6 +33,7 @@
 #include <vector>
 
 #include "meridian/core/frames.hpp"
+#include "meridian/model/disturbance.hpp"
 #include "meridian/sim/imu_sim.hpp"
 
 namespace meridian::inline sim {
@@ -117,8 +119,5 @@ ImuRecord simulate_imu_motion(const ImuMotionConfig& config);
 /// (time_s, q_w, q_x, q_y, q_z of n_q_b, FRD body, heading_deg, pitch_deg, roll_deg at every sample
 /// end), both atomically.
 void write_imu_motion(const ImuMotionConfig& config, const std::string& path, const std::string& truth_path);
-
-/// Peterson (1993) NLNM: ground-acceleration PSD in dB re 1 (m/s^2)^2/Hz at period T (0.1 .. 1e5 s).
-double nlnm_db(double period_s);
 
 }  // namespace meridian::inline sim

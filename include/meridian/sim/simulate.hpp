@@ -7,6 +7,15 @@
 /// (Rhoades Eq. 4, exact Euler kinematics for w_np_p, no transport rate: the site is fixed on the
 /// Earth); the specific force is f_p = p_R_n (0, 0, -g). Eq. (1) gives the output, the noise seam
 /// adds sigma, and each position's indicated rate is the mean of its samples (compensated sum).
+///
+/// With a platform disturbance ([platform.disturbance], model/disturbance.hpp) the angles are
+/// attitude_mid + rate (t - T/2) + d(t) and their rates rate + d'(t) (disturbance_motion.hpp), in
+/// the same exact Eq. (4): the disturbance rotates the platform and its own angular rate enters
+/// w_np_p. Each sample is then the exact mean of Eq. (1) over its interval [t - dt/2, t + dt/2]
+/// (5-point Gauss–Legendre on pieces cut by DisturbanceMotion::breakpoints, ~1e-12 relative), as
+/// a rate-integrating gyro reports; so a dwell's mean holds the tilt change over the dwell,
+/// ira . (d(t_end) - d(t_start)) / T to first order. The samples also carry the true tilt
+/// (eps_N, eps_E with the disturbance) at their stamps, for a simulated tiltmeter.
 
 #include <vector>
 
@@ -27,6 +36,9 @@ struct SampleStream {
   std::vector<double> rate_rad_s;        ///< gyro output, rad/s (with noise)
   std::vector<double> truth_rate_rad_s;  ///< deterministic part of Eq. (1), rad/s
   std::vector<double> input_rate_rad_s;  ///< IRA component of the case's inertial rate, rad/s
+  /// With [platform.disturbance] only (else empty): the true tilt about North and East (the 3-2-1
+  /// angles eps_N, eps_E, disturbance included) at t_s, rad.
+  std::vector<double> tilt_north_rad, tilt_east_rad;
 };
 
 struct SimulationResult {
@@ -36,7 +48,8 @@ struct SimulationResult {
   SampleStream samples;                            ///< filled when keep_samples
 };
 
-/// Deterministic gyro output (Eq. 1 without sigma) in position k at time t.
+/// Deterministic gyro output (Eq. 1 without sigma) in position k at the instant t (with the
+/// disturbance, if any).
 double deterministic_rate(const Scenario& sc, std::size_t k, double t_s);
 
 SimulationResult simulate(const Scenario& sc, const SimulationOptions& options = {});
