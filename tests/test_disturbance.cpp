@@ -1,9 +1,12 @@
 // Platform disturbances in the single-axis simulator (model/disturbance.hpp, sim/disturbance_motion.hpp,
 // sim/simulate.hpp; docs/disturbances.md): closed forms of sway and bumps, the exactness of the
-// interval means, the seismic realisation against its PSD, the scenario keys' errors.
+// interval means, the seismic realisation against its PSD, the scenario keys' errors, and the
+// solver's tiltmeter compensation of the disturbance.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fmt/format.h>
 #include <string>
 
@@ -12,8 +15,10 @@
 #include "meridian/design/gyrocompass.hpp"
 #include "meridian/model/disturbance.hpp"
 #include "meridian/model/scenario.hpp"
+#include "meridian/report/run_report.hpp"
 #include "meridian/sim/disturbance_motion.hpp"
 #include "meridian/sim/simulate.hpp"
+#include "meridian/solve/solve_request.hpp"
 
 using namespace meridian;
 namespace u = meridian::units;
@@ -27,6 +32,10 @@ std::string base_toml(const std::string& disturbance, double rate_hz = 10, doubl
   return "[site]\nlatitude_deg = 45.0\nlongitude_deg = -71.0\n[platform]\nazimuth_arcsec = 30.0\n" + disturbance +
          "\n[schedule]\npositions = \"four-position\"\ndwell_s = " + std::to_string(dwell_s) +
          "\nsample_rate_hz = " + std::to_string(rate_hz) + "\n";
+}
+
+std::string tmp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("meridian_test_disturbance_" + name)).string();
 }
 
 }  // namespace
@@ -273,4 +282,44 @@ TEST(Disturbance, ScenarioKeysAreChecked) {
                     "[platform.disturbance.seismic]\nspectrum = \"table\"\npsd_table_arcsec2_per_hz = [[0.01, 1e-4], "
                     "[1, 1e-8]]\nseed = 7"),
             "(no error)");
+}
+
+// Tiltmeter compensation of the disturbance by the solver: the simulated log's tilt columns (the
+// true tilt at each stamp) with solve's integrated tilt rate recover the azimuth to a small
+// fraction of the disturbance's error, while the least-squares slope, blind to a sway that returns
+// within the dwell, leaves it. 100 Hz: the end-boundary error O(dt^2 eps'') is 1e-4 of 10 Hz's.
+TEST(Disturbance, TiltmeterCompensationRecoversTheAzimuth) {
+  const std::string dist = R"([platform.disturbance]
+sway_north_arcsec = 3.0
+sway_north_period_s = 11.0
+sway_east_arcsec = 5.0
+sway_east_period_s = 7.3
+[[platform.disturbance.bump]]
+t_s = 290.0
+tilt_east_arcsec = 20.0
+relax_s = 5.0
+[platform.disturbance.seismic]
+db_above_nlnm = 40
+)";
+  for (double rate : {10.0, 100.0}) {
+    const Scenario sc = parse_scenario(base_toml(dist, rate), "<comp>");
+    const GyrocompassRun run = run_gyrocompass(sc, SimulationOptions{true, nullptr});
+    const std::string path = tmp(fmt::format("comp_{}.csv", rate));
+    write_sample_log(path, sc, run.sim, std::nullopt);
+    SolveRequest q;
+    q.log = path;
+    q.scenario_data = sc;
+    const double raw = wrap_pi(solve_log(q).solution.azimuth_rad - 30 * u::arcsec);
+    q.settings.tilt_north_column = "tilt_north_arcsec";
+    q.settings.tilt_east_column = "tilt_east_arcsec";
+    const double slope = wrap_pi(solve_log(q).solution.azimuth_rad - 30 * u::arcsec);
+    q.settings.tilt_rate = "integrated";
+    const double integrated = wrap_pi(solve_log(q).solution.azimuth_rad - 30 * u::arcsec);
+    std::filesystem::remove(path);
+    EXPECT_GT(std::abs(raw), 50 * u::arcsec) << rate;
+    EXPECT_GT(std::abs(slope), 50 * u::arcsec) << rate;
+    EXPECT_LT(std::abs(integrated), (rate < 50 ? 1.0 : 0.01) * u::arcsec) << rate << " " << integrated / u::arcsec;
+    std::printf("%g Hz: error raw %.4f\", slope %.4f\", integrated %.6f\"\n", rate, raw / u::arcsec, slope / u::arcsec,
+                integrated / u::arcsec);
+  }
 }

@@ -95,6 +95,10 @@ void add_log_options(CLI::App* cmd, Opts& o) {
   cmd->add_option(f("--tilt-east-column", "tilt_east_column"), s.tilt_east_column,
                   "tiltmeter: tilt about the platform y (East) axis");
   cmd->add_option(f("--tilt-unit", "tilt_unit"), s.tilt_unit, "arcsec (default), urad, rad, deg");
+  cmd->add_option(f("--tilt-rate", "tilt_rate"), s.tilt_rate,
+                  "tiltmeter tilt rate of a dwell: slope (least squares, default) or integrated (the tilt change "
+                  "the gyro integrates; sway and bumps)")
+      ->check(CLI::IsMember({"slope", "integrated"}));
   cmd->add_option(f("--skip-lines", "skip_lines"), s.skip_lines, "lines to skip at the top of the file")
       ->check(in_range(0, 1e9));
   cmd->add_option(f("--comment-prefix", "comment_prefixes"), s.comment_prefixes,

@@ -115,6 +115,7 @@ PlatformMotion parse_platform(io::TableReader& r) {
   p.rate.eps_D = rate("azimuth_rate_arcsec_per_h", "azimuth_rate_meru");
   p.rate.eps_N = rate("tilt_rate_north_arcsec_per_h", "tilt_rate_north_meru");
   p.rate.eps_E = rate("tilt_rate_east_arcsec_per_h", "tilt_rate_east_meru");
+  r.allow({"disturbance"});  // read after [schedule] (its sample rate bounds the disturbance's frequencies)
   r.finish();
   return p;
 }
@@ -293,6 +294,9 @@ LogSettings parse_log(io::TableReader& r) {
   l.tilt_north_column = r.string("tilt_north_column");
   l.tilt_east_column = r.string("tilt_east_column");
   l.tilt_unit = r.string("tilt_unit");
+  l.tilt_rate = r.string("tilt_rate");
+  if (l.tilt_rate && *l.tilt_rate != "slope" && *l.tilt_rate != "integrated")
+    throw_input_error(r.where("tilt_rate"), "expected \"slope\" or \"integrated\", got '" + *l.tilt_rate + "'");
   l.skip_lines = r.integer("skip_lines");
   if (l.skip_lines && *l.skip_lines < 0) throw_input_error(r.where("skip_lines"), "expected a count >= 0");
   l.delimiter = r.string("delimiter");
@@ -320,8 +324,8 @@ bool LogSettings::empty() const {
   return !time_column && !sample_rate_hz && gyro_columns.empty() && accel_columns.empty() && comment_prefixes.empty() &&
          column_names.empty() && !gyro_unit && !accel_unit && !gyro_scale_rad && !accel_scale_m_s && !position_column &&
          !table_angle_column && !table_angle_unit && !table_mount && !tilt_north_column && !tilt_east_column &&
-         !tilt_unit && !skip_lines && !delimiter && !from_s && !to_s && !max_gap_factor && !strapdown && !axes &&
-         !vrw_m_s_sqrt_h && !gyro_bias_sigma_dph && !accel_bias_sigma_ug;
+         !tilt_unit && !tilt_rate && !skip_lines && !delimiter && !from_s && !to_s && !max_gap_factor && !strapdown &&
+         !axes && !vrw_m_s_sqrt_h && !gyro_bias_sigma_dph && !accel_bias_sigma_ug;
 }
 
 Scenario parse_scenario(std::string_view toml_text, const std::string& file) {

@@ -35,6 +35,43 @@ struct SingleAxisSolver::Impl {
   };
   bool have_cur = false;
   Dwell cur;
+  // TiltRate::integrated: the dwell's last sample so far, waiting for its right boundary tilt (the
+  // mean of it and the next sample); left_* is its left boundary tilt (none for a dwell's first).
+  struct PendingTilt {
+    bool have = false, has_left = false;
+    double t_dwell = 0, dt = 0, n = 0, e = 0, left_n = 0, left_e = 0;
+  } pending;
+
+  // A sample interval's tilt change / interval goes to the window that holds the sample.
+  void add_tilt_change(double right_n, double right_e) {
+    Moments& w = cur.windows.at(pending.t_dwell);
+    w.Rn += (right_n - pending.left_n) / pending.dt;
+    w.Re += (right_e - pending.left_e) / pending.dt;
+  }
+  void integrate_tilt(const LogSample& s, double t_dwell) {
+    if (pending.have) {
+      const double bn = 0.5 * (pending.n + s.tilt_north_rad), be = 0.5 * (pending.e + s.tilt_east_rad);
+      if (!pending.has_left) {  // the dwell's first sample: its left boundary reflects bn through it
+        pending.left_n = 2 * pending.n - bn;
+        pending.left_e = 2 * pending.e - be;
+      }
+      add_tilt_change(bn, be);
+      pending.has_left = true;
+      pending.left_n = bn;
+      pending.left_e = be;
+    }
+    pending.have = true;
+    pending.t_dwell = t_dwell;
+    pending.dt = s.dt_s;
+    pending.n = s.tilt_north_rad;
+    pending.e = s.tilt_east_rad;
+  }
+  // At the dwell's end: the last sample's right boundary is the reflection of its left one.
+  void finish_tilt() {
+    if (pending.have && pending.has_left)
+      add_tilt_change(2 * pending.n - pending.left_n, 2 * pending.e - pending.left_e);
+    pending = PendingTilt{};
+  }
   std::vector<Dwell> dwells;
   std::vector<DisturbedSegment> disturbances;
   int dropped_dwells = 0;
@@ -226,6 +263,7 @@ struct SingleAxisSolver::Impl {
   // Ends the current dwell: detection, then its moments from the (kept) windows.
   void close_dwell() {
     if (!have_cur) return;
+    finish_tilt();
     have_cur = false;
     Dwell d = std::move(cur);
     const std::vector<Moments> ws = d.windows.release();
@@ -319,6 +357,7 @@ struct SingleAxisSolver::Impl {
     }
     if (!cur.windows.started()) cur.windows.start(std::max(cfg.window_s, dt));
     cur.windows.at(t - cur.m.t_first).add(t, s.gyro_rad_s[0], s.tilt_north_rad, s.tilt_east_rad, s.line);
+    if (cfg.tilt_rate == TiltRate::integrated) integrate_tilt(s, t - cur.m.t_first);
   }
 
   // Tiltmeter correction of a dwell's mean rate (first order; docs/solve.md "Tiltmeter"): the tilt
@@ -329,7 +368,11 @@ struct SingleAxisSolver::Impl {
     if (cfg.triads.empty() && !cfg.table_mount) return 0.0;
     const Moments& m = d.m;
     const double en = static_cast<double>(m.Sn / m.n), ee = static_cast<double>(m.Se / m.n);
-    const double rn = m.slope(m.Stn, m.Sn), re = m.slope(m.Ste, m.Se);
+    double rn = m.slope(m.Stn, m.Sn), re = m.slope(m.Ste, m.Se);
+    if (cfg.tilt_rate == TiltRate::integrated) {  // the mean over the samples of their tilt change / interval
+      rn = static_cast<double>(m.Rn / m.n);
+      re = static_cast<double>(m.Re / m.n);
+    }
     const Vec3 dw(ee * Omega_s + rn, -en * Omega_s + re, 0.0);
     return d.triad.ira.dot(dw);
   }

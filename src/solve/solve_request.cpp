@@ -40,6 +40,7 @@ void merge_log_settings(LogSettings& s, const LogSettings& f) {
   take(s.tilt_north_column, f.tilt_north_column);
   take(s.tilt_east_column, f.tilt_east_column);
   take(s.tilt_unit, f.tilt_unit);
+  take(s.tilt_rate, f.tilt_rate);
   take(s.skip_lines, f.skip_lines);
   take(s.delimiter, f.delimiter);
   take(s.from_s, f.from_s);
@@ -258,6 +259,12 @@ AzimuthSolution run_single_axis(Resolved& r) {
   sa.window_s = q.window_s;
   sa.threshold_sigma = q.threshold_sigma;
   sa.exclude_disturbed = q.exclude_disturbed;
+  if (r.s.tilt_rate) {
+    if (*r.s.tilt_rate == "integrated")
+      sa.tilt_rate = TiltRate::integrated;
+    else if (*r.s.tilt_rate != "slope")
+      throw Error("tilt_rate: expected \"slope\" or \"integrated\", got '" + *r.s.tilt_rate + "'");
+  }
   single_axis_geometry(r, sa);
   LogReader reader(q.log, r.table, c);
   SingleAxisSolver solver(sa, q.log);

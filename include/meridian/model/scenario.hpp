@@ -60,6 +60,7 @@ struct LogSettings {
   std::optional<double> gyro_scale_rad, accel_scale_m_s;  ///< per count (--gyro-unit/--accel-unit counts)
   std::optional<std::string> position_column, table_angle_column, table_angle_unit, table_mount;
   std::optional<std::string> tilt_north_column, tilt_east_column, tilt_unit;
+  std::optional<std::string> tilt_rate;  ///< tiltmeter tilt rate: "slope" (default) or "integrated"
   std::optional<std::int64_t> skip_lines;
   std::optional<std::string> delimiter;  ///< "comma" or "space"
   std::optional<double> from_s, to_s, max_gap_factor;

@@ -60,6 +60,16 @@ struct SolveReductions {
   std::string calibration_source;
 };
 
+/// How the tiltmeter's tilt rate over a dwell is formed (docs/solve.md "Tiltmeter"):
+///  - slope: the least-squares slope of the tilt samples (optimal for a tilt linear in time with a
+///    noisy tiltmeter; blind to a sway or bump that returns within the dwell);
+///  - integrated: the mean over the dwell's samples of each sample interval's tilt change /
+///    interval, from the tilt at the interval boundaries (the mean of neighbouring samples; at a
+///    dwell's ends the reflection of the inner boundary through the end sample), which is what a
+///    rate-integrating gyro's dwell mean holds, ira . (eps(t_end) - eps(t_start)) / T, for any tilt
+///    history (error O(dt^2 eps'') at the ends; tiltmeter noise enters as ~ sigma_tilt / T).
+enum class TiltRate { slope, integrated };
+
 struct SingleAxisConfig {
   double latitude_rad = 0.0;
   double earth_rate_rad_s = units::earth_rate;
@@ -80,6 +90,7 @@ struct SingleAxisConfig {
   double window_s = 10.0;
   double threshold_sigma = 5.0;
   bool exclude_disturbed = false;
+  TiltRate tilt_rate = TiltRate::slope;  ///< tiltmeter tilt rate of a dwell
   /// Angle tolerance that separates table positions (rad).
   double table_angle_tolerance_rad = 1e-6;
 };

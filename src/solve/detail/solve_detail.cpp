@@ -50,6 +50,8 @@ void Moments::merge(const Moments& o) {
   Stn += o.Stn;
   Se += o.Se;
   Ste += o.Ste;
+  Rn += o.Rn;
+  Re += o.Re;
 }
 
 double Moments::var_y() const {

@@ -14,6 +14,7 @@ struct Moments {
   long n = 0;
   long double St = 0, Stt = 0, Sy = 0, Sty = 0, Syy = 0;
   long double Sn = 0, Stn = 0, Se = 0, Ste = 0;
+  long double Rn = 0, Re = 0;      // sums of each sample interval's tilt change / interval (TiltRate::integrated)
   double t_first = 0, t_last = 0;  // relative to the origin
   long line_first = 0, line_last = 0;
   void add(double t, double y, double tilt_n, double tilt_e, long line);
