@@ -368,6 +368,20 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file) {
                         "expected a table ([platform.disturbance])");
     io::TableReader r(*t, file, "platform.disturbance");
     sc.platform.disturbance = detail::parse_disturbance(r, sc.schedule.sample_rate_hz);
+    // Each sample evaluates every seismic sinusoid at five nodes: bound the work (~1 ns each).
+    if (const auto& q = sc.platform.disturbance->seismic) {
+      double samples = 0;
+      for (std::size_t k = 0; k < sc.schedule.size(); ++k) samples += static_cast<double>(sc.schedule.samples_in(k));
+      const double axes = q->axes[0] + q->axes[1] + q->axes[2], work = samples * q->components * axes;
+      if (work > 2e9) {
+        const toml::table* st = t->get("seismic")->as_table();
+        throw_input_error(
+            {file, static_cast<int>(st->source().begin.line), "platform.disturbance.seismic.components"},
+            fmt::format("{} sinusoids on {:g} axes over {:g} samples is {:.3g} evaluations (at most 2e9): "
+                        "use fewer components or a shorter schedule",
+                        q->components, axes, samples, work));
+      }
+    }
   }
   if (const toml::table* t = top.table("log")) {
     io::TableReader r(*t, file, "log");
