@@ -162,8 +162,10 @@ int run(const Opts& o, const CLI::App* cmd) {
   for (auto& w : sol.warnings) w = o.flags.flags_in(w);
   const SolveContext ctx{o.req.log, out.latitude_rad, out.longitude_rad, out.noise_source, out.schedule};
   if (!o.plot.empty()) {
-    if (sol.dwells.empty() && sol.windows.empty()) throw Error("--plot: nothing to plot");
-    solve_plot(o.plot, ctx, sol);
+    const HeadingHistory* heading = out.heading ? &*out.heading : nullptr;
+    if (sol.dwells.empty() && sol.windows.empty() && !(heading && heading->t_s.size() > 1))
+      throw Error("--plot: nothing to plot");
+    solve_plot(o.plot, ctx, sol, heading);
   }
   std::cout << (o.json ? solve_json(ctx, sol, out.heading ? &*out.heading : nullptr) + "\n" : solve_table(ctx, sol));
   return 0;

@@ -241,10 +241,48 @@ std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s) {
   return o;
 }
 
-void solve_plot(const std::string& path, const SolveContext& ctx, const AzimuthSolution& s) {
+void solve_plot(const std::string& path, const SolveContext& ctx, const AzimuthSolution& s,
+                const HeadingHistory* heading) {
   namespace fs = std::filesystem;
   const std::string log_name = fs::path(ctx.log).filename().string();
   std::string dat, g;
+  if (heading && heading->t_s.size() > 1) {
+    // Strapdown inertial|kalman (solve/alignment.hpp): the heading against time with its ±1σ band,
+    // unwrapped about the summary azimuth; its 1σ below; the spans the solver flagged
+    // (base motion, a rejected model, a stuck channel) shaded in both panels.
+    const HeadingHistory& h = *heading;
+    for (std::size_t k = 0; k < h.t_s.size(); ++k) {
+      const double deg = (s.azimuth_rad + wrap_pi(h.heading_rad[k] - s.azimuth_rad)) / u::deg;
+      dat += fmt::format("{:.6f} {:.12g} {:.12g} {:.12g}\n", h.t_s[k], deg, h.heading_sigma_rad[k] / u::deg,
+                         h.heading_sigma_rad[k] / u::arcsec);
+    }
+    std::string spans;
+    for (std::size_t k = 0; k < s.disturbances.size() && k < 200; ++k)
+      spans += fmt::format(
+          "set object {} rect from {:.6f}, graph 0 to {:.6f}, graph 1 behind fc rgb '#fdd0a2' "
+          "fs solid 0.6 noborder\n",
+          k + 1, s.disturbances[k].t_start_s, std::max(s.disturbances[k].t_end_s, s.disturbances[k].t_start_s + 1e-3));
+    const std::string method = s.method.rfind("strapdown-", 0) == 0 ? s.method.substr(10) : s.method;
+    g += "set multiplot layout 2,1 title " +
+         gp_quote(fmt::format("strapdown {} {}: azimuth {:.6f} deg, 1 sigma {:.3g} arcsec", method, log_name,
+                              s.azimuth_rad / u::deg, primary_sigma(s) / u::arcsec)) +
+         "\n";
+    g += "set grid\nset xlabel 'time (s)'\nset key outside right\nset lmargin 13\nset rmargin 26\n" + spans;
+    const double t0 = h.t_s.front(), t1 = h.t_s.back();
+    g += fmt::format("set xrange [{:.6f}:{:.6f}]\n", t0, t1);
+    g += "set ylabel 'heading (deg)'\nset format y '%.4f'\n";
+    g += fmt::format(
+        "plot 'heading.dat' u 1:($2-$3):($2+$3) w filledcurves fc rgb '#9ecae1' fs solid 0.6 "
+        "t '±1σ', '' u 1:2 w l lw 1.5 lc rgb '#08519c' t 'heading', {:.12g} w l dt 2 lw 2 lc rgb "
+        "'#d62728' t 'azimuth at epoch'{}\n",
+        s.azimuth_rad / u::deg,
+        s.disturbances.empty() ? "" : ", NaN w boxes fc rgb '#fdd0a2' fs solid 0.6 t 'flagged'");
+    g += "set ylabel 'heading 1σ (arcsec)'\nset format y '%g'\nset yrange [0:*]\nset offsets 0, 0, graph 0.15, 0\n";
+    g += "plot 'heading.dat' u 1:4 w l lw 2 lc rgb '#08519c' t 'heading 1σ'\n";
+    g += "unset multiplot\n";
+    run_gnuplot(path, "size 900,700 noenhanced font 'sans,11'", g, {{"heading.dat", std::move(dat)}});
+    return;
+  }
   if (s.method == "strapdown") {
     for (const auto& w : s.windows)
       dat += fmt::format("{:.6f} {:.12g} {:.12g} {:.12g} {:.12g} {}\n", w.t_mid_s, w.rate_frd_rad_s.x() / u::deg_per_h,
