@@ -190,6 +190,10 @@ set_tests_properties(cli.uncertainty_walkthrough PROPERTIES ENVIRONMENT "MERIDIA
 add_test(NAME cli.solve_kalman_plot COMMAND bash -c
   "d=$(mktemp -d) && trap 'rm -rf $d' EXIT && \"$MERIDIAN\" simulate-imu $d/imu.csv --latitude-deg 34 --heading-deg 200 --duration-s 120 --sample-rate-hz 50 --arw-dpsh 0.002 --vrw-m-s-sqrt-h 0.01 --sway-amplitude-deg 0.5 0.5 0 --sway-period-s 5 6 7 --seed 3 && \"$MERIDIAN\" solve $d/imu.csv --strapdown --latitude-deg 34 --method kalman --arw-dpsh 0.002 --vrw-m-s-sqrt-h 0.01 --plot $d/k.svg >/dev/null && grep -q 'heading (deg)' $d/k.svg && grep -q 'heading 1σ (arcsec)' $d/k.svg && \"$MERIDIAN\" solve $d/imu.csv --strapdown --latitude-deg 34 --method inertial --arw-dpsh 0.002 --vrw-m-s-sqrt-h 0.01 --plot $d/i.svg >/dev/null && grep -q 'heading (deg)' $d/i.svg")
 set_tests_properties(cli.solve_kalman_plot PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 120)
+# docs/disturbances.md: the degradation tables, from the commands printed there.
+add_test(NAME cli.disturbance_tables COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_disturbance_tables.py
+  ${PROJECT_SOURCE_DIR}/docs/disturbances.md ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.disturbance_tables PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
 # simulate-imu draws from the project's generator: the same seed gives the same bytes.
 add_test(NAME cli.simulate_imu_deterministic COMMAND bash -c
   "d=$(mktemp -d) && trap 'rm -rf $d' EXIT && \"$MERIDIAN\" simulate-imu $d/a.csv --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 11 && \"$MERIDIAN\" simulate-imu $d/b.csv --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 11 && cmp $d/a.csv $d/b.csv && \"$MERIDIAN\" simulate-imu $d/c.csv --duration-s 5 --sample-rate-hz 10 --arw-dpsh 0.01 --vrw-m-s-sqrt-h 0.01 --gm-sigma-dph 0.01 --gm-tau-s 60 --seed 12 && ! cmp -s $d/a.csv $d/c.csv")
