@@ -97,6 +97,10 @@ void add_log_options(CLI::App* cmd, Opts& o) {
   cmd->add_option(f("--tilt-east-column", "tilt_east_column"), s.tilt_east_column,
                   "tiltmeter: tilt about the platform y (East) axis");
   cmd->add_option(f("--tilt-unit", "tilt_unit"), s.tilt_unit, "arcsec (default), urad, rad, deg");
+  cmd->add_option(f("--tilt-rate", "tilt_rate"), s.tilt_rate,
+                  "tiltmeter tilt rate of a dwell: slope (least squares, default) or integrated (the tilt change "
+                  "the gyro integrates; sway and bumps)")
+      ->check(CLI::IsMember({"slope", "integrated"}));
   cmd->add_option(f("--skip-lines", "skip_lines"), s.skip_lines, "lines to skip at the top of the file")
       ->check(in_range(0, 1e9));
   cmd->add_option(f("--comment-prefix", "comment_prefixes"), s.comment_prefixes,
@@ -160,8 +164,10 @@ int run(const Opts& o, const CLI::App* cmd) {
   for (auto& w : sol.warnings) w = o.flags.flags_in(w);
   const SolveContext ctx{o.req.log, out.latitude_rad, out.longitude_rad, out.noise_source, out.schedule};
   if (!o.plot.empty()) {
-    if (sol.dwells.empty() && sol.windows.empty()) throw Error("--plot: nothing to plot");
-    solve_plot(o.plot, ctx, sol);
+    const HeadingHistory* heading = out.heading ? &*out.heading : nullptr;
+    if (sol.dwells.empty() && sol.windows.empty() && !(heading && heading->t_s.size() > 1))
+      throw Error("--plot: nothing to plot");
+    solve_plot(o.plot, ctx, sol, heading);
   }
   std::cerr << warning_lines(sol.warnings);
   std::cout << (o.json ? solve_json(ctx, sol, out.heading ? &*out.heading : nullptr) + "\n" : solve_table(ctx, sol));

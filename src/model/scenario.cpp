@@ -10,6 +10,7 @@
 
 #include "io/toml_reader.hpp"
 #include "meridian/geodesy/eop.hpp"
+#include "model/detail/disturbance_config.hpp"
 #include "model/detail/noise_config.hpp"
 #include "meridian/core/units.hpp"
 
@@ -115,6 +116,7 @@ PlatformMotion parse_platform(io::TableReader& r) {
   p.rate.eps_D = rate("azimuth_rate_arcsec_per_h", "azimuth_rate_meru");
   p.rate.eps_N = rate("tilt_rate_north_arcsec_per_h", "tilt_rate_north_meru");
   p.rate.eps_E = rate("tilt_rate_east_arcsec_per_h", "tilt_rate_east_meru");
+  r.allow({"disturbance"});  // read after [schedule] (its sample rate bounds the disturbance's frequencies)
   r.finish();
   return p;
 }
@@ -294,6 +296,9 @@ LogSettings parse_log(io::TableReader& r) {
   l.tilt_north_column = r.string("tilt_north_column");
   l.tilt_east_column = r.string("tilt_east_column");
   l.tilt_unit = r.string("tilt_unit");
+  l.tilt_rate = r.string("tilt_rate");
+  if (l.tilt_rate && *l.tilt_rate != "slope" && *l.tilt_rate != "integrated")
+    throw_input_error(r.where("tilt_rate"), "expected \"slope\" or \"integrated\", got '" + *l.tilt_rate + "'");
   l.skip_lines = r.integer("skip_lines");
   if (l.skip_lines && *l.skip_lines < 0) throw_input_error(r.where("skip_lines"), "expected a count >= 0");
   l.delimiter = r.string("delimiter");
@@ -321,8 +326,8 @@ bool LogSettings::empty() const {
   return !time_column && !sample_rate_hz && gyro_columns.empty() && accel_columns.empty() && comment_prefixes.empty() &&
          column_names.empty() && !gyro_unit && !accel_unit && !gyro_scale_rad && !accel_scale_m_s && !position_column &&
          !table_angle_column && !table_angle_unit && !table_mount && !tilt_north_column && !tilt_east_column &&
-         !tilt_unit && !skip_lines && !delimiter && !from_s && !to_s && !max_gap_factor && !strapdown && !axes &&
-         !vrw_m_s_sqrt_h && !gyro_bias_sigma_dph && !accel_bias_sigma_ug;
+         !tilt_unit && !tilt_rate && !skip_lines && !delimiter && !from_s && !to_s && !max_gap_factor && !strapdown &&
+         !axes && !vrw_m_s_sqrt_h && !gyro_bias_sigma_dph && !accel_bias_sigma_ug;
 }
 
 Scenario parse_scenario(std::string_view toml_text, const std::string& file) {
@@ -347,8 +352,9 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file) {
     io::TableReader r(*t, file, "earth");
     sc.earth = parse_earth(r, sc.earth_orientation);
   }
-  if (const toml::table* t = top.table("platform")) {
-    io::TableReader r(*t, file, "platform");
+  const toml::table* platform = top.table("platform");
+  if (platform) {
+    io::TableReader r(*platform, file, "platform");
     sc.platform = parse_platform(r);
   }
   if (const toml::table* t = top.table("gyro")) {
@@ -358,6 +364,28 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file) {
   {
     io::TableReader r(section("schedule"), file, "schedule");
     sc.schedule = parse_schedule(r);
+  }
+  if (const toml::node* n = platform ? platform->get("disturbance") : nullptr) {
+    const toml::table* t = n->as_table();
+    if (!t)
+      throw_input_error({file, static_cast<int>(n->source().begin.line), "platform.disturbance"},
+                        "expected a table ([platform.disturbance])");
+    io::TableReader r(*t, file, "platform.disturbance");
+    sc.platform.disturbance = detail::parse_disturbance(r, sc.schedule.sample_rate_hz);
+    // Each sample evaluates every seismic sinusoid at five nodes: bound the work (~1 ns each).
+    if (const auto& q = sc.platform.disturbance->seismic) {
+      double samples = 0;
+      for (std::size_t k = 0; k < sc.schedule.size(); ++k) samples += static_cast<double>(sc.schedule.samples_in(k));
+      const double axes = q->axes[0] + q->axes[1] + q->axes[2], work = samples * q->components * axes;
+      if (work > 2e9) {
+        const toml::table* st = t->get("seismic")->as_table();
+        throw_input_error(
+            {file, static_cast<int>(st->source().begin.line), "platform.disturbance.seismic.components"},
+            fmt::format("{} sinusoids on {:g} axes over {:g} samples is {:.3g} evaluations (at most 2e9): "
+                        "use fewer components or a shorter schedule",
+                        q->components, axes, samples, work));
+      }
+    }
   }
   if (const toml::table* t = top.table("log")) {
     io::TableReader r(*t, file, "log");
