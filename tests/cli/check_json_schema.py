@@ -74,6 +74,8 @@ def parse_schema(path):
     for name, entries in sections.items():
         for key, e in list(entries.items()):
             if e["include"]:
+                if e["include"] not in sections:
+                    raise SystemExit(f"{path}: '{key}' refers to the keys of '{e['include']}', which has no section")
                 for sub, se in sections[e["include"]].items():
                     entries[f"{key}.{sub}"] = dict(se, key=f"{key}.{sub}", tokens=e["tokens"] + se["tokens"])
     return sections, groups, placeholders
@@ -153,6 +155,15 @@ def main():
     sections, groups, placeholders = parse_schema(os.path.join(src, "docs", "json.md"))
     version = subprocess.run([meridian, "--version"], capture_output=True, text=True, check=True).stdout.split()[-1]
     fails, seen, ran = [], {}, {}
+    # every subcommand that has --json has its section here
+    listing = False
+    for line in subprocess.run([meridian, "--help"], capture_output=True, text=True, check=True).stdout.splitlines():
+        listing = listing or line.startswith("Subcommands:")
+        if listing and re.match(r"^  [a-z]", line):
+            sub = line.split()[0]
+            h = subprocess.run([meridian, sub, "--help"], capture_output=True, text=True).stdout
+            if re.search(r"^\s*--json\b", h, re.M) and sub not in sections:
+                fails.append(f"meridian {sub} has --json but docs/json.md has no section for it")
     with tempfile.TemporaryDirectory() as tmp:
         cli_runs.setup(meridian, src, tmp)
         for command, args, want in cli_runs.runs(src, tmp):
