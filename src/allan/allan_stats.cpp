@@ -91,7 +91,7 @@ struct TermCovariance {
 double edf_quadratic(const TermCovariance& cov, std::size_t M, std::size_t J, long double lag_step) {
   const long double r0 = cov(0);
   if (!(std::fabs(r0) > 0)) return static_cast<double>(M);
-  constexpr std::size_t kDense = 200;
+  constexpr std::size_t kDense = 200, kExactLags = kDense / 4;  // lags summed one by one
   long double acc = 0;
   auto add = [&](long double j, long double weight) {
     const long double rho = cov(j * lag_step) / r0;
@@ -100,9 +100,10 @@ double edf_quadratic(const TermCovariance& cov, std::size_t M, std::size_t J, lo
   if (J <= kDense + 1) {
     for (std::size_t j = 1; j < J; ++j) add(static_cast<long double>(j), 1.0L);
   } else {
-    for (std::size_t j = 1; j <= kDense / 4; ++j) add(static_cast<long double>(j), 1.0L);
+    for (std::size_t j = 1; j <= kExactLags; ++j) add(static_cast<long double>(j), 1.0L);
     // Beyond the first lags the correlation is smooth in j: midpoint rule with kDense cells.
-    const long double first = kDense / 4 + 0.5L, width = (static_cast<long double>(J) - first) / kDense;
+    const long double first = static_cast<long double>(kExactLags) + 0.5L,
+                      width = (static_cast<long double>(J) - first) / kDense;
     for (std::size_t k = 0; k < kDense; ++k) {
       long double j = first + (k + 0.5L) * width;
       if (cov.discrete) j = std::round(j);

@@ -39,7 +39,7 @@ double total_edf(Estimator e, int alpha, std::size_t m, std::size_t n) {
     case Estimator::mtotdev:
     case Estimator::ttotdev: {  // SP 1065 Table 8
       static constexpr double b[] = {0.75, 0.85, 1.10, 1.20, 1.90}, c[] = {0.31, 0.50, 1.2, 1.40, 2.1};
-      const std::size_t k = static_cast<std::size_t>(alpha + 2);
+      const auto k = static_cast<std::size_t>(static_cast<unsigned>(alpha + 2));
       return std::max(1.0, b[k] * static_cast<double>(n - 1) / static_cast<double>(m) - c[k]);
     }
     case Estimator::theo1:
@@ -53,7 +53,7 @@ double total_edf(Estimator e, int alpha, std::size_t m, std::size_t n) {
 
 double bias_ratio(Estimator e, int alpha, std::size_t m) {
   alpha = std::clamp(alpha, -2, 2);
-  const std::size_t k = static_cast<std::size_t>(alpha + 2);  // RWFM, FFM, WFM, FPM, WPM
+  const auto k = static_cast<std::size_t>(static_cast<unsigned>(alpha + 2));  // RWFM, FFM, WFM, FPM, WPM
   switch (e) {
     case Estimator::mtotdev:
     case Estimator::ttotdev: {

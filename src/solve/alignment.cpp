@@ -88,7 +88,7 @@ Mat3 wahba(const Mat3& B) {
 double wahba_gain(const Mat3& B) {  // max tr(C' B) over rotations
   const Eigen::JacobiSVD<Mat3> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const double d = (svd.matrixU() * svd.matrixV().transpose()).determinant() > 0 ? 1.0 : -1.0;
-  const Vec3 s = svd.singularValues();
+  const Vec3& s = svd.singularValues();
   return s(0) + s(1) + d * s(2);
 }
 
