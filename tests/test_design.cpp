@@ -210,3 +210,16 @@ sample_rate_hz = 2.0
   EXPECT_NEAR(std::sqrt(r.exact_variance_rad2), o.sigma_rad, 1e-6 * o.sigma_rad);
   EXPECT_NEAR(std::sqrt(r.error_variance_rad2) / o.sigma_rad, 1.0, 0.05);
 }
+
+// The estimator's full covariance (G S G^T) on the report's four positions under white noise: the
+// dwell means have variance N^2 / dwell each, so the bias (their mean, by symmetry of the positions)
+// has sigma N / (2 sqrt(dwell)), uncorrelated with the azimuth; the design JSON reports both.
+TEST(Design, EstimatorCovarianceClosedForm) {
+  const Scenario sc = base(45.0, 0.01);  // four positions, 100 s dwells
+  const AzimuthVariance v = azimuth_variance(sc, DesignEstimator::ols);
+  ASSERT_EQ(v.covariance.rows(), 2);
+  const double N = 0.01 * u::deg_per_sqrt_h;
+  EXPECT_NEAR(std::sqrt(v.covariance(1, 1)), N / (2 * std::sqrt(100.0)), 1e-9 * N);
+  EXPECT_NEAR(v.covariance(0, 1) / std::sqrt(v.covariance(0, 0) * v.covariance(1, 1)), 0.0, 1e-9);
+  EXPECT_NEAR(v.covariance(0, 0), v.variance_rad2, 1e-12 * v.variance_rad2);
+}

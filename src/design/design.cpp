@@ -67,7 +67,7 @@ Schedule make_family_schedule(ScheduleFamily f, double dwell_s, double slew_s, d
 
 AzimuthVariance azimuth_variance(const Scenario& sc, DesignEstimator estimator) {
   const AzimuthWeights w = azimuth_weights(sc, estimator, schedule_mean_covariance(sc.noise, sc.schedule));
-  return {w.weights, w.variance_rad2, w.crb_variance_rad2};
+  return {w.weights, w.variance_rad2, w.crb_variance_rad2, w.covariance};
 }
 
 namespace {
@@ -161,6 +161,13 @@ DesignResult design_schedule(const Scenario& sc, double target_rad, const Design
     r.curves.push_back(std::move(curve));
   }
   if (!r.best) r.reason = no_schedule_reason(r, target_rad, opt);
+  if (r.best) {
+    Scenario s = sc;
+    s.schedule = make_family_schedule(r.best->family, r.best->dwell_s,
+                                      r.best->family == ScheduleFamily::carousel ? 0.0 : sc.schedule.slew_s,
+                                      sc.schedule.sample_rate_hz, r.best->revolutions);
+    r.best_estimator = azimuth_variance(s, opt.estimator);
+  }
   return r;
 }
 

@@ -140,6 +140,11 @@ OptimizedSchedule optimize_schedule(const Scenario& sc, double total_s, DesignEs
   out.sigma_rad = best.sigma_rad;
   out.crb_sigma_rad = best.crb_rad;
   {
+    Scenario s = sc;
+    s.schedule = out.schedule;
+    out.estimator = azimuth_variance(s, est);
+  }
+  {
     Scenario four = sc;
     const double d = equal_dwells(4, total_s, slew, rate)[0];
     four.schedule = four_position_schedule(d, slew, rate);

@@ -184,8 +184,9 @@ AzimuthWeights azimuth_weights(const Scenario& sc, AzimuthEstimator estimator, c
     out.scale = report_difference_scale(L, W);
   } else {
     ols_gain(H);  // throws when the schedule cannot observe azimuth and bias separately
-    const Eigen::RowVectorXd g = estimator == AzimuthEstimator::ols ? Eigen::RowVectorXd(ols_gain(H).row(0))
-                                                                    : Eigen::RowVectorXd(gls_gain(H, S).row(0));
+    const Eigen::MatrixXd G = estimator == AzimuthEstimator::ols ? ols_gain(H) : gls_gain(H, S);
+    const Eigen::RowVectorXd g = G.row(0);
+    out.covariance = G * S * G.transpose();
     out.weights.assign(g.data(), g.data() + g.size());
     out.offset_rad = A0 - g.dot(azimuth_model_means(sch.positions, L, W, A0, o.bin_width_rad));
     out.variance_rad2 = (g * S * g.transpose())(0, 0);  // g S g^T

@@ -34,6 +34,24 @@ std::string describe(const DesignPoint& p, double slew) {
 }
 }  // namespace
 
+namespace {
+// The chosen estimator on a schedule: the unknowns' sigma and correlation, and its weights on the
+// dwell means (arcsec of azimuth per deg/h of each mean).
+detail::json estimator_json(const AzimuthVariance& v) {
+  detail::json w = detail::json::array();
+  for (double x : v.weights) w.push_back(x * u::deg_per_h / u::arcsec);
+  const Eigen::MatrixXd& C = v.covariance;
+  const bool ok = C.rows() == 2 && C(0, 0) > 0 && C(1, 1) > 0;
+  return {{"parameter_names", {"azimuth_rad", "bias_rad_s"}},
+          {"azimuth_sigma_arcsec", std::sqrt(v.variance_rad2) / u::arcsec},
+          {"bias_sigma_dph", ok ? detail::json(std::sqrt(C(1, 1)) / u::deg_per_h) : detail::json(nullptr)},
+          {"correlation", ok ? detail::json({{1.0, C(0, 1) / std::sqrt(C(0, 0) * C(1, 1))},
+                                             {C(0, 1) / std::sqrt(C(0, 0) * C(1, 1)), 1.0}})
+                             : detail::json(nullptr)},
+          {"weights_arcsec_per_dph", w}};
+}
+}  // namespace
+
 std::string design_json(const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
                         const std::string& estimator, const OptimizedSchedule* optimized) {
   const double target_arcsec = r.target_rad / u::arcsec;
@@ -49,6 +67,7 @@ std::string design_json(const Scenario& sc, const DesignResult& r, const DesignO
     j["curves"][to_string(c.front().family)] = arr;
   }
   j["best"] = r.best ? point_json(*r.best) : detail::json(nullptr);
+  j["best_estimator"] = r.best_estimator ? estimator_json(*r.best_estimator) : detail::json(nullptr);
   j["best_rejected"] = r.best_rejected ? point_json(*r.best_rejected) : detail::json(nullptr);
   j["meets_target"] = r.best.has_value();
   const ScheduleEvaluation& own = r.scenario_schedule;
@@ -71,7 +90,8 @@ std::string design_json(const Scenario& sc, const DesignResult& r, const DesignO
                       {"four_position_sigma_arcsec", b.four_position_sigma_rad / u::arcsec},
                       {"gain_vs_four_position", b.gain_vs_four_position},
                       {"steps", b.steps},
-                      {"best_family", b.best_family ? point_json(*b.best_family) : detail::json(nullptr)}};
+                      {"best_family", b.best_family ? point_json(*b.best_family) : detail::json(nullptr)},
+                      {"estimator", estimator_json(b.estimator)}};
   }
   j["reason"] = r.reason.empty() ? detail::json(nullptr) : detail::json(r.reason);
   return detail::document(std::move(j));

@@ -53,6 +53,7 @@ struct AzimuthVariance {
   std::vector<double> weights;     ///< g: azimuth = g . m (linearised), rad per rad/s
   double variance_rad2 = 0.0;      ///< g^T S g
   double crb_variance_rad2 = 0.0;  ///< [(H^T S^-1 H)^-1]_AA (GLS / Cramér–Rao on dwell means)
+  Eigen::MatrixXd covariance;      ///< of (A rad, B rad/s): G S G^T
 };
 /// The scenario's own schedule, azimuth_weights() of least_squares.hpp under the exact dwell-mean
 /// covariance of its noise model; throws meridian::Error for an unobservable schedule.
@@ -92,11 +93,12 @@ struct ScheduleEvaluation {
 
 struct DesignResult {
   double target_rad = 0.0;
-  std::vector<std::vector<DesignPoint>> curves;  ///< one per family: sigma against total time
-  std::optional<DesignPoint> best;               ///< shortest schedule meeting the target
-  std::optional<DesignPoint> best_rejected;      ///< the next shorter grid point of the same family
-  std::string reason;                            ///< why none meets the target, if none does
-  ScheduleEvaluation scenario_schedule;          ///< the scenario's own schedule, for comparison
+  std::vector<std::vector<DesignPoint>> curves;   ///< one per family: sigma against total time
+  std::optional<DesignPoint> best;                ///< shortest schedule meeting the target
+  std::optional<DesignPoint> best_rejected;       ///< the next shorter grid point of the same family
+  std::string reason;                             ///< why none meets the target, if none does
+  ScheduleEvaluation scenario_schedule;           ///< the scenario's own schedule, for comparison
+  std::optional<AzimuthVariance> best_estimator;  ///< the estimator on `best`: weights, covariance
 };
 
 /// The shortest schedule of the families meeting `target_rad` (with options.total_s: the lowest

@@ -28,6 +28,7 @@ struct OptimizedSchedule {
   double gain_vs_four_position = 1.0;      ///< four_position_sigma_rad / sigma_rad
   std::vector<std::string> steps;          ///< what each freedom bought, one line each
   std::optional<DesignPoint> best_family;  ///< the best family point at T (may be a carousel)
+  AzimuthVariance estimator;               ///< the estimator on the winner: weights, covariance
 };
 
 /// Throws meridian::Error when T cannot hold two positions of one sample each (with the slews)

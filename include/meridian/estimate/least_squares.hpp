@@ -103,6 +103,9 @@ struct AzimuthWeights {
   double offset_rad = 0.0;         ///< report: 0; ols/gls: A0 - g h(A0)
   double variance_rad2 = 0.0;      ///< scale^2 w^T S w
   double crb_variance_rad2 = 0.0;  ///< [(H^T S^-1 H)^-1]_AA (0 when S is singular)
+  /// ols/gls: G S G^T of all the unknowns (A rad, B rad/s, ...), the estimator's full covariance
+  /// under S (the sandwich); empty for the report's estimator.
+  Eigen::MatrixXd covariance;
 };
 
 /// The dwell-mean covariance S of a scenario's schedule under a noise model (rad^2/s^2): the exact
