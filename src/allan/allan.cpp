@@ -140,8 +140,11 @@ void remove_linear_trend(std::span<double> x) {
 
 namespace {
 // x[0] = 0, x[i] = sum_{k<i} (y[k] - mean) tau0, in place over the storage of y (size n+1, y in
-// slots 0..n-1). Four-lane in-register scan (GCC vector extension, AVX2 clone) so that the
-// loop-carried dependency is one add per four samples; the scalar loop is the fallback.
+// slots 0..n-1). Four-lane in-register scan (GCC vector extension, AVX2 clone); the carry is kept
+// as a vector and advanced by the broadcast last lane of the group's own scan (off the critical
+// path), so the loop-carried dependency is one vector add per four samples (the carry taken from
+// the stored result went through a lane extract and a broadcast: 2.3 times slower). The sums are
+// the same, bit for bit: carry + scan[3] either way. The scalar loop is the fallback.
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(MERIDIAN_NO_SIMD)
 typedef double v4s __attribute__((vector_size(32)));
 typedef long long v4i __attribute__((vector_size(32)));
@@ -149,9 +152,9 @@ __attribute__((target_clones("avx2", "default"))) void integrate_in_place(double
                                                                           double tau0) {
   // Slot i receives the sum up to y[i-1]: each step loads y[i-1..i+2] (the vector 'cur', read one
   // step ahead so that the store into slots i..i+3 cannot clobber unread samples).
-  double carry = 0.0;
   std::size_t i = 1;
   const v4s vm = {mean, mean, mean, mean}, vt = {tau0, tau0, tau0, tau0}, zero = {0, 0, 0, 0};
+  v4s carry = zero;
   double first = x[0];
   x[0] = 0.0;
   if (n >= 8) {
@@ -165,20 +168,45 @@ __attribute__((target_clones("avx2", "default"))) void integrate_in_place(double
       v4s v = (cur - vm) * vt;
       v += __builtin_shuffle(zero, v, v4i{0, 4, 5, 6});  // inclusive scan of four lanes
       v += __builtin_shuffle(zero, v, v4i{0, 1, 4, 5});
-      v += v4s{carry, carry, carry, carry};
-      __builtin_memcpy(x + i, &v, 32);
-      carry = v[3];
+      const v4s out = v + carry;
+      carry += __builtin_shuffle(v, v4i{3, 3, 3, 3});
+      __builtin_memcpy(x + i, &out, 32);
       cur = next;
     }
     first = cur[0];  // y[i-1], whose slot i-1 now holds a phase value
   }
   // Scalar tail: y[i-1] is in 'first', y[i..n-1] still in their slots.
-  double y = first;
+  double sum = carry[0], y = first;
   for (; i <= n; ++i) {
     const double next = i < n ? x[i] : 0.0;
-    carry += (y - mean) * tau0;
-    x[i] = carry;
+    sum += (y - mean) * tau0;
+    x[i] = sum;
     y = next;
+  }
+}
+// Out of place: phase[0] = 0, phase[i+1] = phase[i] + (y[i] - mean) tau0, with the same four-lane
+// groups (y[4g..4g+3] -> phase[4g+1..4g+4] while 4g + 8 <= n) and the same scalar tail as
+// integrate_in_place, so that both give the same values bit for bit.
+__attribute__((target_clones("avx2", "default"))) void integrate_out_of_place(const double* y, std::size_t n,
+                                                                              double mean, double tau0, double* x) {
+  std::size_t i = 0;
+  const v4s vm = {mean, mean, mean, mean}, vt = {tau0, tau0, tau0, tau0}, zero = {0, 0, 0, 0};
+  v4s carry = zero;
+  x[0] = 0.0;
+  for (; i + 8 <= n; i += 4) {
+    v4s v;
+    __builtin_memcpy(&v, y + i, 32);
+    v = (v - vm) * vt;
+    v += __builtin_shuffle(zero, v, v4i{0, 4, 5, 6});
+    v += __builtin_shuffle(zero, v, v4i{0, 1, 4, 5});
+    const v4s out = v + carry;
+    carry += __builtin_shuffle(v, v4i{3, 3, 3, 3});
+    __builtin_memcpy(x + i + 1, &out, 32);
+  }
+  double sum = carry[0];
+  for (; i < n; ++i) {
+    sum += (y[i] - mean) * tau0;
+    x[i + 1] = sum;
   }
 }
 // Sum of y in two 4-lane accumulators (the scalar loop is bound by one add's latency per sample).
@@ -203,6 +231,14 @@ double sum_values(const double* y, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) s += y[i];
   return s;
 }
+void integrate_out_of_place(const double* y, std::size_t n, double mean, double tau0, double* x) {
+  double sum = 0.0;
+  x[0] = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sum += (y[i] - mean) * tau0;
+    x[i + 1] = sum;
+  }
+}
 void integrate_in_place(double* x, std::size_t n, double mean, double tau0) {
   double sum = 0.0, y = x[0];
   x[0] = 0.0;
@@ -216,14 +252,44 @@ void integrate_in_place(double* x, std::size_t n, double mean, double tau0) {
 #endif
 }  // namespace
 
+namespace {
+// Block sums of 4096 samples (eight interleaved partial sums each): rounding ~ sqrt(n/4096) eps.
+double block_sum(const double* y, std::size_t n) {
+  double total = 0;
+  for (std::size_t i = 0; i < n; i += 4096) total += sum_values(y + i, std::min<std::size_t>(4096, n - i));
+  return total;
+}
+}  // namespace
+
+std::size_t first_non_finite(std::span<const double> v) {
+  // A block whose sum is finite holds no NaN or infinity (they propagate through the sum); only
+  // the blocks that fail (or overflow) are searched value by value.
+  for (std::size_t i = 0; i < v.size(); i += 4096) {
+    const std::size_t len = std::min<std::size_t>(4096, v.size() - i);
+    if (std::isfinite(sum_values(v.data() + i, len))) continue;
+    for (std::size_t k = i; k < i + len; ++k)
+      if (!std::isfinite(v[k])) return k;
+  }
+  return v.size();
+}
+
+double integrate_rate(std::span<const double> rate, double tau0_s, std::span<double> phase) {
+  if (!(tau0_s > 0.0) || !std::isfinite(tau0_s))
+    throw Error(fmt::format("sample interval must be positive, got {}", tau0_s));
+  const std::size_t n = rate.size();
+  if (phase.size() != n + 1)
+    throw Error(fmt::format("integrate_rate: the phase holds {} points, {} + 1 are needed", phase.size(), n));
+  const double total = block_sum(rate.data(), n);
+  const double mean = total / static_cast<double>(std::max<std::size_t>(n, 1));
+  integrate_out_of_place(rate.data(), n, mean, tau0_s, phase.data());
+  return total;
+}
+
 PhaseRecord phase_from_rate(std::vector<double>&& rate, double tau0_s) {
   if (!(tau0_s > 0.0) || !std::isfinite(tau0_s))
     throw Error(fmt::format("sample interval must be positive, got {}", tau0_s));
   const std::size_t n = rate.size();
-  // Block sums of 4096 samples (eight interleaved partial sums each): rounding ~ sqrt(n/4096) eps.
-  double mean = 0;
-  for (std::size_t i = 0; i < n; i += 4096) mean += sum_values(rate.data() + i, std::min<std::size_t>(4096, n - i));
-  mean /= static_cast<double>(std::max<std::size_t>(n, 1));
+  const double mean = block_sum(rate.data(), n) / static_cast<double>(std::max<std::size_t>(n, 1));
   PhaseRecord rec;
   rec.tau0_s = tau0_s;
   rec.x_rad = std::move(rate);

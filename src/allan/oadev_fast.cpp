@@ -121,7 +121,10 @@ double sum_second_differences(const double* x, std::size_t j0, std::size_t j1, s
 }  // namespace
 
 std::vector<VarianceEstimate> oadev_fused(const PhaseRecord& rec, std::span<const std::size_t> ms) {
-  const std::vector<double>& xv = rec.x_rad;
+  return oadev_fused(std::span<const double>(rec.x_rad), rec.tau0_s, ms);
+}
+
+std::vector<VarianceEstimate> oadev_fused(std::span<const double> xv, double tau0_s, std::span<const std::size_t> ms) {
   const double* x = xv.data();
   const std::size_t n = xv.size();
   for (std::size_t m : ms)
@@ -198,7 +201,7 @@ std::vector<VarianceEstimate> oadev_fused(const PhaseRecord& rec, std::span<cons
   std::vector<VarianceEstimate> out(ms.size());
   for (std::size_t k = 0; k < ms.size(); ++k) {
     const std::size_t terms = n - 2 * ms[k];
-    const double tau = static_cast<double>(ms[k]) * rec.tau0_s;
+    const double tau = static_cast<double>(ms[k]) * tau0_s;
     out[k] = {sums[k] / (2.0 * static_cast<double>(terms) * tau * tau), terms};
   }
   return out;

@@ -81,6 +81,14 @@ PhaseRecord phase_from_rate(std::vector<double>&& rate_rad_s, double tau0_s);
 /// Copies angle samples (rad) and removes their least-squares line.
 PhaseRecord phase_from_angle(std::vector<double>&& angle_rad, double tau0_s);
 
+/// The phase of phase_from_rate (the same values, bit for bit) written into `phase_rad` (N+1 points)
+/// without a copy of the rate: one read for the mean, one pass to integrate. Returns the sum of the
+/// samples: if it is not finite, a sample may be NaN or infinite (first_non_finite tells which);
+/// the phase is then meaningless.
+double integrate_rate(std::span<const double> rate_rad_s, double tau0_s, std::span<double> phase_rad);
+/// Index of the first NaN or infinite value, or v.size() if all are finite (block sums: one read).
+std::size_t first_non_finite(std::span<const double> v);
+
 /// Removes the least-squares straight line a + b i from x in place (SP 1065 estimators are invariant).
 void remove_linear_trend(std::span<double> x);
 
@@ -122,6 +130,9 @@ VarianceEstimate variance_at(Estimator e, const PhaseRecord& x, std::size_t m);
 /// Overlapping Allan variance at many factors in one blocked pass over x (cache-resident offsets
 /// are shared between factors); exactly the SP 1065 Eq. (11) sums, reordered by block.
 std::vector<VarianceEstimate> oadev_fused(const PhaseRecord& x, std::span<const std::size_t> ms);
+/// The same on a phase span as given (no trend removed; the sums are invariant to it).
+std::vector<VarianceEstimate> oadev_fused(std::span<const double> phase_rad, double tau0_s,
+                                          std::span<const std::size_t> ms);
 
 /// Overlapping Allan variance at every factor 1..max_m without the O(N^2) wall: direct sums for
 /// m < switch_m, and for larger m the expansion of the squared second difference into lag
