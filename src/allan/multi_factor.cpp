@@ -1,0 +1,763 @@
+// One estimator at many factors, straight from the caller's phase. Methods: allan/multi_factor.hpp.
+#include "meridian/allan/multi_factor.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "meridian/allan/total_estimators.hpp"
+#include "meridian/core/error.hpp"
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(MERIDIAN_NO_SIMD)
+#include <immintrin.h>  // the AVX-512 kernel of TIE rms (its own target attribute)
+#endif
+
+namespace meridian::allan {
+
+namespace {
+
+constexpr std::size_t kBlock = 1024;  // terms per block sum (rounding ~ sqrt(n/1024) eps, as variance_at)
+
+// Vector kernels: GCC vector extension, compiled for AVX2 and for the baseline and chosen at load
+// time (target_clones), as in allan.cpp and oadev_fast.cpp; plain loops elsewhere. Each returns the
+// block-accumulated sum over latest-point indices j in [j0, j1) (x[j - k m] are behind j).
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(MERIDIAN_NO_SIMD)
+typedef double v4d __attribute__((vector_size(32)));
+typedef long long v4i __attribute__((vector_size(32)));
+#define MERIDIAN_LOAD4(v, p) __builtin_memcpy(&(v), (p), 32)
+#define MERIDIAN_HSUM(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
+
+// sum (x[j] - x[j-m])^2: TIE rms.
+__attribute__((target_clones("avx2", "default"))) double sum_d1(const double* x, std::size_t j0, std::size_t j1,
+                                                                std::size_t m) {
+  const double* a = x - m;
+  double total = 0.0;
+  std::size_t j = j0;
+  while (j + 8 <= j1) {
+    const std::size_t end = std::min(j1, j + kBlock);
+    v4d s0 = {0, 0, 0, 0}, s1 = s0;
+    for (; j + 8 <= end; j += 8) {
+      v4d p0, p1, q0, q1;
+      MERIDIAN_LOAD4(p0, x + j);
+      MERIDIAN_LOAD4(p1, x + j + 4);
+      MERIDIAN_LOAD4(q0, a + j);
+      MERIDIAN_LOAD4(q1, a + j + 4);
+      const v4d d0 = p0 - q0, d1 = p1 - q1;
+      s0 += d0 * d0;
+      s1 += d1 * d1;
+    }
+    const v4d t = s0 + s1;
+    total += MERIDIAN_HSUM(t);
+  }
+  double tail = 0.0;
+  for (; j < j1; ++j) {
+    const double d = x[j] - a[j];
+    tail += d * d;
+  }
+  return total + tail;
+}
+
+// The same for five factors at once, out[g] += sum (x[j] - x[j-m_g])^2 over j in [j0, j1), all
+// j >= m_g: x[j] is loaded once for the five (six loads per five terms instead of ten, which is
+// what bounds the single-factor loop). Called on short chunks (kTieChunk) ending on 64-byte
+// boundaries, so that the six streams stay in L1 although they sit at power-of-two distances (the
+// same cache sets), that whole-line loads stay whole, and that each chunk is one block sum. Four lanes here (AVX2 clone); eight with
+// AVX-512 below, chosen at run time where the CPU has it.
+__attribute__((target_clones("avx2", "default"))) void sum_d1_five(const double* x, std::size_t j0, std::size_t j1,
+                                                                   const std::size_t* m, double* out) {
+  constexpr std::size_t W = 4;
+  using V = v4d;
+  const double *p0 = x - m[0], *p1 = x - m[1], *p2 = x - m[2], *p3 = x - m[3], *p4 = x - m[4];
+  V s0 = {}, s1 = {}, s2 = {}, s3 = {}, s4 = {};
+  std::size_t j = j0;
+  for (; j + W <= j1; j += W) {
+    V a, b0, b1, b2, b3, b4;
+    __builtin_memcpy(&a, x + j, sizeof(V));
+    __builtin_memcpy(&b0, p0 + j, sizeof(V));
+    __builtin_memcpy(&b1, p1 + j, sizeof(V));
+    __builtin_memcpy(&b2, p2 + j, sizeof(V));
+    __builtin_memcpy(&b3, p3 + j, sizeof(V));
+    __builtin_memcpy(&b4, p4 + j, sizeof(V));
+    const V d0 = a - b0, d1 = a - b1, d2 = a - b2, d3 = a - b3, d4 = a - b4;
+    s0 += d0 * d0;
+    s1 += d1 * d1;
+    s2 += d2 * d2;
+    s3 += d3 * d3;
+    s4 += d4 * d4;
+  }
+  double t[5] = {0, 0, 0, 0, 0};
+  for (std::size_t k = 0; k < W; ++k) {
+    t[0] += s0[k];
+    t[1] += s1[k];
+    t[2] += s2[k];
+    t[3] += s3[k];
+    t[4] += s4[k];
+  }
+  for (; j < j1; ++j)
+    for (int g = 0; g < 5; ++g) {
+      const double d = x[j] - x[j - m[g]];
+      t[g] += d * d;
+    }
+  for (int g = 0; g < 5; ++g) out[g] += t[g];
+}
+
+// AVX-512 with fused multiply-adds (intrinsics: the build is ISO C++, which does not contract
+// a * b + c): six loads and ten vector operations per forty terms.
+__attribute__((target("avx512f"))) void sum_d1_five_avx512(const double* x, std::size_t j0, std::size_t j1,
+                                                           const std::size_t* m, double* out) {
+  const double *p0 = x - m[0], *p1 = x - m[1], *p2 = x - m[2], *p3 = x - m[3], *p4 = x - m[4];
+  __m512d s0 = _mm512_setzero_pd(), s1 = s0, s2 = s0, s3 = s0, s4 = s0;
+  std::size_t j = j0;
+  for (; j + 8 <= j1; j += 8) {
+    const __m512d a = _mm512_loadu_pd(x + j);
+    const __m512d d0 = _mm512_sub_pd(a, _mm512_loadu_pd(p0 + j));
+    const __m512d d1 = _mm512_sub_pd(a, _mm512_loadu_pd(p1 + j));
+    const __m512d d2 = _mm512_sub_pd(a, _mm512_loadu_pd(p2 + j));
+    const __m512d d3 = _mm512_sub_pd(a, _mm512_loadu_pd(p3 + j));
+    const __m512d d4 = _mm512_sub_pd(a, _mm512_loadu_pd(p4 + j));
+    s0 = _mm512_fmadd_pd(d0, d0, s0);
+    s1 = _mm512_fmadd_pd(d1, d1, s1);
+    s2 = _mm512_fmadd_pd(d2, d2, s2);
+    s3 = _mm512_fmadd_pd(d3, d3, s3);
+    s4 = _mm512_fmadd_pd(d4, d4, s4);
+  }
+  // lanes summed through memory (GCC 12's _mm512_reduce_add_pd trips -Wuninitialized)
+  double lanes[5][8];
+  _mm512_storeu_pd(lanes[0], s0);
+  _mm512_storeu_pd(lanes[1], s1);
+  _mm512_storeu_pd(lanes[2], s2);
+  _mm512_storeu_pd(lanes[3], s3);
+  _mm512_storeu_pd(lanes[4], s4);
+  double t[5] = {0, 0, 0, 0, 0};
+  for (int g = 0; g < 5; ++g)
+    for (int k = 0; k < 8; ++k) t[g] += lanes[g][k];
+  for (; j < j1; ++j)
+    for (int g = 0; g < 5; ++g) {
+      const double d = x[j] - x[j - m[g]];
+      t[g] += d * d;
+    }
+  for (int g = 0; g < 5; ++g) out[g] += t[g];
+}
+
+bool has_avx512() {
+  static const bool yes = __builtin_cpu_supports("avx512f");
+  return yes;
+}
+
+// sum (x[j] - 2x[j-m] + x[j-2m])^2: OADEV terms (Eq. 11), the interior of TOTDEV, ADEV at m = 1.
+__attribute__((target_clones("avx2", "default"))) double sum_d2(const double* x, std::size_t j0, std::size_t j1,
+                                                                std::size_t m) {
+  const double *a = x - m, *b = x - 2 * m;
+  double total = 0.0;
+  std::size_t j = j0;
+  while (j + 8 <= j1) {
+    const std::size_t end = std::min(j1, j + kBlock);
+    v4d s0 = {0, 0, 0, 0}, s1 = s0;
+    for (; j + 8 <= end; j += 8) {
+      v4d p0, p1, q0, q1, r0, r1;
+      MERIDIAN_LOAD4(p0, x + j);
+      MERIDIAN_LOAD4(p1, x + j + 4);
+      MERIDIAN_LOAD4(q0, a + j);
+      MERIDIAN_LOAD4(q1, a + j + 4);
+      MERIDIAN_LOAD4(r0, b + j);
+      MERIDIAN_LOAD4(r1, b + j + 4);
+      const v4d d0 = p0 - 2.0 * q0 + r0, d1 = p1 - 2.0 * q1 + r1;
+      s0 += d0 * d0;
+      s1 += d1 * d1;
+    }
+    const v4d t = s0 + s1;
+    total += MERIDIAN_HSUM(t);
+  }
+  double tail = 0.0;
+  for (; j < j1; ++j) {
+    const double d = x[j] - 2.0 * a[j] + b[j];
+    tail += d * d;
+  }
+  return total + tail;
+}
+
+// sum (x[j] - 3x[j-m] + 3x[j-2m] - x[j-3m])^2: OHDEV terms (Eq. 20), HDEV at m = 1.
+__attribute__((target_clones("avx2", "default"))) double sum_d3(const double* x, std::size_t j0, std::size_t j1,
+                                                                std::size_t m) {
+  const double *a = x - m, *b = x - 2 * m, *c = x - 3 * m;
+  double total = 0.0;
+  std::size_t j = j0;
+  while (j + 8 <= j1) {
+    const std::size_t end = std::min(j1, j + kBlock);
+    v4d s0 = {0, 0, 0, 0}, s1 = s0;
+    for (; j + 8 <= end; j += 8) {
+      v4d p0, p1, q0, q1, r0, r1, u0, u1;
+      MERIDIAN_LOAD4(p0, x + j);
+      MERIDIAN_LOAD4(p1, x + j + 4);
+      MERIDIAN_LOAD4(q0, a + j);
+      MERIDIAN_LOAD4(q1, a + j + 4);
+      MERIDIAN_LOAD4(r0, b + j);
+      MERIDIAN_LOAD4(r1, b + j + 4);
+      MERIDIAN_LOAD4(u0, c + j);
+      MERIDIAN_LOAD4(u1, c + j + 4);
+      const v4d d0 = p0 - 3.0 * q0 + 3.0 * r0 - u0, d1 = p1 - 3.0 * q1 + 3.0 * r1 - u1;
+      s0 += d0 * d0;
+      s1 += d1 * d1;
+    }
+    const v4d t = s0 + s1;
+    total += MERIDIAN_HSUM(t);
+  }
+  double tail = 0.0;
+  for (; j < j1; ++j) {
+    const double d = x[j] - 3.0 * a[j] + 3.0 * b[j] - c[j];
+    tail += d * d;
+  }
+  return total + tail;
+}
+
+// sum (not squared) of x[j] - 2x[j-m] + x[j-2m]: an MDEV window computed afresh.
+__attribute__((target_clones("avx2", "default"))) double plain_sum_d2(const double* x, std::size_t j0, std::size_t j1,
+                                                                      std::size_t m) {
+  const double *a = x - m, *b = x - 2 * m;
+  v4d s0 = {0, 0, 0, 0}, s1 = s0;
+  std::size_t j = j0;
+  for (; j + 8 <= j1; j += 8) {
+    v4d p0, p1, q0, q1, r0, r1;
+    MERIDIAN_LOAD4(p0, x + j);
+    MERIDIAN_LOAD4(p1, x + j + 4);
+    MERIDIAN_LOAD4(q0, a + j);
+    MERIDIAN_LOAD4(q1, a + j + 4);
+    MERIDIAN_LOAD4(r0, b + j);
+    MERIDIAN_LOAD4(r1, b + j + 4);
+    s0 += p0 - 2.0 * q0 + r0;
+    s1 += p1 - 2.0 * q1 + r1;
+  }
+  double tail = 0.0;
+  for (; j < j1; ++j) tail += x[j] - 2.0 * a[j] + b[j];
+  const v4d t = s0 + s1;
+  return MERIDIAN_HSUM(t) + tail;
+}
+
+// sum of s_j^2 for j in [j0, j1), s_{j0} = s0 and s_j = s_{j-1} + (x[j] - 3x[j-m] + 3x[j-2m] - x[j-3m]):
+// the MDEV windows (Eq. 14) slid by their third-difference change. Four lanes: an in-register
+// inclusive scan, then the carried window; the carry advances by the scan's last lane, so the
+// loop-carried dependency is one vector add per four windows.
+__attribute__((target_clones("avx2", "default"))) double sum_scan_d3(const double* x, std::size_t j0, std::size_t j1,
+                                                                     std::size_t m, double s0) {
+  const double *a = x - m, *b = x - 2 * m, *c = x - 3 * m;
+  const v4d zero = {0, 0, 0, 0};
+  double total = s0 * s0;
+  v4d carry = {s0, s0, s0, s0};
+  std::size_t j = j0 + 1;
+  while (j + 4 <= j1) {
+    const std::size_t end = std::min(j1, j + kBlock);
+    v4d acc = zero;
+    for (; j + 4 <= end; j += 4) {
+      v4d p, q, r, u;
+      MERIDIAN_LOAD4(p, x + j);
+      MERIDIAN_LOAD4(q, a + j);
+      MERIDIAN_LOAD4(r, b + j);
+      MERIDIAN_LOAD4(u, c + j);
+      v4d e = (p - u) + 3.0 * (r - q);
+      e += __builtin_shuffle(zero, e, v4i{0, 4, 5, 6});
+      e += __builtin_shuffle(zero, e, v4i{0, 1, 4, 5});
+      const v4d s = e + carry;
+      carry += __builtin_shuffle(e, v4i{3, 3, 3, 3});
+      acc += s * s;
+    }
+    total += MERIDIAN_HSUM(acc);
+  }
+  double w = carry[0], tail = 0.0;
+  for (; j < j1; ++j) {
+    w += (x[j] - c[j]) + 3.0 * (b[j] - a[j]);
+    tail += w * w;
+  }
+  return total + tail;
+}
+
+// Theo1 (Eq. 30) at m = 2h, terms i in [i0, i1) with i1 + m <= n: sum_i sum_{d<h} w_d t_{i,d}^2,
+// t = (x[i] - x[i+h-d]) + (x[i+m] - x[i+h+d]), w_d = 1/(h-d). Sixteen i per pass over d.
+__attribute__((target_clones("avx2", "default"))) double theo1_sum(const double* x, std::size_t i0, std::size_t i1,
+                                                                   std::size_t m, const double* w) {
+  const std::size_t h = m / 2;
+  double total = 0.0, block = 0.0;
+  std::size_t i = i0, in_block = 0;
+  for (; i + 16 <= i1; i += 16) {
+    v4d a0, a1, a2, a3, b0, b1, b2, b3;
+    MERIDIAN_LOAD4(a0, x + i);
+    MERIDIAN_LOAD4(a1, x + i + 4);
+    MERIDIAN_LOAD4(a2, x + i + 8);
+    MERIDIAN_LOAD4(a3, x + i + 12);
+    MERIDIAN_LOAD4(b0, x + i + m);
+    MERIDIAN_LOAD4(b1, x + i + m + 4);
+    MERIDIAN_LOAD4(b2, x + i + m + 8);
+    MERIDIAN_LOAD4(b3, x + i + m + 12);
+    v4d s0 = {0, 0, 0, 0}, s1 = s0, s2 = s0, s3 = s0;
+    for (std::size_t d = 0; d < h; ++d) {
+      const double* p = x + i + h - d;
+      const double* q = x + i + h + d;
+      const v4d wd = {w[d], w[d], w[d], w[d]};
+      v4d p0, p1, p2, p3, q0, q1, q2, q3;
+      MERIDIAN_LOAD4(p0, p);
+      MERIDIAN_LOAD4(p1, p + 4);
+      MERIDIAN_LOAD4(p2, p + 8);
+      MERIDIAN_LOAD4(p3, p + 12);
+      MERIDIAN_LOAD4(q0, q);
+      MERIDIAN_LOAD4(q1, q + 4);
+      MERIDIAN_LOAD4(q2, q + 8);
+      MERIDIAN_LOAD4(q3, q + 12);
+      const v4d t0 = (a0 - p0) + (b0 - q0), t1 = (a1 - p1) + (b1 - q1);
+      const v4d t2 = (a2 - p2) + (b2 - q2), t3 = (a3 - p3) + (b3 - q3);
+      s0 += wd * (t0 * t0);
+      s1 += wd * (t1 * t1);
+      s2 += wd * (t2 * t2);
+      s3 += wd * (t3 * t3);
+    }
+    const v4d t = (s0 + s1) + (s2 + s3);
+    block += MERIDIAN_HSUM(t);
+    if ((in_block += 16) >= kBlock) {
+      total += block;
+      block = 0.0;
+      in_block = 0;
+    }
+  }
+  for (; i < i1; ++i) {
+    double inner = 0.0;
+    for (std::size_t d = 0; d < h; ++d) {
+      const double t = (x[i] - x[i + h - d]) + (x[i + m] - x[i + h + d]);
+      inner += w[d] * (t * t);
+    }
+    block += inner;
+  }
+  return total + block;
+}
+
+// MTIE chunk: for window starts k in [0, count), w = m+1 points, lh/ll the running maxima/minima over
+// 2^l points (hi[k] = max x[k .. k + 2^l - 1]) with 2^l <= w < 2^(l+1): the window extremes are
+// those of two overlapping 2^l spans. Returns the largest max - min (exact: no rounding in max/min).
+__attribute__((target_clones("avx2", "default"))) double mtie_windows(const double* hi, const double* lo,
+                                                                      std::size_t count, std::size_t off) {
+  v4d best = {0, 0, 0, 0};
+  std::size_t k = 0;
+  for (; k + 4 <= count; k += 4) {
+    v4d h0, h1, l0, l1;
+    MERIDIAN_LOAD4(h0, hi + k);
+    MERIDIAN_LOAD4(h1, hi + k + off);
+    MERIDIAN_LOAD4(l0, lo + k);
+    MERIDIAN_LOAD4(l1, lo + k + off);
+    const v4d mx = h0 > h1 ? h0 : h1, mn = l0 < l1 ? l0 : l1;
+    const v4d r = mx - mn;
+    best = r > best ? r : best;
+  }
+  double out = std::max(std::max(best[0], best[1]), std::max(best[2], best[3]));
+  for (; k < count; ++k) out = std::max(out, std::max(hi[k], hi[k + off]) - std::min(lo[k], lo[k + off]));
+  return out;
+}
+
+// One doubling of the running extremes: hi[k] = max(hi[k], hi[k + s]) for k < count (ascending, in
+// place: hi[k + s] is read before it is overwritten).
+__attribute__((target_clones("avx2", "default"))) void extremes_double(double* hi, double* lo, std::size_t count,
+                                                                       std::size_t s) {
+  std::size_t k = 0;
+  for (; k + 4 <= count; k += 4) {  // both loads precede the store, so s < 4 is safe too
+    v4d h0, h1, l0, l1;
+    MERIDIAN_LOAD4(h0, hi + k);
+    MERIDIAN_LOAD4(h1, hi + k + s);
+    MERIDIAN_LOAD4(l0, lo + k);
+    MERIDIAN_LOAD4(l1, lo + k + s);
+    const v4d mx = h0 > h1 ? h0 : h1, mn = l0 < l1 ? l0 : l1;
+    __builtin_memcpy(hi + k, &mx, 32);
+    __builtin_memcpy(lo + k, &mn, 32);
+  }
+  for (; k < count; ++k) {
+    hi[k] = std::max(hi[k], hi[k + s]);
+    lo[k] = std::min(lo[k], lo[k + s]);
+  }
+}
+#undef MERIDIAN_LOAD4
+#undef MERIDIAN_HSUM
+#else
+double block_sum_of(std::size_t j0, std::size_t j1, auto term) {
+  double total = 0.0;
+  for (std::size_t j = j0; j < j1;) {
+    const std::size_t end = std::min(j1, j + kBlock);
+    double block = 0.0;
+    for (; j < end; ++j) {
+      const double t = term(j);
+      block += t * t;
+    }
+    total += block;
+  }
+  return total;
+}
+double sum_d1(const double* x, std::size_t j0, std::size_t j1, std::size_t m) {
+  return block_sum_of(j0, j1, [&](std::size_t j) { return x[j] - x[j - m]; });
+}
+void sum_d1_five(const double* x, std::size_t j0, std::size_t j1, const std::size_t* m, double* out) {
+  for (int g = 0; g < 5; ++g) out[g] += sum_d1(x, j0, j1, m[g]);
+}
+double sum_d2(const double* x, std::size_t j0, std::size_t j1, std::size_t m) {
+  return block_sum_of(j0, j1, [&](std::size_t j) { return x[j] - 2.0 * x[j - m] + x[j - 2 * m]; });
+}
+double sum_d3(const double* x, std::size_t j0, std::size_t j1, std::size_t m) {
+  return block_sum_of(j0, j1, [&](std::size_t j) { return x[j] - 3.0 * x[j - m] + 3.0 * x[j - 2 * m] - x[j - 3 * m]; });
+}
+double plain_sum_d2(const double* x, std::size_t j0, std::size_t j1, std::size_t m) {
+  double s = 0.0;
+  for (std::size_t j = j0; j < j1; ++j) s += x[j] - 2.0 * x[j - m] + x[j - 2 * m];
+  return s;
+}
+double sum_scan_d3(const double* x, std::size_t j0, std::size_t j1, std::size_t m, double s0) {
+  double w = s0;
+  return s0 * s0 + block_sum_of(j0 + 1, j1, [&](std::size_t j) {
+           w += (x[j] - x[j - 3 * m]) + 3.0 * (x[j - 2 * m] - x[j - m]);
+           return w;
+         });
+}
+double theo1_sum(const double* x, std::size_t i0, std::size_t i1, std::size_t m, const double* w) {
+  const std::size_t h = m / 2;
+  double total = 0.0, block = 0.0;
+  for (std::size_t i = i0; i < i1; ++i) {
+    for (std::size_t d = 0; d < h; ++d) {
+      const double t = (x[i] - x[i + h - d]) + (x[i + m] - x[i + h + d]);
+      block += w[d] * (t * t);
+    }
+    if ((i - i0) % kBlock == kBlock - 1) {
+      total += block;
+      block = 0.0;
+    }
+  }
+  return total + block;
+}
+double mtie_windows(const double* hi, const double* lo, std::size_t count, std::size_t off) {
+  double out = 0.0;
+  for (std::size_t k = 0; k < count; ++k)
+    out = std::max(out, std::max(hi[k], hi[k + off]) - std::min(lo[k], lo[k + off]));
+  return out;
+}
+void extremes_double(double* hi, double* lo, std::size_t count, std::size_t s) {
+  for (std::size_t k = 0; k < count; ++k) {
+    hi[k] = std::max(hi[k], hi[k + s]);
+    lo[k] = std::min(lo[k], lo[k + s]);
+  }
+}
+#endif
+
+// ADEV (Eq. 7) at m >= 2: sum over k < terms of (x[(k+2)m] - 2x[(k+1)m] + x[km])^2, four interleaved
+// block sums (the decimated points are far apart: one load per term, kept in registers).
+double sampled_sum_d2(const double* x, std::size_t terms, std::size_t m) {
+  double total = 0.0;
+  double x0 = x[0], x1 = x[m];
+  const double* p = x + 2 * m;
+  std::size_t k = 0;
+  while (k < terms) {
+    const std::size_t end = std::min(terms, k + kBlock);
+    double s[4] = {0, 0, 0, 0};
+    for (; k + 4 <= end; k += 4, p += 4 * m) {
+      const double y0 = p[0], y1 = p[m], y2 = p[2 * m], y3 = p[3 * m];
+      const double d0 = y0 - 2.0 * x1 + x0, d1 = y1 - 2.0 * y0 + x1;
+      const double d2 = y2 - 2.0 * y1 + y0, d3 = y3 - 2.0 * y2 + y1;
+      s[0] += d0 * d0;
+      s[1] += d1 * d1;
+      s[2] += d2 * d2;
+      s[3] += d3 * d3;
+      x0 = y2;
+      x1 = y3;
+    }
+    for (; k < end; ++k, p += m) {
+      const double d = p[0] - 2.0 * x1 + x0;
+      s[0] += d * d;
+      x0 = x1;
+      x1 = p[0];
+    }
+    total += (s[0] + s[1]) + (s[2] + s[3]);
+  }
+  return total;
+}
+
+// HDEV (Eq. 18) at m >= 2: sum over k < terms of (x[(k+3)m] - 3x[(k+2)m] + 3x[(k+1)m] - x[km])^2.
+double sampled_sum_d3(const double* x, std::size_t terms, std::size_t m) {
+  double total = 0.0;
+  double x0 = x[0], x1 = x[m], x2 = x[2 * m];
+  const double* p = x + 3 * m;
+  std::size_t k = 0;
+  while (k < terms) {
+    const std::size_t end = std::min(terms, k + kBlock);
+    double s[4] = {0, 0, 0, 0};
+    for (; k + 4 <= end; k += 4, p += 4 * m) {
+      const double y0 = p[0], y1 = p[m], y2 = p[2 * m], y3 = p[3 * m];
+      const double d0 = y0 - 3.0 * x2 + 3.0 * x1 - x0, d1 = y1 - 3.0 * y0 + 3.0 * x2 - x1;
+      const double d2 = y2 - 3.0 * y1 + 3.0 * y0 - x2, d3 = y3 - 3.0 * y2 + 3.0 * y1 - y0;
+      s[0] += d0 * d0;
+      s[1] += d1 * d1;
+      s[2] += d2 * d2;
+      s[3] += d3 * d3;
+      x0 = y1;
+      x1 = y2;
+      x2 = y3;
+    }
+    for (; k < end; ++k, p += m) {
+      const double d = p[0] - 3.0 * x2 + 3.0 * x1 - x0;
+      s[0] += d * d;
+      x0 = x1;
+      x1 = x2;
+      x2 = p[0];
+    }
+    total += (s[0] + s[1]) + (s[2] + s[3]);
+  }
+  return total;
+}
+
+// MDEV/TDEV sum (Eq. 14 numerator, before the 1/(2 m^2 tau^2 terms)): windows ending at
+// j in [3m-1, n), each computed afresh every max(m, 1024) windows and slid in between.
+double mdev_sum(const double* x, std::size_t n, std::size_t m) {
+  const std::size_t first = 3 * m - 1, refresh = std::max<std::size_t>(m, kBlock);
+  double total = 0.0;
+  for (std::size_t j0 = first; j0 < n; j0 += refresh) {
+    const double s0 = plain_sum_d2(x, j0 + 1 - m, j0 + 1, m);  // the window of d2 at i = j0-m+1 .. j0
+    total += sum_scan_d3(x, j0, std::min(n, j0 + refresh), m, s0);
+  }
+  return total;
+}
+
+// TOTDEV sum (Eq. 25) over the centres i = 1 .. n-2 (0-based) on the doubly reflected phase
+// x*[-k] = 2x[0] - x[k], x*[n-1+k] = 2x[n-1] - x[n-1-k].
+double totdev_sum(const double* x, std::size_t n, std::size_t m) {
+  const double left = 2.0 * x[0], right = 2.0 * x[n - 1];
+  auto term = [&](std::size_t i) {
+    const double a = i >= m ? x[i - m] : left - x[m - i];
+    const double c = i + m <= n - 1 ? x[i + m] : right - x[2 * (n - 1) - i - m];
+    return a - 2.0 * x[i] + c;
+  };
+  auto edge = [&](std::size_t i0, std::size_t i1) {  // block sums over centres [i0, i1)
+    double total = 0.0;
+    for (std::size_t i = i0; i < i1;) {
+      const std::size_t end = std::min(i1, i + kBlock);
+      double block = 0.0;
+      for (; i < end; ++i) {
+        const double t = term(i);
+        block += t * t;
+      }
+      total += block;
+    }
+    return total;
+  };
+  if (2 * m <= n - 1)  // centres m .. n-1-m need no reflection: the OADEV terms j = i + m in [2m, n)
+    return edge(1, m) + sum_d2(x, 2 * m, n, m) + edge(n - m, n - 1);
+  return edge(1, n - 1);
+}
+
+// TIE rms sums (numerators) at every factor, in groups of five factors through sum_d1_five over
+// chunks of kTieChunk latest points. Between the group's smallest and largest m only some of the
+// five have terms: the others run as m = 0 (x[j] - x[j] = 0 adds exactly nothing), so that the
+// shared loads serve the whole range. Any last one to four factors go through sum_d1.
+constexpr std::size_t kTieChunk = 512;
+
+std::vector<double> tie_sums(const double* x, std::size_t n, std::span<const std::size_t> ms) {
+  std::vector<double> sums(ms.size(), 0.0);
+  std::size_t g = 0;
+  for (; g + 5 <= ms.size(); g += 5) {
+    std::size_t order[5] = {0, 1, 2, 3, 4};
+    std::sort(order, order + 5, [&](std::size_t a, std::size_t b) { return ms[g + a] < ms[g + b]; });
+    double acc[5] = {0, 0, 0, 0, 0};
+    for (int r = 0; r < 5; ++r) {  // j in [r-th smallest m, next one): the r+1 smallest have terms
+      std::size_t lag[5];
+      for (int q = 0; q < 5; ++q) lag[q] = q <= r ? ms[g + order[q]] : 0;
+      const std::size_t lo = ms[g + order[r]], hi = r < 4 ? std::min(n, ms[g + order[r + 1]]) : n;
+      for (std::size_t a = lo, b; a < hi; a = b) {  // chunk ends on 64-byte boundaries of x
+        b = a + kTieChunk - (reinterpret_cast<std::uintptr_t>(x + a) % 64) / sizeof(double);
+        b = std::min(hi, b);
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(MERIDIAN_NO_SIMD)
+        if (has_avx512()) {
+          sum_d1_five_avx512(x, a, b, lag, acc);
+          continue;
+        }
+#endif
+        sum_d1_five(x, a, b, lag, acc);
+      }
+    }
+    for (int q = 0; q < 5; ++q) sums[g + order[q]] = acc[q];
+  }
+  for (; g < ms.size(); ++g) sums[g] = sum_d1(x, ms[g], n, ms[g]);
+  return sums;
+}
+
+// MTIE at the factors of `small` (ascending, m <= kSparseMax): chunks of kChunk window starts, the
+// running extremes over 2^l points doubled level by level inside the chunk.
+constexpr std::size_t kSparseMax = 256, kChunk = 4096;
+
+void mtie_sparse(const double* x, std::size_t n, const std::vector<std::size_t>& small, std::vector<double>& worst) {
+  const std::size_t m_max = small.back();
+  std::vector<double> hi(kChunk + m_max + 1), lo(kChunk + m_max + 1);
+  for (std::size_t k0 = 0; k0 + small.front() < n; k0 += kChunk) {
+    const std::size_t len = std::min(kChunk + m_max, n - k0);  // points x[k0 .. k0 + len)
+    std::copy(x + k0, x + k0 + len, hi.begin());
+    std::copy(x + k0, x + k0 + len, lo.begin());
+    std::size_t level = 0, span = 1;  // hi[k] = max x[k0 + k .. k0 + k + span - 1]
+    for (std::size_t q = 0; q < small.size(); ++q) {
+      const std::size_t m = small[q], w = m + 1;
+      if (k0 + m >= n) break;
+      const std::size_t count = std::min(kChunk, n - m - k0);  // window starts k0 .. k0 + count - 1
+      while (2 * span <= w) {
+        extremes_double(hi.data(), lo.data(), len - 2 * span + 1, span);
+        span *= 2;
+        ++level;
+      }
+      worst[q] = std::max(worst[q], mtie_windows(hi.data(), lo.data(), count, w - span));
+    }
+  }
+}
+
+// MTIE at one large factor: windows of w = m+1 points from block extremes (van Herk / Gil-Werman):
+// suffix extremes of each block of w points and the running prefix extremes of the next.
+double mtie_blocks(const double* x, std::size_t n, std::size_t m) {
+  const std::size_t w = m + 1, starts = n - m;
+  std::vector<double> sh(w), sl(w);
+  double worst = 0.0;
+  for (std::size_t b = 0; b < starts; b += w) {
+    const std::size_t len = std::min(w, n - b);
+    double h = -std::numeric_limits<double>::infinity(), l = std::numeric_limits<double>::infinity();
+    for (std::size_t t = len; t-- > 0;) {
+      h = std::max(h, x[b + t]);
+      l = std::min(l, x[b + t]);
+      sh[t] = h;
+      sl[t] = l;
+    }
+    double ph = -std::numeric_limits<double>::infinity(), pl = std::numeric_limits<double>::infinity();
+    const std::size_t last = std::min(w, starts - b);  // window starts b .. b + last - 1
+    for (std::size_t t = 0; t < last; ++t) {
+      if (t > 0) {
+        ph = std::max(ph, x[b + w + t - 1]);
+        pl = std::min(pl, x[b + w + t - 1]);
+      }
+      worst = std::max(worst, std::max(sh[t], ph) - std::min(sl[t], pl));
+    }
+  }
+  return worst;
+}
+
+[[noreturn]] void out_of_range(Estimator e, std::size_t m, std::size_t n) {
+  if (e == Estimator::theo1)
+    throw Error(
+        fmt::format("theo1: averaging factor {} is out of range for {} phase points: expected an even m "
+                    "with 2 <= m <= {}",
+                    m, n, multi_factor_max(e, n)));
+  throw Error(fmt::format("{}: averaging factor {} is out of range for {} phase points (at most {})", estimator_name(e),
+                          m, n, multi_factor_max(e, n)));
+}
+
+}  // namespace
+
+std::size_t multi_factor_max(Estimator e, std::size_t n) {
+  switch (e) {
+    case Estimator::totdev:
+      return n >= 3 ? n - 1 : 0;
+    case Estimator::theo1: {
+      const std::size_t m = n >= 1 ? (n - 1) & ~static_cast<std::size_t>(1) : 0;
+      return m >= 2 ? m : 0;
+    }
+    default:
+      return max_factor(e, n);
+  }
+}
+
+std::vector<double> multi_factor_variances(Estimator e, std::span<const double> phase, double tau0_s,
+                                           std::span<const std::size_t> ms) {
+  if (!(tau0_s > 0.0) || !std::isfinite(tau0_s))
+    throw Error(fmt::format("sample interval must be positive and finite, got {} s", tau0_s));
+  const std::size_t n = phase.size(), top = multi_factor_max(e, n);
+  for (std::size_t m : ms)
+    if (m == 0 || m > top || (e == Estimator::theo1 && m % 2 != 0)) out_of_range(e, m, n);
+  std::vector<double> out(ms.size());
+  if (ms.empty()) return out;
+  const double* x = phase.data();
+  auto tau2 = [&](std::size_t m) {
+    const double t = static_cast<double>(m) * tau0_s;
+    return t * t;
+  };
+  switch (e) {
+    case Estimator::oadev: {
+      const auto v = oadev_fused(phase, tau0_s, ms);
+      for (std::size_t k = 0; k < ms.size(); ++k) out[k] = v[k].variance;
+      return out;
+    }
+    case Estimator::tierms: {  // SP 1065 Sec. 5.2: (TIE rms)^2 over N - m differences
+      const std::vector<double> sums = tie_sums(x, n, ms);
+      for (std::size_t k = 0; k < ms.size(); ++k) out[k] = sums[k] / static_cast<double>(n - ms[k]);
+      return out;
+    }
+    case Estimator::mtie: {
+      // exact maxima: the order of the factors does not matter; small ones share one sweep
+      std::vector<std::size_t> order(ms.size());
+      for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ms[a] < ms[b]; });
+      std::vector<std::size_t> small;
+      for (std::size_t k : order)
+        if (ms[k] <= kSparseMax) small.push_back(ms[k]);
+      std::vector<double> worst(small.size(), 0.0);
+      if (!small.empty()) mtie_sparse(x, n, small, worst);
+      std::size_t q = 0;
+      for (std::size_t k : order) {
+        const double v = ms[k] <= kSparseMax ? worst[q++] : mtie_blocks(x, n, ms[k]);
+        out[k] = v * v;
+      }
+      return out;
+    }
+    default:
+      break;
+  }
+  std::vector<double> weights;
+  for (std::size_t k = 0; k < ms.size(); ++k) {
+    const std::size_t m = ms[k];
+    const double md = static_cast<double>(m);
+    switch (e) {
+      case Estimator::adev: {  // Eq. (7): terms (n-1)/m - 1
+        const std::size_t terms = (n - 1) / m - 1;
+        const double s = m == 1 ? sum_d2(x, 2, n, 1) : sampled_sum_d2(x, terms, m);
+        out[k] = s / (2.0 * static_cast<double>(terms) * tau2(m));
+        break;
+      }
+      case Estimator::hdev: {  // Eq. (18): terms (n-1)/m - 2
+        const std::size_t terms = (n - 1) / m - 2;
+        const double s = m == 1 ? sum_d3(x, 3, n, 1) : sampled_sum_d3(x, terms, m);
+        out[k] = s / (6.0 * static_cast<double>(terms) * tau2(m));
+        break;
+      }
+      case Estimator::ohdev:  // Eq. (20)
+        out[k] = sum_d3(x, 3 * m, n, m) / (6.0 * static_cast<double>(n - 3 * m) * tau2(m));
+        break;
+      case Estimator::mdev:
+      case Estimator::tdev: {  // Eq. (14); TDEV Eq. (15): tau^2/3 Mod sigma_y^2
+        out[k] = mdev_sum(x, n, m) / (2.0 * md * md * tau2(m) * static_cast<double>(n - 3 * m + 1));
+        if (e == Estimator::tdev) out[k] *= tau2(m) / 3.0;
+        break;
+      }
+      case Estimator::totdev:  // Eq. (25), N - 2 terms
+        out[k] = totdev_sum(x, n, m) / (2.0 * tau2(m) * static_cast<double>(n - 2));
+        break;
+      case Estimator::theo1: {  // Eq. (30)
+        const std::size_t h = m / 2;
+        weights.resize(h);
+        for (std::size_t d = 0; d < h; ++d) weights[d] = 1.0 / static_cast<double>(h - d);
+        out[k] = theo1_sum(x, 0, n - m, m, weights.data()) / (0.75 * static_cast<double>(n - m) * tau2(m));
+        break;
+      }
+      case Estimator::mtotdev:
+        out[k] = mtot_variance(phase, tau0_s, m);
+        break;
+      case Estimator::ttotdev:
+        out[k] = ttot_variance(phase, tau0_s, m);
+        break;
+      case Estimator::htotdev:
+        out[k] = htot_variance(phase, tau0_s, m);
+        break;
+      case Estimator::pdev:
+        out[k] = pdev_variance(phase, tau0_s, m);
+        break;
+      default:
+        break;
+    }
+  }
+  return out;
+}
+
+}  // namespace meridian::allan
