@@ -15,12 +15,14 @@ https://github.com/aewallin/allantools, version 2024.06; its documented behaviou
 - ``errors`` = dev/sqrt(ns) (allantools' simple estimate); TIE rms returns zeros and Theo1
   dev/sqrt(N - m), as allantools does. ``ns`` are floats, as in allantools.
 - Frequency data become phase as allantools does: NaN trimmed at both ends, the mean removed,
-  cumulative sum times 1/rate, a leading 0 (N + 1 points).
+  cumulative sum times 1/rate, a leading 0 (N + 1 points). The deviations do this inside the
+  library (one pass into a per-thread buffer, GIL released): the array is read where it lies,
+  phase data too (no copy of a C-contiguous float64 array, no trend removed).
 - Theo1 returns tau = m/rate (the factor's tau, as allantools does; the statistic's own
-  averaging time is 0.75 m/rate) and, like allantools, all even m (Meridian's library starts at
-  m = 10, SP 1065's range: m = 2..8 are computed here with NumPy from SP 1065 Eq. 30).
-- TOTDEV beyond m = (N-1)/2 (where SP 1065 and the library stop) is computed here with NumPy on
-  the same doubly reflected sequence, as allantools returns it up to m = N-1.
+  averaging time is 0.75 m/rate) and, like allantools, all even m from 2 (SP 1065 Eq. 30; SP 1065
+  states m >= 10, the range of its bias and EDF fits).
+- TOTDEV goes up to m = N-1 on the doubly reflected sequence, as allantools returns it (SP 1065
+  tabulates m <= (N-1)/2).
 - PDEV sums M = N - 2m windows as allantools does (the library's PVAR sums N - 2m + 1).
 
 Errors of the library (meridian.MeridianError) are ValueError.
@@ -104,10 +106,15 @@ def tau_generator(data, rate, taus=None, v=False, even=False, maximum_m=-1):
     "decade" (1, 2, 4, 10, 20, 40, ...), "log10" (about 10 per decade), or an array of tau (s);
     m = round(tau rate) with 0 < m < len(data), m <= maximum_m, unique and sorted; even m only
     when ``even``. None or [] mean "octave"."""
+    m, taus2 = _factors(len(data), rate, taus, v=v, even=even, maximum_m=maximum_m)
+    return np.asarray(data), m, taus2
+
+
+def _factors(n, rate, taus=None, v=False, even=False, maximum_m=-1):
+    """(m, taus) of tau_generator for data of length n."""
     if rate == 0:
         raise RuntimeError("Warning! rate==0")
     rate = float(rate)
-    n = len(data)
     if taus is None or (isinstance(taus, list) and len(taus) == 0):
         taus = "octave"
     if isinstance(taus, str):
@@ -137,7 +144,7 @@ def tau_generator(data, rate, taus=None, v=False, even=False, maximum_m=-1):
         m, taus2 = m[keep], taus2[keep]
     if v:
         print("tau_generator: ", m)
-    return np.asarray(data), m, taus2
+    return m, taus2
 
 
 def remove_small_ns(taus, devs, deverrs, ns):
@@ -161,6 +168,26 @@ def _variances(name: str, phase: np.ndarray, rate: float, m: np.ndarray) -> np.n
     return var
 
 
+def _series(data, data_type):
+    """(array, is_frequency, number of phase points): phase as given, or frequency with NaN trimmed
+    at both ends (as frequency2phase); a C-contiguous float64 array is passed on without a copy."""
+    if data_type == "phase":
+        x = np.ascontiguousarray(data, dtype=np.float64)
+        return x, False, x.size
+    if data_type == "freq":
+        y = np.ascontiguousarray(data, dtype=np.float64)
+        if y.size and (np.isnan(y[0]) or np.isnan(y[-1])):
+            y = np.ascontiguousarray(trim_data(y))
+        return y, True, y.size + 1
+    raise ValueError("unknown data_type: " + str(data_type))
+
+
+def _deviations(name: str, series: np.ndarray, is_freq: bool, rate: float):
+    """dev(m) from the library, straight from the caller's phase or frequency array."""
+    tau0 = 1.0 / float(rate)
+    return lambda mm: np.sqrt(_meridian._series_variances(name, series, is_freq, tau0, mm.astype(np.int64)))
+
+
 def _finish(taus_used, m, ns, dev_fn) -> Result:
     """Computes dev only where ns > 1 (the others are dropped anyway)."""
     ns = np.asarray(ns, dtype=np.float64)
@@ -174,90 +201,67 @@ def _finish(taus_used, m, ns, dev_fn) -> Result:
 
 
 def _prepare(data, rate, data_type, taus, **kw):
-    phase = input_to_phase(data, rate, data_type)
-    _, m, taus_used = tau_generator(phase, rate, taus, **kw)
-    return phase, m.astype(np.int64), np.asarray(taus_used, dtype=np.float64)
+    """(series, is_freq, phase points, m, taus) for the library's deviations."""
+    series, is_freq, n = _series(data, data_type)
+    m, taus_used = _factors(n, rate, taus, **kw)
+    return series, is_freq, n, m.astype(np.int64), np.asarray(taus_used, dtype=np.float64)
 
 
 def adev(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Allan deviation (non-overlapping), NIST SP 1065 Eq. (7). Returns (taus, adev, adeverr, ns)."""
-    phase, m, t = _prepare(data, rate, data_type, taus)
-    n = np.maximum((len(phase) - 1) // np.maximum(m, 1) - 1, 0)
-    return _finish(t, m, n, lambda mm: np.sqrt(_variances("adev", phase, rate, mm)))
+    x, fr, n, m, t = _prepare(data, rate, data_type, taus)
+    ns = np.maximum((n - 1) // np.maximum(m, 1) - 1, 0)
+    return _finish(t, m, ns, _deviations("adev", x, fr, rate))
 
 
 def oadev(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Overlapping Allan deviation, NIST SP 1065 Eq. (11). Returns (taus, oadev, oadeverr, ns)."""
-    phase, m, t = _prepare(data, rate, data_type, taus)
-    return _finish(t, m, len(phase) - 2 * m, lambda mm: np.sqrt(_variances("oadev", phase, rate, mm)))
+    x, fr, n, m, t = _prepare(data, rate, data_type, taus)
+    return _finish(t, m, n - 2 * m, _deviations("oadev", x, fr, rate))
 
 
 def mdev(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Modified Allan deviation, NIST SP 1065 Eq. (14). Returns (taus, mdev, mdeverr, ns)."""
-    phase, m, t = _prepare(data, rate, data_type, taus)
-    return _finish(t, m, len(phase) - 3 * m + 1, lambda mm: np.sqrt(_variances("mdev", phase, rate, mm)))
+    x, fr, n, m, t = _prepare(data, rate, data_type, taus)
+    return _finish(t, m, n - 3 * m + 1, _deviations("mdev", x, fr, rate))
 
 
 def tdev(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Time deviation tau MDEV / sqrt 3, NIST SP 1065 Eq. (15) (in the phase unit, e.g. s).
     Returns (taus, tdev, tdeverr, ns)."""
-    phase = input_to_phase(data, rate, data_type)
-    t, md, _, ns = mdev(phase, rate=rate, taus=taus)
+    t, md, _, ns = mdev(data, rate=rate, data_type=data_type, taus=taus)
     td = t * md / np.sqrt(3.0)
     return t, td, td / np.sqrt(ns), ns
 
 
 def hdev(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Hadamard deviation (non-overlapping), NIST SP 1065 Eq. (18). Returns (taus, hdev, hdeverr, ns)."""
-    phase, m, t = _prepare(data, rate, data_type, taus)
-    n = np.maximum((len(phase) - 1) // np.maximum(m, 1) - 2, 0)
-    return _finish(t, m, n, lambda mm: np.sqrt(_variances("hdev", phase, rate, mm)))
+    x, fr, n, m, t = _prepare(data, rate, data_type, taus)
+    ns = np.maximum((n - 1) // np.maximum(m, 1) - 2, 0)
+    return _finish(t, m, ns, _deviations("hdev", x, fr, rate))
 
 
 def ohdev(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Overlapping Hadamard deviation, NIST SP 1065 Eq. (20). Returns (taus, ohdev, ohdeverr, ns)."""
-    phase, m, t = _prepare(data, rate, data_type, taus)
-    return _finish(t, m, len(phase) - 3 * m, lambda mm: np.sqrt(_variances("ohdev", phase, rate, mm)))
-
-
-def _totvar_reflected(phase: np.ndarray, rate: float, m: int) -> float:
-    """Total variance on the doubly reflected sequence (SP 1065 Eq. 25) for any m <= N-1."""
-    x = np.asarray(phase, dtype=np.float64)
-    n = x.size
-    left = 2.0 * x[0] - x[1:n - 1][::-1]          # x*_{1-j}, j = N-2 .. 1
-    right = 2.0 * x[-1] - x[1:n - 1][::-1]        # x*_{N+j}, j = 1 .. N-2
-    xs = np.concatenate((left, x, right))
-    c = np.arange(1, n - 1) + (n - 2)             # centres i = 2 .. N-1 (0-based 1 .. N-2)
-    d = xs[c - m] - 2.0 * xs[c] + xs[c + m]
-    return float(np.dot(d, d) / (2.0 * (m / rate) ** 2 * (n - 2)))
+    x, fr, n, m, t = _prepare(data, rate, data_type, taus)
+    return _finish(t, m, n - 3 * m, _deviations("ohdev", x, fr, rate))
 
 
 def totdev(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Total deviation (no bias correction), NIST SP 1065 Eq. (25): second differences over the
-    phase reflected about both ends; N - 2 terms at every tau. Returns (taus, totdev, toterr, ns)."""
-    phase, m, t = _prepare(data, rate, data_type, taus)
-    n = len(phase)
-    lib_max = (n - 1) // 2
-
-    def dev(mm):
-        out = np.empty(mm.size)
-        lo = mm <= lib_max
-        out[lo] = np.sqrt(_variances("totdev", phase, rate, mm[lo]))
-        for k in np.flatnonzero(~lo):
-            out[k] = math.sqrt(_totvar_reflected(phase, rate, int(mm[k])))
-        return out
-
-    return _finish(t, m, np.full(m.size, n - 2), dev)
+    phase reflected about both ends; N - 2 terms at every tau, m up to N - 1. Returns (taus,
+    totdev, toterr, ns)."""
+    x, fr, n, m, t = _prepare(data, rate, data_type, taus)
+    return _finish(t, m, np.full(m.size, n - 2), _deviations("totdev", x, fr, rate))
 
 
 def mtotdev(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Modified total deviation, NIST SP 1065 Eq. (27), not bias-corrected (as allantools and
     Stable32 1.60 report it). Returns (taus, mtotdev, mtoterr, ns)."""
-    phase = input_to_phase(data, rate, data_type)
-    _, m, t = tau_generator(phase, rate, taus, maximum_m=float(len(phase)) / 3.0)
+    x, fr, n = _series(data, data_type)
+    m, t = _factors(n, rate, taus, maximum_m=float(n) / 3.0)
     m = m.astype(np.int64)
-    return _finish(np.asarray(t, float), m, len(phase) - 3 * m + 1,
-                   lambda mm: np.sqrt(_variances("mtotdev", phase, rate, mm)))
+    return _finish(np.asarray(t, float), m, n - 3 * m + 1, _deviations("mtotdev", x, fr, rate))
 
 
 def ttotdev(data, rate=1.0, data_type="phase", taus=None) -> Result:
@@ -271,50 +275,20 @@ def ttotdev(data, rate=1.0, data_type="phase", taus=None) -> Result:
 def htotdev(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Hadamard total deviation (Howe et al. 2000), not bias-corrected; OHDEV at m = 1. The tau
     list is built on the frequency data (m <= len(freq)/3). Returns (taus, htotdev, htoterr, ns)."""
-    if data_type == "phase":
-        phase = np.asarray(data, dtype=np.float64)
-        nf = phase.size - 1
-    elif data_type == "freq":
-        phase = frequency2phase(data, rate)
-        nf = len(data)
-    else:
-        raise ValueError("unknown data_type: " + str(data_type))
-    _, m, t = tau_generator(np.empty(nf), rate, taus, maximum_m=float(nf) / 3.0)
+    x, fr, n = _series(data, data_type)
+    nf = n - 1
+    m, t = _factors(nf, rate, taus, maximum_m=float(nf) / 3.0)
     m = m.astype(np.int64)
-    ns = np.where(m == 1, phase.size - 3, nf - 3 * m + 1)
-    return _finish(np.asarray(t, float), m, ns, lambda mm: np.sqrt(_variances("htotdev", phase, rate, mm)))
-
-
-def _theo1_small(phase: np.ndarray, rate: float, m: int) -> float:
-    """Theo1 (SP 1065 Eq. 30) for even m below the library's m >= 10, in NumPy."""
-    x = np.asarray(phase, dtype=np.float64)
-    n = x.size
-    h = m // 2
-    i = np.arange(n - m)
-    s = 0.0
-    for d in range(h):
-        v = (x[i] - x[i - d + h]) + (x[i + m] - x[i + d + h])
-        s += np.dot(v, v) / (h - d)
-    return s / (0.75 * (n - m) * (m / rate) ** 2)
+    ns = np.where(m == 1, n - 3, nf - 3 * m + 1)
+    return _finish(np.asarray(t, float), m, ns, _deviations("htotdev", x, fr, rate))
 
 
 def theo1(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Theo1 deviation, NIST SP 1065 Eq. (30), even m (no bias correction). As allantools, the
     returned tau is m/rate and ns = (N - m) m/2, errors dev/sqrt(N - m). Returns (taus, theo1,
     theo1err, ns)."""
-    phase, m, t = _prepare(data, rate, data_type, taus, even=True)
-    n = len(phase)
-    ns = (n - m) * m / 2.0
-
-    def dev(mm):
-        out = np.empty(mm.size)
-        big = mm >= 10
-        out[big] = np.sqrt(_variances("theo1", phase, rate, mm[big]))
-        for k in np.flatnonzero(~big):
-            out[k] = math.sqrt(_theo1_small(phase, rate, int(mm[k])))
-        return out
-
-    taus_used, devs, _, ns_out = _finish(t, m, ns, dev)
+    x, fr, n, m, t = _prepare(data, rate, data_type, taus, even=True)
+    taus_used, devs, _, ns_out = _finish(t, m, (n - m) * m / 2.0, _deviations("theo1", x, fr, rate))
     keep_m = np.round(taus_used * rate).astype(np.int64)
     return taus_used, devs, devs / np.sqrt(n - keep_m), ns_out
 
@@ -322,23 +296,24 @@ def theo1(data, rate=1.0, data_type="phase", taus=None) -> Result:
 def mtie(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Maximum time interval error: the largest peak-to-peak phase over windows of m + 1 points
     (the phase as given: a constant frequency offset counts). Returns (taus, mtie, err, ns)."""
-    phase, m, t = _prepare(data, rate, data_type, taus)
-    return _finish(t, m, len(phase) - m, lambda mm: np.sqrt(_variances("mtie", phase, rate, mm)))
+    x, fr, n, m, t = _prepare(data, rate, data_type, taus)
+    return _finish(t, m, n - m, _deviations("mtie", x, fr, rate))
 
 
 def tierms(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Time interval error rms: sqrt(mean((x[i+m] - x[i])^2)) over N - m differences. As
     allantools, the error column is zero. Returns (taus, tierms, 0, ns)."""
-    phase, m, t = _prepare(data, rate, data_type, taus)
-    taus_used, devs, errs, ns = _finish(t, m, len(phase) - m,
-                                        lambda mm: np.sqrt(_variances("tierms", phase, rate, mm)))
+    x, fr, n, m, t = _prepare(data, rate, data_type, taus)
+    taus_used, devs, errs, ns = _finish(t, m, n - m, _deviations("tierms", x, fr, rate))
     return taus_used, devs, np.zeros_like(devs), ns
 
 
 def pdev(data, rate=1.0, data_type="phase", taus=None) -> Result:
     """Parabolic deviation (Vernotte et al. 2016) over M = N - 2m windows (as allantools); OADEV
     at m = 1. Returns (taus, pdev, pdeverr, ns)."""
-    phase, m, t = _prepare(data, rate, data_type, taus)
+    phase = input_to_phase(data, rate, data_type)
+    m, t = _factors(len(phase), rate, taus)
+    m, t = m.astype(np.int64), np.asarray(t, dtype=np.float64)
     n = len(phase)
     ns = np.where(m == 1, n - 2, n - 2 * m)
 

@@ -2,6 +2,8 @@
 // the EDF / chi-square / noise-identification helpers, and the whole analysis (meridian.allan).
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <new>
 #include <optional>
 #include <span>
 
@@ -10,6 +12,7 @@
 #include "meridian/allan/allan_analysis.hpp"
 #include "meridian/allan/allan_stats.hpp"
 #include "meridian/allan/gyro_allan.hpp"
+#include "meridian/allan/multi_factor.hpp"
 #include "meridian/allan/total_estimators.hpp"
 #include "meridian/allan/total_stats.hpp"
 #include "meridian/core/error.hpp"
@@ -46,6 +49,80 @@ bool direct_estimator(Estimator e) {
   }
 }
 
+/// Phase of frequency input, integrated here and kept per thread between calls (up to kKeep
+/// points): a fresh buffer of N doubles costs more in page faults than the O(N) sums themselves
+/// (measured 25 ms for 8 MB against 0.3 ms to integrate into a reused one).
+class PhaseWorkspace {
+ public:
+  static constexpr std::size_t kKeep = std::size_t{1} << 22;
+  /// n doubles, uninitialised (integrate_rate writes every point), on a 64-byte boundary (whole
+  /// cache lines for the vector loads).
+  double* get(std::size_t n) {
+    if (n > capacity_) {
+      data_.reset();
+      data_.reset(static_cast<double*>(::operator new (n * sizeof(double), std::align_val_t{64})));
+      capacity_ = n;
+    }
+    return data_.get();
+  }
+  void trim() {
+    if (capacity_ > kKeep) {
+      data_.reset();
+      capacity_ = 0;
+    }
+  }
+
+ private:
+  struct Free {
+    void operator()(double* p) const { ::operator delete (p, std::align_val_t{64}); }
+  };
+  std::unique_ptr<double, Free> data_;
+  std::size_t capacity_ = 0;
+};
+
+/// Variances of one estimator at factors m straight from the caller's array (allantools' drop-in):
+/// phase as given (no copy, no trend removed), or frequency integrated once into the per-thread
+/// workspace (allan/multi_factor.hpp). OADEV at every factor 1..K with K > 400 goes through the
+/// all-tau FFT algorithm on a detrended copy, as before.
+py::array_t<double> series_variances(const std::string& name, const DoubleArray& data, bool is_rate, double tau0_s,
+                                     const py::array_t<long long, py::array::c_style | py::array::forcecast>& ms_in) {
+  const Estimator e = allan::parse_estimator(name);
+  if (!(tau0_s > 0) || !std::isfinite(tau0_s)) throw Error("sample interval must be positive and finite");
+  const std::vector<std::size_t> ms = factors_from(ms_in);
+  const std::size_t n = static_cast<std::size_t>(data.shape(0));
+  const double* p = data.data();
+  thread_local PhaseWorkspace workspace;
+  std::vector<double> var;
+  {
+    py::gil_scoped_release release;
+    std::span<const double> phase(p, n);
+    if (is_rate) {
+      double* x = workspace.get(n + 1);
+      const std::span<const double> y(p, n);
+      // the sum of the samples is finite unless one is NaN or infinite (or they overflow)
+      if (!std::isfinite(allan::integrate_rate(y, tau0_s, {x, n + 1}))) {
+        const std::size_t bad = allan::first_non_finite(y);
+        if (bad < n) throw Error("frequency data: value " + std::to_string(bad) + " is not finite");
+      }
+      phase = {x, n + 1};
+    } else if (const std::size_t bad = allan::first_non_finite(phase); bad < n) {
+      throw Error("phase data: value " + std::to_string(bad) + " is not finite");
+    }
+    bool all = e == Estimator::oadev && ms.size() > 400;
+    for (std::size_t k = 0; all && k < ms.size(); ++k) all = ms[k] == k + 1;
+    if (all) {
+      allan::PhaseRecord rec = allan::phase_from_angle(std::vector<double>(phase.begin(), phase.end()), tau0_s);
+      const auto v = allan::variances(e, rec, ms, true);
+      var.resize(v.size());
+      for (std::size_t k = 0; k < v.size(); ++k) var[k] = v[k].variance;
+    } else {
+      var = allan::multi_factor_variances(e, phase, tau0_s, ms);
+    }
+  }
+  workspace.trim();
+  return to_numpy(std::move(var));
+}
+
 /// Variances (rate^2, or angle^2 for TDEV/TTOT, squared statistic for MTIE/TIE rms) of one
 /// estimator at each factor, and the library's term counts. `phase` is used as given for the
 /// raw-span estimators (MTOT, TTOT, HTOT, Theo1, MTIE, TIE rms, PDEV); the SP 1065 sums of
@@ -59,8 +136,8 @@ py::tuple phase_variances(const std::string& name, const DoubleArray& phase, dou
   std::vector<double> var(ms.size(), std::numeric_limits<double>::quiet_NaN());
   std::vector<long long> terms(ms.size(), 0);
   const double* x = phase.data();
-  for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(x[i])) throw Error("phase data: value " + std::to_string(i) + " is not finite");
+  if (const std::size_t bad = allan::first_non_finite({x, n}); bad < n)
+    throw Error("phase data: value " + std::to_string(bad) + " is not finite");
   {
     py::gil_scoped_release release;
     if (direct_estimator(e)) {
@@ -245,22 +322,26 @@ py::dict analyse(const DoubleArray& data, double rate_hz, const std::string& inp
 void bind_allan(py::module_& m) {
   m.def("_phase_variances", &phase_variances, py::arg("estimator"), py::arg("phase"), py::arg("tau0_s"), py::arg("m"),
         "Variances of one SP 1065 estimator at factors m on a phase record (GIL released).");
+  m.def("_series_variances", &series_variances, py::arg("estimator"), py::arg("data"), py::arg("is_rate"),
+        py::arg("tau0_s"), py::arg("m"),
+        "Variances of one estimator at factors m on phase (as given) or frequency data (GIL released).");
   m.def(
       "_phase_from_rate",
       [](const DoubleArray& rate, double tau0_s) {
         if (!(tau0_s > 0) || !std::isfinite(tau0_s)) throw Error("sample interval must be positive and finite");
-        const double* y = rate.data();
         const std::size_t n = static_cast<std::size_t>(rate.shape(0));
-        for (std::size_t i = 0; i < n; ++i)
-          if (!std::isfinite(y[i])) throw Error("frequency data: value " + std::to_string(i) + " is not finite");
-        std::vector<double> v;
+        const std::span<const double> y(rate.data(), n);
+        py::array_t<double> out(static_cast<py::ssize_t>(n + 1));
+        double* x = out.mutable_data();
         {
           py::gil_scoped_release release;
-          v.reserve(n + 1);
-          v.assign(y, y + n);
-          v = std::move(allan::phase_from_rate(std::move(v), tau0_s).x_rad);
+          // one read for the mean (which is also the finiteness check), one pass into the array
+          if (!std::isfinite(allan::integrate_rate(y, tau0_s, {x, n + 1}))) {
+            const std::size_t bad = allan::first_non_finite(y);
+            if (bad < n) throw Error("frequency data: value " + std::to_string(bad) + " is not finite");
+          }
         }
-        return to_numpy(std::move(v));
+        return out;
       },
       py::arg("rate"), py::arg("tau0_s"),
       "Phase x[0] = 0, x[i+1] = x[i] + (y[i] - mean y) tau0 (N + 1 points), as allantools' frequency2phase.");
