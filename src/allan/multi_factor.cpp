@@ -274,6 +274,58 @@ __attribute__((target_clones("avx2", "default"))) double sum_scan_d3(const doubl
   return total + tail;
 }
 
+// TOTDEV (Eq. 25) centres i in [i0, i1) where each outer point is either the phase itself or its
+// reflection (the same kind over the whole range): a_i = x[i-m] or 2x[0] - x[m-i], c_i = x[i+m] or
+// 2x[n-1] - x[2(n-1)-i-m]; sum (a_i - 2x[i] + c_i)^2. A reflected stream runs backwards: four
+// points loaded and their lanes reversed.
+template <bool LeftReflected, bool RightReflected>
+[[gnu::always_inline]] inline double reflected_body(const double* x, std::size_t i0, std::size_t i1, std::size_t m,
+                                                    std::size_t n) {
+  const double L = 2.0 * x[0], R = 2.0 * x[n - 1];
+  const std::size_t K = 2 * (n - 1) - m;
+  auto a_at = [&](std::size_t i) { return LeftReflected ? L - x[m - i] : x[i - m]; };
+  auto c_at = [&](std::size_t i) { return RightReflected ? R - x[K - i] : x[i + m]; };
+  const v4d vL = {L, L, L, L}, vR = {R, R, R, R};
+  const v4i reverse = {3, 2, 1, 0};
+  double total = 0.0;
+  std::size_t i = i0;
+  while (i + 4 <= i1) {
+    const std::size_t end = std::min(i1, i + kBlock);
+    v4d acc = {0, 0, 0, 0};
+    for (; i + 4 <= end; i += 4) {
+      v4d a, b, c;
+      if constexpr (LeftReflected) {
+        MERIDIAN_LOAD4(a, x + (m - i - 3));
+        a = vL - __builtin_shuffle(a, reverse);
+      } else {
+        MERIDIAN_LOAD4(a, x + (i - m));
+      }
+      if constexpr (RightReflected) {
+        MERIDIAN_LOAD4(c, x + (K - i - 3));
+        c = vR - __builtin_shuffle(c, reverse);
+      } else {
+        MERIDIAN_LOAD4(c, x + (i + m));
+      }
+      MERIDIAN_LOAD4(b, x + i);
+      const v4d t = a - 2.0 * b + c;
+      acc += t * t;
+    }
+    total += MERIDIAN_HSUM(acc);
+  }
+  for (; i < i1; ++i) {
+    const double t = a_at(i) - 2.0 * x[i] + c_at(i);
+    total += t * t;
+  }
+  return total;
+}
+
+__attribute__((target_clones("avx2", "default"))) double reflected_sum(const double* x, std::size_t i0, std::size_t i1,
+                                                                       std::size_t m, std::size_t n, bool left,
+                                                                       bool right) {
+  if (left) return right ? reflected_body<true, true>(x, i0, i1, m, n) : reflected_body<true, false>(x, i0, i1, m, n);
+  return right ? reflected_body<false, true>(x, i0, i1, m, n) : reflected_body<false, false>(x, i0, i1, m, n);
+}
+
 // Theo1 (Eq. 30) at m = 2h, terms i in [i0, i1) with i1 + m <= n: sum_i sum_{d<h} w_d t_{i,d}^2,
 // t = (x[i] - x[i+h-d]) + (x[i+m] - x[i+h+d]), w_d = 1/(h-d). Sixteen i per pass over d.
 __attribute__((target_clones("avx2", "default"))) double theo1_sum(const double* x, std::size_t i0, std::size_t i1,
@@ -413,6 +465,15 @@ double sum_scan_d3(const double* x, std::size_t j0, std::size_t j1, std::size_t 
            return w;
          });
 }
+double reflected_sum(const double* x, std::size_t i0, std::size_t i1, std::size_t m, std::size_t n, bool left,
+                     bool right) {
+  const double L = 2.0 * x[0], R = 2.0 * x[n - 1];
+  return block_sum_of(i0, i1, [&](std::size_t i) {
+    const double a = left ? L - x[m - i] : x[i - m];
+    const double c = right ? R - x[2 * (n - 1) - i - m] : x[i + m];
+    return a - 2.0 * x[i] + c;
+  });
+}
 double theo1_sum(const double* x, std::size_t i0, std::size_t i1, std::size_t m, const double* w) {
   const std::size_t h = m / 2;
   double total = 0.0, block = 0.0;
@@ -520,64 +581,61 @@ double mdev_sum(const double* x, std::size_t n, std::size_t m) {
 }
 
 // TOTDEV sum (Eq. 25) over the centres i = 1 .. n-2 (0-based) on the doubly reflected phase
-// x*[-k] = 2x[0] - x[k], x*[n-1+k] = 2x[n-1] - x[n-1-k].
+// x*[-k] = 2x[0] - x[k], x*[n-1+k] = 2x[n-1] - x[n-1-k]: the centres split where i - m and i + m
+// leave the record (i = m, i = n-1-m); centres m .. n-1-m, when there are any, need no reflection:
+// the OADEV terms j = i + m in [2m, n).
 double totdev_sum(const double* x, std::size_t n, std::size_t m) {
-  const double left = 2.0 * x[0], right = 2.0 * x[n - 1];
-  auto term = [&](std::size_t i) {
-    const double a = i >= m ? x[i - m] : left - x[m - i];
-    const double c = i + m <= n - 1 ? x[i + m] : right - x[2 * (n - 1) - i - m];
-    return a - 2.0 * x[i] + c;
-  };
-  auto edge = [&](std::size_t i0, std::size_t i1) {  // block sums over centres [i0, i1)
-    double total = 0.0;
-    for (std::size_t i = i0; i < i1;) {
-      const std::size_t end = std::min(i1, i + kBlock);
-      double block = 0.0;
-      for (; i < end; ++i) {
-        const double t = term(i);
-        block += t * t;
-      }
-      total += block;
-    }
-    return total;
-  };
-  if (2 * m <= n - 1)  // centres m .. n-1-m need no reflection: the OADEV terms j = i + m in [2m, n)
-    return edge(1, m) + sum_d2(x, 2 * m, n, m) + edge(n - m, n - 1);
-  return edge(1, n - 1);
+  if (2 * m <= n - 1)
+    return reflected_sum(x, 1, m, m, n, true, false) + sum_d2(x, 2 * m, n, m) +
+           reflected_sum(x, n - m, n - 1, m, n, false, true);
+  // m > (n-1)/2: [1, n-m) left reflected, [n-m, m) both, [m, n-1) right reflected
+  return reflected_sum(x, 1, n - m, m, n, true, false) + reflected_sum(x, n - m, m, m, n, true, true) +
+         reflected_sum(x, m, n - 1, m, n, false, true);
 }
 
 // TIE rms sums (numerators) at every factor, in groups of five factors through sum_d1_five over
-// chunks of kTieChunk latest points. Between the group's smallest and largest m only some of the
-// five have terms: the others run as m = 0 (x[j] - x[j] = 0 adds exactly nothing), so that the
-// shared loads serve the whole range. Any last one to four factors go through sum_d1.
+// chunks of kTieChunk latest points; every group is served chunk by chunk (x[j] comes from L2 once
+// for all groups). Below a group's largest m only some of its five have terms: the others run as
+// m = 0 (x[j] - x[j] = 0 adds exactly nothing), so that the shared loads serve the whole range.
+// Any last one to four factors go through sum_d1.
 constexpr std::size_t kTieChunk = 512;
 
 std::vector<double> tie_sums(const double* x, std::size_t n, std::span<const std::size_t> ms) {
-  std::vector<double> sums(ms.size(), 0.0);
-  std::size_t g = 0;
-  for (; g + 5 <= ms.size(); g += 5) {
-    std::size_t order[5] = {0, 1, 2, 3, 4};
-    std::sort(order, order + 5, [&](std::size_t a, std::size_t b) { return ms[g + a] < ms[g + b]; });
+  struct Group {
+    std::size_t k[5], m[5];  // the factors' places in ms and their m, ascending
     double acc[5] = {0, 0, 0, 0, 0};
-    for (int r = 0; r < 5; ++r) {  // j in [r-th smallest m, next one): the r+1 smallest have terms
-      std::size_t lag[5];
-      for (int q = 0; q < 5; ++q) lag[q] = q <= r ? ms[g + order[q]] : 0;
-      const std::size_t lo = ms[g + order[r]], hi = r < 4 ? std::min(n, ms[g + order[r + 1]]) : n;
-      for (std::size_t a = lo, b; a < hi; a = b) {  // chunk ends on 64-byte boundaries of x
-        b = a + kTieChunk - (reinterpret_cast<std::uintptr_t>(x + a) % 64) / sizeof(double);
-        b = std::min(hi, b);
+  };
+  std::vector<double> sums(ms.size(), 0.0);
+  std::vector<Group> groups(ms.size() / 5);
+  std::size_t first = n;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    Group& G = groups[g];
+    for (int q = 0; q < 5; ++q) G.k[q] = 5 * g + static_cast<std::size_t>(q);
+    std::sort(G.k, G.k + 5, [&](std::size_t a, std::size_t b) { return ms[a] < ms[b]; });
+    for (int q = 0; q < 5; ++q) G.m[q] = ms[G.k[q]];
+    first = std::min(first, G.m[0]);
+  }
+  for (std::size_t a = first, b; a < n; a = b) {  // chunks end on 64-byte boundaries of x
+    b = std::min(n, a + kTieChunk - (reinterpret_cast<std::uintptr_t>(x + a) % 64) / sizeof(double));
+    for (Group& G : groups)
+      for (std::size_t s = std::max(a, G.m[0]), e; s < b; s = e) {
+        int r = 0;  // factors with a term at s: the r smallest
+        while (r < 5 && G.m[r] <= s) ++r;
+        e = r < 5 ? std::min(b, G.m[r]) : b;
+        const std::size_t lag[5] = {G.m[0], r > 1 ? G.m[1] : 0, r > 2 ? G.m[2] : 0, r > 3 ? G.m[3] : 0,
+                                    r > 4 ? G.m[4] : 0};
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(MERIDIAN_NO_SIMD)
         if (has_avx512()) {
-          sum_d1_five_avx512(x, a, b, lag, acc);
+          sum_d1_five_avx512(x, s, e, lag, G.acc);
           continue;
         }
 #endif
-        sum_d1_five(x, a, b, lag, acc);
+        sum_d1_five(x, s, e, lag, G.acc);
       }
-    }
-    for (int q = 0; q < 5; ++q) sums[g + order[q]] = acc[q];
   }
-  for (; g < ms.size(); ++g) sums[g] = sum_d1(x, ms[g], n, ms[g]);
+  for (const Group& G : groups)
+    for (int q = 0; q < 5; ++q) sums[G.k[q]] = G.acc[q];
+  for (std::size_t g = 5 * groups.size(); g < ms.size(); ++g) sums[g] = sum_d1(x, ms[g], n, ms[g]);
   return sums;
 }
 
