@@ -4,6 +4,11 @@ allantools computes them (allantools itself is not installable here: no PyPI). V
 and cumulative sums where allantools vectorises (ADEV .. TOTDEV, MTIE, TIE rms); per-subsequence
 Python loops with NumPy inside where allantools loops (MTOT, HTOT; Theo1 and PDEV are vectorised
 over i here, which is faster than allantools' double loop, so those ratios understate the gap).
+Where this NumPy differs from allantools 2024.06 (allantools/allantools.py) it is the faster of
+the two: np.dot(d, d) for np.sum(d * d); TIE rms as x[m:] - x[:-m] (allantools takes max - min of
+np.column_stack((x[:-m], x[m:])) along axis 1); TOTDEV's reflected sequence built once per call and
+sliced, as allantools does. The frequency-to-phase step is allantools' frequency2phase as written
+(trim_data, the nanmean removed, cumsum times 1/rate, np.insert of the leading 0), inside the timing.
 
     PYTHONPATH=build/release/python /usr/bin/python3 bench/python_allan.py [N]    # default 10**6
 
@@ -59,12 +64,37 @@ def np_hdev(x, m, r):
     return np_ohdev(x[::m], 1, r) / m
 
 
-def np_totdev(x, m, r):
+def np_frequency2phase(freqdata, rate):
+    """allantools.frequency2phase (2024.06) as it is written."""
+    dt = 1.0 / float(rate)
+    first = 0  # trim_data: leading and trailing NaN
+    while np.isnan(freqdata[first]):
+        first += 1
+    last = len(freqdata)
+    while np.isnan(freqdata[last - 1]):
+        last -= 1
+    freqdata = freqdata[first:last]
+    freqdata = freqdata - np.nanmean(freqdata)
+    phasedata = np.cumsum(freqdata) * dt
+    return np.insert(phasedata, 0, 0)
+
+
+def per_factor(f):
+    """A reference computed factor by factor."""
+    return lambda x, ms, r: [f(x, m, r) for m in ms]
+
+
+def np_totdev(x, ms, r):
+    # the doubly reflected sequence (3N - 4 points) once per call, as allantools builds it, then
+    # the centres i = 2 .. N-1 as slices
     n = x.size
     xs = np.concatenate((2 * x[0] - x[1:n - 1][::-1], x, 2 * x[-1] - x[1:n - 1][::-1]))
-    c = np.arange(1, n - 1) + (n - 2)
-    d = xs[c - m] - 2 * xs[c] + xs[c + m]
-    return math.sqrt(np.dot(d, d) / (2 * (m / r) ** 2 * (n - 2)))
+    a, b = n - 1, 2 * n - 3
+    out = []
+    for m in ms:
+        d = xs[a - m:b - m] - 2 * xs[a:b] + xs[a + m:b + m]
+        out.append(math.sqrt(np.dot(d, d) / (2 * (m / r) ** 2 * (n - 2))))
+    return out
 
 
 def np_mtie(x, m, r):
@@ -133,14 +163,17 @@ def main():
     y_big = rng.standard_normal(n_big)
     y_small = y_big[:20000]
     rate = 1.0
+    P = per_factor
     cases = [  # name, data, taus, reference
-        ("adev", y_big, "octave", np_adev), ("oadev", y_big, "octave", np_oadev), ("mdev", y_big, "octave", np_mdev),
-        ("tdev", y_big, "octave", np_tdev), ("hdev", y_big, "octave", np_hdev), ("ohdev", y_big, "octave", np_ohdev),
-        ("totdev", y_big, "octave", np_totdev), ("mtie", y_big, [1, 2, 4, 8, 16, 32, 64, 128], np_mtie),
-        ("tierms", y_big, "octave", np_tierms), ("pdev", y_big, [1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024], np_pdev),
-        ("theo1", y_big, [10, 20, 40, 80, 160], np_theo1),
-        ("mtotdev", y_small, [1, 2, 4, 8, 16], np_mtotdev), ("ttotdev", y_small, [1, 2, 4, 8, 16], np_ttotdev),
-        ("htotdev", y_small, [1, 2, 4, 8, 16], np_htotdev),
+        ("adev", y_big, "octave", P(np_adev)), ("oadev", y_big, "octave", P(np_oadev)),
+        ("mdev", y_big, "octave", P(np_mdev)), ("tdev", y_big, "octave", P(np_tdev)),
+        ("hdev", y_big, "octave", P(np_hdev)), ("ohdev", y_big, "octave", P(np_ohdev)),
+        ("totdev", y_big, "octave", np_totdev), ("mtie", y_big, [1, 2, 4, 8, 16, 32, 64, 128], P(np_mtie)),
+        ("tierms", y_big, "octave", P(np_tierms)),
+        ("pdev", y_big, [1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024], P(np_pdev)),
+        ("theo1", y_big, [10, 20, 40, 80, 160], P(np_theo1)),
+        ("mtotdev", y_small, [1, 2, 4, 8, 16], P(np_mtotdev)), ("ttotdev", y_small, [1, 2, 4, 8, 16], P(np_ttotdev)),
+        ("htotdev", y_small, [1, 2, 4, 8, 16], P(np_htotdev)),
     ]
     print(f"{'function':9s} {'N':>8s} {'taus':>6s} {'meridian_s':>11s} {'numpy_s':>9s} {'ratio':>7s} {'max_rel_diff':>12s}")
     for name, y, taus, ref in cases:
@@ -148,8 +181,8 @@ def main():
         t_m, (t, d, _, _) = best(lambda: fn(y, rate=rate, data_type="freq", taus=taus), 3)
 
         def numpy_run():
-            x = at.frequency2phase(y, rate)  # allantools' own first step, inside the timing
-            return [ref(x, int(round(tt * rate)), rate) for tt in t]
+            x = np_frequency2phase(y, rate)  # allantools' own first step, inside the timing
+            return ref(x, [int(round(tt * rate)) for tt in t], rate)
 
         t_n, dn = best(numpy_run, 1 if y.size <= 20000 else 2)
         diff = float(np.max(np.abs(np.array(dn) / d - 1)))
