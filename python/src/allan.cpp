@@ -82,7 +82,8 @@ class PhaseWorkspace {
 
 /// Variances of one estimator at factors m straight from the caller's array (allantools' drop-in):
 /// phase as given (no copy, no trend removed), or frequency integrated once into the per-thread
-/// workspace (allan/multi_factor.hpp). OADEV at every factor 1..K with K > 400 goes through the
+/// workspace (allan/multi_factor.hpp); ADEV and HDEV of frequency at powers of two from block sums
+/// of the frequency itself (no phase at all). OADEV at every factor 1..K with K > 400 goes through the
 /// all-tau FFT algorithm on a detrended copy, as before.
 py::array_t<double> series_variances(const std::string& name, const DoubleArray& data, bool is_rate, double tau0_s,
                                      const py::array_t<long long, py::array::c_style | py::array::forcecast>& ms_in) {
@@ -96,7 +97,15 @@ py::array_t<double> series_variances(const std::string& name, const DoubleArray&
   {
     py::gil_scoped_release release;
     std::span<const double> phase(p, n);
-    if (is_rate) {
+    if (is_rate && allan::rate_pyramid_applies(e, ms)) {  // ADEV/HDEV at 2^k: no phase needed
+      const std::span<const double> y(p, n);
+      double total = 0.0;
+      var = allan::rate_pyramid_variances(e, y, tau0_s, ms, {workspace.get(n / 2 + 1), n / 2 + 1}, total);
+      if (!std::isfinite(total)) {
+        const std::size_t bad = allan::first_non_finite(y);
+        if (bad < n) throw Error("frequency data: value " + std::to_string(bad) + " is not finite");
+      }
+    } else if (is_rate) {
       double* x = workspace.get(n + 1);
       const std::span<const double> y(p, n);
       // the sum of the samples is finite unless one is NaN or infinite (or they overflow)
@@ -110,7 +119,9 @@ py::array_t<double> series_variances(const std::string& name, const DoubleArray&
     }
     bool all = e == Estimator::oadev && ms.size() > 400;
     for (std::size_t k = 0; all && k < ms.size(); ++k) all = ms[k] == k + 1;
-    if (all) {
+    if (!var.empty() || ms.empty()) {
+      // done (pyramid), or nothing to compute
+    } else if (all) {
       allan::PhaseRecord rec = allan::phase_from_angle(std::vector<double>(phase.begin(), phase.end()), tau0_s);
       const auto v = allan::variances(e, rec, ms, true);
       var.resize(v.size());

@@ -237,6 +237,44 @@ __attribute__((target_clones("avx2", "default"))) double plain_sum_d2(const doub
   return MERIDIAN_HSUM(t) + tail;
 }
 
+// out[i] = (v[2i] - c) + (v[2i+1] - c) for i < count (out may be v itself: out[i] is written
+// after v[2i], v[2i+1] are read, and i <= 2i): one level of the block-sum pyramid.
+__attribute__((target_clones("avx2", "default"))) void pair_sums(const double* v, std::size_t count, double c,
+                                                                 double* out) {
+  const v4d vc = {c, c, c, c};
+  std::size_t i = 0;
+  for (; i + 4 <= count; i += 4) {
+    v4d a, b;
+    MERIDIAN_LOAD4(a, v + 2 * i);
+    MERIDIAN_LOAD4(b, v + 2 * i + 4);
+    const v4d even = __builtin_shuffle(a, b, v4i{0, 2, 4, 6}), odd = __builtin_shuffle(a, b, v4i{1, 3, 5, 7});
+    const v4d r = (even - vc) + (odd - vc);
+    __builtin_memcpy(out + i, &r, 32);
+  }
+  for (; i < count; ++i) out[i] = (v[2 * i] - c) + (v[2 * i + 1] - c);
+}
+
+// Block sums of 1024 values, four lanes each.
+__attribute__((target_clones("avx2", "default"))) double plain_sum(const double* v, std::size_t n) {
+  double total = 0.0;
+  std::size_t i = 0;
+  while (i + 8 <= n) {
+    const std::size_t end = std::min(n, i + kBlock);
+    v4d s0 = {0, 0, 0, 0}, s1 = s0;
+    for (; i + 8 <= end; i += 8) {
+      v4d a, b;
+      MERIDIAN_LOAD4(a, v + i);
+      MERIDIAN_LOAD4(b, v + i + 4);
+      s0 += a;
+      s1 += b;
+    }
+    const v4d t = s0 + s1;
+    total += MERIDIAN_HSUM(t);
+  }
+  for (; i < n; ++i) total += v[i];
+  return total;
+}
+
 // sum of s_j^2 for j in [j0, j1), s_{j0} = s0 and s_j = s_{j-1} + (x[j] - 3x[j-m] + 3x[j-2m] - x[j-3m]):
 // the MDEV windows (Eq. 14) slid by their third-difference change. Four lanes: an in-register
 // inclusive scan, then the carried window; the carry advances by the scan's last lane, so the
@@ -452,6 +490,19 @@ double sum_d2(const double* x, std::size_t j0, std::size_t j1, std::size_t m) {
 }
 double sum_d3(const double* x, std::size_t j0, std::size_t j1, std::size_t m) {
   return block_sum_of(j0, j1, [&](std::size_t j) { return x[j] - 3.0 * x[j - m] + 3.0 * x[j - 2 * m] - x[j - 3 * m]; });
+}
+void pair_sums(const double* v, std::size_t count, double c, double* out) {
+  for (std::size_t i = 0; i < count; ++i) out[i] = (v[2 * i] - c) + (v[2 * i + 1] - c);
+}
+double plain_sum(const double* v, std::size_t n) {
+  double total = 0.0;
+  for (std::size_t i = 0; i < n;) {
+    const std::size_t end = std::min(n, i + kBlock);
+    double block = 0.0;
+    for (; i < end; ++i) block += v[i];
+    total += block;
+  }
+  return total;
 }
 double plain_sum_d2(const double* x, std::size_t j0, std::size_t j1, std::size_t m) {
   double s = 0.0;
@@ -814,6 +865,57 @@ std::vector<double> multi_factor_variances(Estimator e, std::span<const double> 
       default:
         break;
     }
+  }
+  return out;
+}
+
+bool rate_pyramid_applies(Estimator e, std::span<const std::size_t> ms) {
+  if (e != Estimator::adev && e != Estimator::hdev) return false;
+  for (std::size_t m : ms)
+    if (m == 0 || (m & (m - 1)) != 0) return false;
+  return true;
+}
+
+std::vector<double> rate_pyramid_variances(Estimator e, std::span<const double> rate, double tau0_s,
+                                           std::span<const std::size_t> ms, std::span<double> scratch,
+                                           double& samples_sum) {
+  if (!(tau0_s > 0.0) || !std::isfinite(tau0_s))
+    throw Error(fmt::format("sample interval must be positive and finite, got {} s", tau0_s));
+  if (!rate_pyramid_applies(e, ms))
+    throw Error(fmt::format("{}: the block-sum pyramid takes ADEV or HDEV at powers of two", estimator_name(e)));
+  const std::size_t N = rate.size(), n = N + 1, top = max_factor(e, n);
+  for (std::size_t m : ms)
+    if (m > top) out_of_range(e, m, n);
+  const double* y = rate.data();
+  samples_sum = plain_sum(y, N);
+  const double mean = samples_sum / static_cast<double>(std::max<std::size_t>(N, 1));
+  std::vector<double> out(ms.size());
+  if (ms.empty()) return out;
+  const bool hadamard = e == Estimator::hdev;
+  // Level k holds the sums of the 2^k-sample blocks of y - mean, N >> k of them; ADEV at m = 2^k is
+  // sum (L[i+1] - L[i])^2 / (2 (len-1) m^2), HDEV sum (L[i+2] - 2L[i+1] + L[i])^2 / (6 (len-2) m^2)
+  // (the phase differences are tau0 times these sums, tau = m tau0). Level 0 is y itself (the mean
+  // cancels in the differences).
+  auto level_variance = [&](const double* L, std::size_t len, std::size_t m) {
+    const double md = static_cast<double>(m);
+    if (hadamard) return sum_d2(L, 2, len, 1) / (6.0 * static_cast<double>(len - 2) * md * md);
+    return sum_d1(L, 1, len, 1) / (2.0 * static_cast<double>(len - 1) * md * md);
+  };
+  const std::size_t m_max = *std::max_element(ms.begin(), ms.end());
+  if (m_max > 1 && scratch.size() < N / 2)
+    throw Error(fmt::format("rate_pyramid_variances: scratch holds {} values, {} are needed", scratch.size(), N / 2));
+  double* L = scratch.data();
+  std::size_t len = N;
+  for (std::size_t m = 1; m <= m_max; m *= 2) {
+    if (m == 2) {
+      len = N / 2;
+      pair_sums(y, len, mean, L);
+    } else if (m > 2) {
+      len /= 2;
+      pair_sums(L, len, 0.0, L);
+    }
+    for (std::size_t k = 0; k < ms.size(); ++k)
+      if (ms[k] == m) out[k] = level_variance(m == 1 ? y : L, len, m);
   }
   return out;
 }

@@ -8,7 +8,8 @@
 /// total_estimators.hpp (TIE rms, MTIE, Theo1 Eq. 30, PDEV, MTOT, TTOT, HTOT): x is the phase (rad,
 /// or s), N points at interval tau0, factor m, tau = m tau0. The sums are those of variance_at; only
 /// their evaluation differs, so that each is O(N) per factor with few loads per term:
-///  ADEV, HDEV   the decimated phase x[k m] is read where it lies (N/m loads per factor);
+///  ADEV, HDEV   the decimated phase x[k m] is read where it lies (N/m loads per factor); from
+///               rate data at powers of two, block sums of the rate (rate_pyramid_variances);
 ///  OADEV        oadev_fused (blocked; octave chains share their loads);
 ///  OHDEV        one vectorised pass per factor over the third differences;
 ///  TIE rms      five factors per pass (x[j] loaded once for the five), over chunks of 512 points
@@ -53,5 +54,20 @@ std::size_t multi_factor_max(Estimator e, std::size_t n_phase);
 /// even), from the phase as given.
 std::vector<double> multi_factor_variances(Estimator e, std::span<const double> phase, double tau0_s,
                                            std::span<const std::size_t> ms);
+
+/// True if rate_pyramid_variances applies: ADEV or HDEV, every factor a power of two.
+bool rate_pyramid_applies(Estimator e, std::span<const std::size_t> ms);
+
+/// ADEV (Eq. 7) or HDEV (Eq. 18) at power-of-two factors straight from rate samples y (N of them;
+/// the phase would have N+1 points), without the phase: a non-overlapping phase difference
+/// x[(k+1)m] - x[km] is tau0 times the sum of block k of m samples of y - mean, and the block sums
+/// at 2m are sums of pairs at m (a pyramid, built level by level in `scratch`, N/2 doubles). One read
+/// of y for the mean and one per level above 2, halving; no buffer of N+1 points. The same sums as
+/// multi_factor_variances on the integrated phase, to rounding (the block sums are the better
+/// conditioned of the two). `samples_sum` receives the sum of y: not finite if a sample is NaN or
+/// infinite (the results are then meaningless).
+std::vector<double> rate_pyramid_variances(Estimator e, std::span<const double> rate_rad_s, double tau0_s,
+                                           std::span<const std::size_t> ms, std::span<double> scratch,
+                                           double& samples_sum);
 
 }  // namespace meridian::allan
