@@ -11,25 +11,6 @@
 
 namespace meridian::inline sim {
 
-namespace {
-Mat3 Rx(double a) {
-  Mat3 m;
-  m << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
-  return m;
-}
-Mat3 Ry(double a) {
-  Mat3 m;
-  m << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
-  return m;
-}
-Mat3 Rz(double a) {
-  Mat3 m;
-  m << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
-  return m;
-}
-
-}  // namespace
-
 void simulate_imu_log(const ImuSimConfig& c, const std::string& path) {
   if (!(c.sample_rate_hz > 0) || !(c.duration_s > 0))
     throw Error("IMU simulation: duration and sample rate must be > 0");

@@ -16,16 +16,6 @@ namespace meridian::inline solve {
 namespace u = units;
 
 namespace {
-Mat3 Rx(double a) {
-  Mat3 m;
-  m << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
-  return m;
-}
-Mat3 Ry(double a) {
-  Mat3 m;
-  m << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
-  return m;
-}
 
 // Window sums, all FRD, time relative to the origin, weighted by the sample interval.
 struct Window {

@@ -32,6 +32,11 @@ Mat3 R1(double a);
 Mat3 R2(double a);
 /// Passive rotation about z.
 Mat3 R3(double a);
+/// Active rotations by a about x, y, z (a vector turned right-handed by a; the Z-Y-X body-to-
+/// navigation matrices n_R_b = Rz(yaw) Ry(pitch) Rx(roll) of the strapdown code): R1..R3 transposed.
+inline Mat3 Rx(double a) { return R1(a).transpose(); }
+inline Mat3 Ry(double a) { return R2(a).transpose(); }
+inline Mat3 Rz(double a) { return R3(a).transpose(); }
 
 /// Platform attitude: the three tilt/azimuth angles (rad) of the passive 3-2-1 sequence.
 struct Attitude321 {
