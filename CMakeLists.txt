@@ -37,6 +37,10 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
 pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
+# gzip-compressed logs (io); fast_float (header-only) parses numbers in the bulk log loader.
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+find_package(FastFloat REQUIRED)
 
 # Generated version header (installed with the others).
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/meridian/version.hpp @ONLY)

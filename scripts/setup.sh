@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(cmake g++ make pkg-config libeigen3-dev liberfa-dev libgeographiclib-dev libcli11-dev
           libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libgtest-dev libbenchmark-dev
           gnuplot-nox python3-numpy pybind11-dev python3-pybind11 python3-pytest python3-matplotlib
-          clang-14 libclang-rt-14-dev)
+          clang-14 libclang-rt-14-dev zlib1g-dev libfast-float-dev)
 missing=()
 for p in "${packages[@]}"; do
   status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)

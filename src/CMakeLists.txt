@@ -28,10 +28,13 @@ endfunction()
 # core: units, errors, frames and rotations, statistics, the random generator.
 meridian_module(core SOURCES core/units.cpp core/error.cpp core/frames.cpp core/statistics.cpp core/gaussian.cpp)
 target_link_libraries(meridian_core PRIVATE fmt::fmt)
-# io: atomic files, text tables, the log reader, the strict TOML reader (detail).
+# io: atomic files, log formats (text, gzip, npy, binary), the bulk column loader, the log reader,
+# the strict TOML reader (detail).
 meridian_module(io DEPENDS core
-  SOURCES io/atomic_file.cpp io/input_file.cpp io/text_table.cpp io/log.cpp io/text_list.cpp io/toml_reader.cpp io/text_width.cpp)
-target_link_libraries(meridian_io PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
+  SOURCES io/atomic_file.cpp io/input_file.cpp io/text_table.cpp io/binary_table.cpp io/column_load.cpp io/log_settings.cpp io/log.cpp
+          io/text_list.cpp io/toml_reader.cpp io/text_width.cpp)
+target_link_libraries(meridian_io PRIVATE fmt::fmt tomlplusplus::tomlplusplus ZLIB::ZLIB Threads::Threads
+                                          $<BUILD_INTERFACE:FastFloat::fast_float>)
 # geodesy: UTC epochs, IERS EOP, polar motion, deflection (Laplace), grid, reduction, calibration.
 meridian_module(geodesy DEPENDS core io
   SOURCES geodesy/utc_epoch.cpp geodesy/eop.cpp geodesy/polar_motion.cpp geodesy/deflection.cpp geodesy/grid.cpp
@@ -76,7 +79,7 @@ target_link_libraries(meridian_design PRIVATE fmt::fmt tomlplusplus::tomlplusplu
 # interface only), so it is not part of the installed library's link line or package config.
 meridian_module(report DEPENDS core io geodesy model sim estimate solve allan design
   SOURCES report/run_report.cpp report/solve_report.cpp report/noise_report.cpp report/geodesy_report.cpp
-          report/allan_report.cpp report/budget_sweep.cpp report/design_report.cpp report/reproduction_report.cpp report/plot.cpp report/output.cpp)
+          report/allan_report.cpp report/allan_channels.cpp report/budget_sweep.cpp report/design_report.cpp report/reproduction_report.cpp report/plot.cpp report/output.cpp)
 target_link_libraries(meridian_report PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # The one library users link: every module's objects.
@@ -93,7 +96,7 @@ target_include_directories(meridian PUBLIC
 target_compile_features(meridian PUBLIC cxx_std_20)
 target_link_libraries(meridian
   PUBLIC Eigen3::Eigen
-  PRIVATE tomlplusplus::tomlplusplus fmt::fmt PkgConfig::ERFA PkgConfig::GEOGRAPHICLIB)
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt PkgConfig::ERFA PkgConfig::GEOGRAPHICLIB ZLIB::ZLIB Threads::Threads)
 set_target_properties(meridian PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                                           POSITION_INDEPENDENT_CODE ON)
 get_property(module_table GLOBAL PROPERTY MERIDIAN_MODULE_TABLE)

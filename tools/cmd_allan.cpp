@@ -1,17 +1,20 @@
 // meridian allan: flags -> AllanRequest -> run_allan (allan_request.hpp) -> report; NIST SP 1065
-// stability analysis of a gyro log, IEEE Std 952 noise parameters, the [gyro.noise] block.
+// stability analysis of one or several channels of a log (gyros and accelerometers), IEEE Std 952
+// noise parameters, the [gyro.noise] / [accel.noise] blocks and the Kalibr YAML.
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <iostream>
 
-#include "meridian/report/allan_report.hpp"
 #include "cli_checks.hpp"
 #include "commands.hpp"
 #include "field_flags.hpp"
+#include "log_flags.hpp"
 #include "meridian/allan/allan_request.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/io/atomic_file.hpp"
+#include "meridian/report/allan_channels.hpp"
+#include "meridian/report/allan_report.hpp"
 
 namespace meridian::cli {
 
@@ -19,7 +22,7 @@ namespace {
 
 struct AllanOpts {
   allan::AllanRequest req;
-  std::string plot, noise_block;
+  std::string plot, noise_block, yaml;
   bool json = false;
   FieldFlags flags;
 };
@@ -30,17 +33,13 @@ class Progress {
   ~Progress() {
     if (on_ && shown_) std::cerr << "\r\033[K" << std::flush;
   }
-  void lines(long n) {
-    if (on_ && n % 1000000 == 0) {
-      std::cerr << fmt::format("\r{}: {} M lines", what_, n / 1000000) << std::flush;
-      shown_ = true;
-    }
-  }
   void fraction(double f) {
-    if (on_) {
+    if (!on_) return;
+    if (f < 0)
+      std::cerr << fmt::format("\r{}: {:.0f} M rows", what_, -f / 1e6) << std::flush;
+    else
       std::cerr << fmt::format("\r{}: {:3.0f} %", what_, 100 * f) << std::flush;
-      shown_ = true;
-    }
+    shown_ = true;
   }
 
  private:
@@ -48,26 +47,49 @@ class Progress {
   const char* what_;
 };
 
+// One plot per sensor triad: FILE for the gyros, FILE with "-accel" before its extension for the
+// accelerometers (when the log has both).
+std::string triad_plot_path(const std::string& path, const std::string& sensor, bool both) {
+  if (!both || sensor == "gyro") return path;
+  const auto dot = path.rfind('.');
+  return dot == std::string::npos ? path + "-accel" : path.substr(0, dot) + "-accel" + path.substr(dot);
+}
+
+void write_plots(const AllanOpts& o, const allan::AllanResult& r) {
+  bool gyro = false, accel = false;
+  for (const auto& c : r.channels) (c.sensor == "accel" ? accel : gyro) = true;
+  for (const char* sensor : {"gyro", "accel"}) {
+    for (const auto& c : r.channels) {
+      if (c.sensor != sensor) continue;
+      // One channel per plot until the multi-channel plot lands; the first of each triad.
+      allan_plot(triad_plot_path(o.plot, sensor, gyro && accel), c.analysis, c.units, c.fit ? &*c.fit : nullptr,
+                 fmt::format("{} {}  ({})", o.req.file, c.column, o.req.estimators));
+      break;
+    }
+  }
+}
+
 int run_allan(const AllanOpts& o) {
   allan::AllanRequest q = o.req;
   allan::AllanResult r;
-  std::string block;
+  std::string block, yaml;
   try {
     Progress read_progress("reading"), analysis_progress("allan");
-    q.read_progress = [&](long n) { read_progress.lines(n); };
+    q.read_progress = [&](double f) { read_progress.fraction(f); };
     q.analysis_progress = [&](double f) { analysis_progress.fraction(f); };
     r = allan::run_allan(q);
     if (!o.noise_block.empty()) block = allan::allan_noise_block(r, q.file);
+    if (!o.yaml.empty()) yaml = allan::allan_kalibr_yaml(r, q.file);
   } catch (const Error& e) {
     throw Error(o.flags.flags_in(e.what()));
   }
-  const allan::GyroNoiseFit* fit = r.fit ? &*r.fit : nullptr;
   if (!o.noise_block.empty()) write_file_atomic(o.noise_block, block);
-  if (!o.plot.empty()) allan_plot(o.plot, r.analysis, r.units, fit, fmt::format("{}  ({})", q.file, q.estimators));
+  if (!o.yaml.empty()) write_file_atomic(o.yaml, yaml);
+  if (!o.plot.empty()) write_plots(o, r);
   if (o.json)
-    std::cout << allan_json(r.analysis, r.units, fit) << "\n";
+    std::cout << allan_result_json(r, q.file) << "\n";
   else
-    std::cout << allan_table(r.analysis, r.units, fit);
+    std::cout << allan_result_table(r, q.file);
   return 0;
 }
 
@@ -75,22 +97,17 @@ int run_allan(const AllanOpts& o) {
 
 Runner register_allan(CLI::App& app) {
   auto* cmd = app.add_subcommand("allan",
-                                 "Allan/modified/Hadamard/total deviations of a gyro log (NIST SP 1065), "
-                                 "IEEE Std 952 noise parameters and the [gyro.noise] block");
+                                 "Allan/modified/Hadamard/total deviations of a log's gyro and accelerometer channels "
+                                 "(NIST SP 1065), IEEE Std 952 noise parameters, [gyro.noise]/[accel.noise] blocks");
   auto o = std::make_shared<AllanOpts>();
   FieldFlags& f = o->flags;
-  cmd->add_option("file", o->req.file, "log file (CSV or whitespace; same formats as solve)")->required();
-  cmd->add_option(f("--column", "value_column"), o->req.value_column,
-                  "column with the rate (or angle): name, or 1-based number");
-  auto* rate = cmd->add_option(f("--rate-hz", "rate_hz"), o->req.rate_hz, "sample rate, Hz")->check(positive(1e9));
-  auto* tcol = cmd->add_option(f("--time-column", "time_column"), o->req.time_column,
-                               "column with the sample time, s (uniform)");
-  rate->excludes(tcol);
-  tcol->excludes(rate);
+  cmd->add_option("file", o->req.file, "log file: CSV or whitespace text (also .gz), ROS CSV, .npy or binary")
+      ->required();
+  add_log_read_flags(cmd, o->req.log, f,
+                     "channels to analyse: names or 1-based numbers, or ALL (default: the one column that is not "
+                     "time)");
   cmd->add_option(f("--input", "input"), o->req.input,
-                  "rate (gyro output, frequency-like) or angle (phase-like); default rate");
-  cmd->add_option(f("--units", "units"), o->req.units,
-                  "rate: rad/s (default), deg/h, deg/s, arcsec/s, arcsec/h; angle: rad (default), deg, arcsec");
+                  "rate (gyro output or increments, frequency-like) or angle (accumulated angle, phase-like)");
   cmd->add_option(f("--taus", "taus"), o->req.taus,
                   "octave (default), decade, all, log:K (K per decade) or a list of tau in s: 1,10,100");
   cmd->add_option(f("--estimators", "estimators"), o->req.estimators,
@@ -99,16 +116,15 @@ Runner register_allan(CLI::App& app) {
   cmd->add_option(f("--confidence", "confidence"), o->req.confidence,
                   "confidence level of the intervals (default 0.683)")
       ->check(in_range(0.01, 0.9999));
+  cmd->add_option("--threads", o->req.threads, "threads (default: all cores)")->check(in_range(1, 256));
   cmd->add_flag("--json", o->json, "print one JSON object");
-  cmd->add_option("--plot", o->plot, "write a log-log plot with gnuplot (SVG, or PNG if FILE ends .png)");
+  cmd->add_option("--plot", o->plot,
+                  "write a log-log plot per sensor triad with gnuplot (SVG, or PNG if FILE ends .png; "
+                  "accelerometers in FILE-accel.svg)");
   cmd->add_option(f("--noise-block", "noise_block"), o->noise_block,
-                  "write the fitted [gyro.noise] block (TOML) to this file");
+                  "write the fitted [gyro.noise] (and [accel.noise]) blocks (TOML) to this file");
+  cmd->add_option("--yaml", o->yaml, "write the Kalibr / imu_utils IMU noise YAML to this file");
   cmd->add_option("--gm-terms", o->req.gm_terms, "Gauss-Markov terms in the noise fit: 0 (default), 1 or 2");
-  cmd->add_option("--skip-lines", o->req.skip_lines, "lines to skip at the top of the file");
-  cmd->add_option("--comment", o->req.comment_prefixes, "comment prefix (repeatable; default # % //)");
-  cmd->add_option(f("--delimiter", "delimiter"), o->req.delimiter, "',' or space (default: detect)");
-  cmd->add_flag("--no-header", o->req.no_header, "the file has no header line");
-  cmd->add_option("--columns", o->req.column_names, "column names for a file without header: a,b,c");
   return [o]() { return run_allan(*o); };
 }
 

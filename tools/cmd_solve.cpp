@@ -9,6 +9,7 @@
 #include "cli_checks.hpp"
 #include "commands.hpp"
 #include "field_flags.hpp"
+#include "log_flags.hpp"
 #include "reduction_options.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/solve/solve_request.hpp"
@@ -70,20 +71,16 @@ void add_site_options(CLI::App* cmd, Opts& o) {
 void add_log_options(CLI::App* cmd, Opts& o) {
   LogSettings& s = o.req.settings;
   FieldFlags& f = o.flags;
-  cmd->add_option(f("--from", "from_s"), s.from_s, "window start (s, log time)");
-  cmd->add_option(f("--to", "to_s"), s.to_s, "window end (s, log time)");
-  cmd->add_option(f("--time-column", "time_column"), s.time_column,
-                  "time column in s (default time_s or t_s; 'none' with --sample-rate-hz)");
-  cmd->add_option(f("--sample-rate-hz", "sample_rate_hz"), s.sample_rate_hz,
-                  "fixed sample rate when the log has no time column")
-      ->check(positive(1e9));
-  cmd->add_option(f("--gyro-column", "gyro_columns"), s.gyro_columns,
+  add_log_read_flags(cmd, s, f,
+                     "sensor columns, each a gyro or an accelerometer by its unit (or use --gyro-column and "
+                     "--accel-column)");
+  cmd->add_option(f("--gyro-column", "gyro_column"), s.gyro_columns,
                   "gyro column(s): one, or x,y,z for strapdown (name or 1-based number)");
   cmd->add_option(f("--gyro-unit", "gyro_unit"), s.gyro_unit,
                   "rad/s, deg/h, deg/s, arcsec/s, arcsec/h (rates); rad, deg, arcsec, counts (increments); default "
                   "from the column name");
   cmd->add_option(f("--gyro-scale-rad", "gyro_scale_rad"), s.gyro_scale_rad, "rad per count for --gyro-unit counts");
-  cmd->add_option(f("--accel-column", "accel_columns"), s.accel_columns, "accelerometer columns x,y,z (strapdown)");
+  cmd->add_option(f("--accel-column", "accel_column"), s.accel_columns, "accelerometer columns x,y,z (strapdown)");
   cmd->add_option(f("--accel-unit", "accel_unit"), s.accel_unit, "m/s^2, g (specific force); m/s, counts (increments)");
   cmd->add_option(f("--accel-scale-m-s", "accel_scale_m_s"), s.accel_scale_m_s,
                   "m/s per count for --accel-unit counts");
@@ -101,13 +98,6 @@ void add_log_options(CLI::App* cmd, Opts& o) {
                   "tiltmeter tilt rate of a dwell: slope (least squares, default) or integrated (the tilt change "
                   "the gyro integrates; sway and bumps)")
       ->check(CLI::IsMember({"slope", "integrated"}));
-  cmd->add_option(f("--skip-lines", "skip_lines"), s.skip_lines, "lines to skip at the top of the file")
-      ->check(in_range(0, 1e9));
-  cmd->add_option(f("--comment-prefix", "comment_prefixes"), s.comment_prefixes,
-                  "comment prefix (repeatable; default # % //)");
-  cmd->add_option(f("--delimiter", "delimiter"), s.delimiter, "comma or space (default: detect)");
-  cmd->add_option(f("--columns", "column_names"), s.column_names,
-                  "column names for a log without a header (comma-separated)");
   cmd->add_option(f("--max-gap-factor", "max_gap_factor"), s.max_gap_factor,
                   "a time step longer than this times the first one is a gap (default 1.5)")
       ->check(in_range(1, 1e6));
@@ -128,7 +118,7 @@ void add_noise_options(CLI::App* cmd, Opts& o) {
   cmd->add_option(
       f("--accel-bias-sigma-ug", "accel_bias_sigma_ug"), s.accel_bias_sigma_ug,
       "strapdown: 1 sigma per axis of the constant accelerometer bias (micro-g), added to the stated sigma");
-  cmd->add_option(f("--window-s", "window_s"), o.req.window_s, "disturbance-detection window (s, default 10)")
+  cmd->add_option(f("--window-s", "window_s"), s.window_s, "disturbance-detection window (s, default 10)")
       ->check(in_range(1e-3, 1e7));
   cmd->add_option("--threshold-sigma", o.req.threshold_sigma,
                   "disturbance threshold in sigma of a window mean (default 5)")

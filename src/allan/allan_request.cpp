@@ -1,12 +1,21 @@
 // A gyro log to its Allan analysis and noise fit (allan_request.hpp; docs/allan.md).
 #include "meridian/allan/allan_request.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <thread>
 #include <fmt/format.h>
 
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
 #include "meridian/io/text_list.hpp"
+#include "meridian/io/column_load.hpp"
+#include "meridian/io/log.hpp"
 #include "meridian/io/text_table.hpp"
 
 namespace meridian::allan {
@@ -38,112 +47,346 @@ AllanUnits allan_units(const std::string& input, const std::string& units) {
 
 namespace {
 
-TextTableOptions table_options(const AllanRequest& q) {
-  TextTableOptions t;
-  t.skip_lines = q.skip_lines;
-  if (!q.comment_prefixes.empty()) t.comment_prefixes = q.comment_prefixes;
-  if (!q.delimiter.empty()) {
-    if (q.delimiter == "," || q.delimiter == "comma")
-      t.delimiter = ',';
-    else if (q.delimiter == "space" || q.delimiter == " " || q.delimiter == "whitespace")
-      t.delimiter = ' ';
-    else
-      throw Error(fmt::format("delimiter: expected ',' (comma) or space, got '{}'", q.delimiter));
-  }
-  if (q.no_header) t.header = TextTableOptions::Header::absent;
-  if (!q.column_names.empty()) t.column_names = split_comma_list(q.column_names);
-  return t;
+bool is_ros_bookkeeping(const std::string& c) {
+  return c.find("field.") == 0 && c.find("angular_velocity") == std::string::npos &&
+         c.find("linear_acceleration") == std::string::npos;
 }
 
-// The value column: as given, or the only column that is not the time column.
-std::size_t value_column(const AllanRequest& q, const TextTableReader& reader) {
-  if (!q.value_column.empty()) return reader.column_index(q.value_column);
-  std::vector<std::size_t> candidates;
-  for (std::size_t c = 0; c < reader.columns().size(); ++c)
-    if (q.time_column.empty() || reader.columns()[c] != q.time_column) candidates.push_back(c);
-  if (candidates.size() == 1) return candidates[0];
-  std::string names;
-  for (const auto& n : reader.columns()) names += (names.empty() ? "" : ", ") + n;
-  throw Error(
-      fmt::format("{}: {} columns ({}): choose one (value_column NAME)", q.file, reader.columns().size(), names));
+// A unit with an optional count size: "rad*2.5e-7" → ("rad", 2.5e-7).
+std::pair<std::string, double> split_count_size(const std::string& unit) {
+  const auto star = unit.find('*');
+  if (star == std::string::npos) return {unit, 1.0};
+  double size = 0;
+  if (!parse_finite_double(std::string_view(unit).substr(star + 1), size) || !(size > 0))
+    throw Error(fmt::format("unit '{}': the count size after '*' must be a number > 0", unit));
+  return {unit.substr(0, star), size};
 }
 
-struct UniformRecord {
-  std::vector<double> values;  // as in the file, times scale
-  double tau0_s = 0;
+struct ChannelPlan {
+  std::size_t index = 0;
+  AllanChannel out;
+  double to_si = 1.0;  // file value to SI (rad/s, rad, m/s^2 or m/s)
 };
 
-// Reads the value column (times scale) and checks the sampling is uniform (see the header).
-UniformRecord read_uniform(const AllanRequest& q, double scale) {
-  TextTableReader reader(q.file, table_options(q));
-  std::vector<std::size_t> cols{value_column(q, reader)};
-  const bool timed = !q.time_column.empty();
-  if (timed) cols.push_back(reader.column_index(q.time_column));
-  std::vector<double> row(cols.size());
-  UniformRecord r;
-  double t_first = 0, t_prev = 0, dt = 0;
-  long count = 0, first_line = 0;
-  while (reader.next(cols, row)) {
-    if (timed) {
-      const double t = row[1];
-      if (count == 0) {
-        t_first = t;
-        first_line = reader.line();
-      } else if (count == 1) {
-        dt = t - t_prev;
-        if (!(dt > 0))
-          reader.fail_column(cols[1], fmt::format("time must increase (previous {} s, here {} s)", t_prev, t));
-      } else if (const double expect = t_first + static_cast<double>(count) * dt; std::abs(t - expect) > 1e-3 * dt) {
-        reader.fail_column(cols[1],
-                           fmt::format("sampling is not uniform: expected t = {:.9g} s (interval {:.9g} s from "
-                                       "line {}), found {:.9g} s; gaps and jitter are not supported",
-                                       expect, dt, first_line, t));
-      }
-      t_prev = t;
-    }
-    r.values.push_back(row[0] * scale);
-    if (++count % 1000000 == 0 && q.read_progress) q.read_progress(count);
+// The channel's unit, sensor and report units.
+ChannelPlan plan_channel(const AllanRequest& q, const std::string& column, std::size_t index, bool rate_input) {
+  ChannelPlan p;
+  p.index = index;
+  p.out.column = column;
+  std::string unit;
+  if (const auto given = unit_setting(q.log.units, column)) {
+    unit = *given;
+    p.out.unit_from = "given";
+  } else if (unit = unit_from_name(column); !unit.empty() && unit != "urad") {
+    p.out.unit_from = "column name";
+  } else {
+    unit = rate_input ? "rad/s" : "rad";
+    p.out.unit_from = "default";
   }
-  if (r.values.size() < 3) throw Error(fmt::format("{}: {} data rows: at least 3 are needed", q.file, r.values.size()));
-  r.tau0_s = timed ? (t_prev - t_first) / static_cast<double>(count - 1) : 1.0 / q.rate_hz;
-  if (!(r.tau0_s > 0) || !std::isfinite(r.tau0_s))
-    throw Error(fmt::format("sample interval {} s is not positive", r.tau0_s));
-  return r;
+  const auto [name, size] = split_count_size(unit);
+  p.out.unit = unit;
+  const std::string_view sensor = sensor_of_unit(name);
+  if (sensor.empty())
+    throw Error(
+        fmt::format("unit '{}' of column '{}': expected a gyro unit ({}; increments {}) or an accelerometer "
+                    "unit ({}; velocity increments {})",
+                    unit, column, u::unit_names(u::UnitKind::rate), u::unit_names(u::UnitKind::angle),
+                    u::unit_names(u::UnitKind::accel), u::unit_names(u::UnitKind::velocity)));
+  p.out.sensor = std::string(sensor);
+  if (!rate_input) {
+    if (sensor != "gyro" || !u::unit_factor(u::UnitKind::angle, name))
+      throw Error(fmt::format("units '{}': angle data take {}", unit, u::unit_names(u::UnitKind::angle)));
+    p.out.units = allan_units("angle", name);
+    p.to_si = p.out.units.angle * size;
+    return p;
+  }
+  if (sensor == "gyro") {
+    if (const auto f = u::unit_factor(u::UnitKind::rate, name)) {
+      p.out.units = allan_units("rate", name);
+      p.to_si = *f * size;
+    } else {  // increments: deviations in the matching rate unit
+      p.out.increments = true;
+      p.to_si = *u::unit_factor(u::UnitKind::angle, name) * size;
+      const std::string rate = name == "rad"      ? "rad/s"
+                               : name == "deg"    ? "deg/h"
+                               : name == "arcsec" ? "arcsec/s"
+                                                  : "rad/s";
+      p.out.units = allan_units("rate", rate);
+    }
+  } else {
+    // Accelerometers: deviations of specific force in m/s^2 (or g family as given), the angle-like
+    // integral (TDEV) in m/s.
+    AllanUnits au;
+    if (const auto f = u::unit_factor(u::UnitKind::accel, name)) {
+      p.to_si = *f * size;
+      au.rate_name = name;
+      au.rate = *f;
+    } else {
+      p.out.increments = true;
+      p.to_si = *u::unit_factor(u::UnitKind::velocity, name) * size;
+      au.rate_name = "m/s^2";
+    }
+    au.angle_name = "m/s";
+    p.out.units = au;
+  }
+  return p;
+}
+
+std::vector<std::string> channel_columns(const AllanRequest& q, const ColumnSource& src, const std::string& time) {
+  std::vector<std::string> cols = split_comma_list(q.log.columns);
+  const bool all = cols.size() == 1 && (cols[0] == "ALL" || cols[0] == "all");
+  if (!cols.empty() && !all) return cols;
+  std::vector<std::string> out;
+  const bool ros = std::any_of(src.columns().begin(), src.columns().end(),
+                               [](const std::string& c) { return c.rfind("field.", 0) == 0; });
+  for (const auto& c : src.columns())
+    if (c != time && !(ros && is_ros_bookkeeping(c))) out.push_back(c);
+  if (all || out.size() == 1) return out;
+  std::string names;
+  for (const auto& n : src.columns()) names += (names.empty() ? "" : ", ") + n;
+  throw Error(fmt::format("{}: {} columns ({}): choose the channels (columns NAME,... or ALL)", q.file,
+                          src.columns().size(), names));
+}
+
+// The time column to use: as given ("none": a fixed rate), else a usual name, else none.
+std::string time_column(const AllanRequest& q, const ColumnSource& src) {
+  if (q.log.time_column) return *q.log.time_column == "none" ? "" : *q.log.time_column;
+  if (q.log.sample_rate_hz) return "";
+  for (const char* n : {"time_s", "t_s", "time", "timestamp", "field.header.stamp"})
+    if (src.has_column(n)) return n;
+  return "";
+}
+
+// Checks that the stamps are uniform (see the header) and returns tau0 (s).
+double uniform_interval(const std::vector<double>& t, double to_s, const std::string& file, long first_line,
+                        bool lines_exact) {
+  const std::size_t n = t.size();
+  // The mean interval over the record (the first one alone carries the stamps' rounding: an
+  // epoch in ns read as a double is good to 128 ns).
+  const double dt = (t[n - 1] - t[0]) / static_cast<double>(n - 1);
+  const double tol = std::max(1e-3 * dt, 4.0 * std::abs(t[0]) * std::numeric_limits<double>::epsilon());
+  auto where = [&](std::size_t i) {
+    return lines_exact ? fmt::format("{}:{}", file, first_line + static_cast<long>(i))
+                       : fmt::format("{}: data row {}", file, i + 1);
+  };
+  if (!(t[1] > t[0])) throw Error(fmt::format("{}: time must increase (first {} , then {})", where(1), t[0], t[1]));
+  for (std::size_t i = 1; i < n; ++i) {
+    const double expect = t[0] + static_cast<double>(i) * dt;
+    if (std::abs(t[i] - expect) > tol)
+      throw Error(
+          fmt::format("{}: sampling is not uniform: expected t = {:.12g} s (mean interval {:.9g} s), found "
+                      "{:.12g} s; gaps and jitter are not supported",
+                      where(i), expect * to_s, dt * to_s, t[i] * to_s));
+  }
+  return (t[n - 1] - t[0]) / static_cast<double>(n - 1) * to_s;
 }
 
 }  // namespace
 
 AllanResult run_allan(const AllanRequest& q) {
   AllanResult out;
-  out.units = allan_units(q.input, q.units);
   const bool rate_input = q.input == "rate";
+  if (q.input != "rate" && q.input != "angle")
+    throw Error(fmt::format("input: expected rate or angle, got '{}'", q.input));
   const auto estimators = parse_estimator_list(q.estimators);
   const TauSet taus = parse_tau_set(q.taus);
-  if (q.rate_hz > 0 && !q.time_column.empty()) throw Error("give either rate_hz or time_column, not both");
-  if (!(q.rate_hz > 0) && q.time_column.empty())
-    throw Error("the sample interval is unknown: give rate_hz F or time_column NAME");
+  if (q.log.sample_rate_hz && q.log.time_column && *q.log.time_column != "none")
+    throw Error("give either sample_rate_hz or time_column, not both");
   if (!(q.confidence > 0 && q.confidence < 1))
     throw Error(fmt::format("confidence must be in (0, 1), got {}", q.confidence));
-  UniformRecord r = read_uniform(q, rate_input ? out.units.rate : out.units.angle);
-  out.samples = r.values.size();
-  out.tau0_s = r.tau0_s;
-  const PhaseRecord x =
-      rate_input ? phase_from_rate(std::move(r.values), r.tau0_s) : phase_from_angle(std::move(r.values), r.tau0_s);
-  out.analysis = analyse(x, estimators, taus, q.confidence, q.analysis_progress);
-  GyroFitOptions fo;
-  fo.gauss_markov_terms = q.gm_terms;
-  out.fit = fit_gyro_noise(x, out.analysis, fo);
+  std::unique_ptr<ColumnSource> src = open_log(q.file, log_format(q.log));
+  out.format = src->kind();
+  const std::string time = time_column(q, *src);
+  if (time.empty() && !(q.log.sample_rate_hz && *q.log.sample_rate_hz > 0))
+    throw Error("the sample interval is unknown: give sample_rate_hz F or time_column NAME");
+  std::vector<ChannelPlan> plans;
+  std::vector<std::size_t> cols;
+  for (const std::string& c : channel_columns(q, *src, time)) {
+    plans.push_back(plan_channel(q, c, plans.size(), rate_input));
+    cols.push_back(src->column_index(c));
+    if (plans.back().out.unit_from != "given")
+      out.notes.push_back(fmt::format("column '{}' read in {} ({}{})", c, plans.back().out.unit,
+                                      plans.back().out.unit_from == "default" ? "the default; " : "from its name; ",
+                                      "give unit to say otherwise"));
+  }
+  if (!rate_input && plans.size() != 1) throw Error("input angle: analyse one column at a time");
+  if (!time.empty()) cols.push_back(src->column_index(time));
+  const long first_line = src->line() + 1;
+  ColumnLoadOptions lo;
+  lo.spare = 1;
+  lo.threads = q.threads;
+  lo.progress = q.read_progress;
+  const auto* text = dynamic_cast<const TextTableReader*>(src.get());
+  const long data_line = text ? text->data_line() : first_line;
+  ColumnLoad load = load_columns(*src, cols, lo);
+  if (load.rows < 3) throw Error(fmt::format("{}: {} data rows: at least 3 are needed", q.file, load.rows));
+  // Time: the unit, the uniform interval, the window.
+  std::vector<double> t_s;
+  if (!time.empty()) {
+    std::vector<double>& t = load.values.back();
+    const TimeUnit tu = resolve_time_unit(q.log.time_unit.value_or("auto"), time, t[0], t[1] - t[0]);
+    if (!tu.note.empty()) out.notes.push_back(tu.note);
+    out.tau0_s = uniform_interval(t, tu.to_s, q.file, data_line, load.parallel || !text);
+    out.time = fmt::format("column '{}' ({})", time, tu.name);
+    if (q.log.from_s || q.log.to_s) {
+      t_s = std::move(t);
+      for (auto& v : t_s) v *= tu.to_s;
+    }
+    load.values.pop_back();
+  } else {
+    out.tau0_s = 1.0 / *q.log.sample_rate_hz;
+    out.time = fmt::format("fixed rate {:g} Hz", *q.log.sample_rate_hz);
+  }
+  if (!(out.tau0_s > 0) || !std::isfinite(out.tau0_s))
+    throw Error(fmt::format("sample interval {} s is not positive", out.tau0_s));
+  std::size_t lo_i = 0, hi_i = load.rows;
+  if (q.log.from_s || q.log.to_s) {
+    const double from = q.log.from_s.value_or(-1e300), to = q.log.to_s.value_or(1e300);
+    auto t_at = [&](std::size_t i) { return t_s.empty() ? (static_cast<double>(i) + 0.5) * out.tau0_s : t_s[i]; };
+    while (lo_i < hi_i && t_at(lo_i) < from) ++lo_i;
+    while (hi_i > lo_i && t_at(hi_i - 1) > to) --hi_i;
+    if (hi_i - lo_i < 3)
+      throw Error(fmt::format("the window from_s {} s to to_s {} s holds {} rows: at least 3 are needed", from, to,
+                              hi_i - lo_i));
+    t_s = {};
+  }
+  out.samples = hi_i - lo_i;
+  // Channels in parallel: scale to SI, integrate in place, analyse, fit.
+  out.channels.resize(plans.size());
+  std::vector<std::exception_ptr> errors(plans.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex progress_mutex;
+  std::vector<double> done(plans.size(), 0.0);
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < plans.size();) {
+      try {
+        ChannelPlan& p = plans[k];
+        std::vector<double> v = std::move(load.values[k]);
+        if (lo_i > 0 || hi_i < v.size()) {
+          v.erase(v.begin() + static_cast<std::ptrdiff_t>(hi_i), v.end());
+          v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(lo_i));
+        }
+        const double f = p.out.increments ? p.to_si / out.tau0_s : p.to_si;
+        for (double& x : v) x *= f;
+        const PhaseRecord x =
+            rate_input ? phase_from_rate(std::move(v), out.tau0_s) : phase_from_angle(std::move(v), out.tau0_s);
+        std::function<void(double)> progress;
+        if (q.analysis_progress)
+          progress = [&, k](double fr) {
+            std::lock_guard lock(progress_mutex);
+            done[k] = fr;
+            double s = 0;
+            for (double d : done) s += d;
+            q.analysis_progress(s / static_cast<double>(done.size()));
+          };
+        p.out.analysis = analyse(x, estimators, taus, q.confidence, progress);
+        GyroFitOptions fo;
+        fo.gauss_markov_terms = q.gm_terms;
+        fo.confidence = q.confidence;
+        p.out.fit = fit_gyro_noise(x, p.out.analysis, fo);
+        out.channels[k] = std::move(p.out);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  const unsigned hw = q.threads ? q.threads : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned n_threads = static_cast<unsigned>(std::min<std::size_t>(hw, plans.size()));
+  {
+    std::vector<std::thread> pool;
+    for (unsigned i = 1; i < n_threads; ++i) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
+  }
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
   return out;
 }
 
+namespace {
+
+// The axis a column names: its last x, y or z after a separator (gx, dtheta_x_rad, field.angular_velocity.y).
+std::string axis_of(const std::string& column, std::size_t position) {
+  std::string lower(column);
+  for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const std::string_view unit : {"_rad_s", "_dps", "_deg_s", "_dph", "_deg_h", "_arcsec_s", "_meru", "_m_s2",
+                                      "_mps2", "_m_s", "_rad", "_deg", "_arcsec", "_ug", "_mg", "_g"})
+    if (lower.size() > unit.size() && lower.compare(lower.size() - unit.size(), unit.size(), unit) == 0) {
+      lower.resize(lower.size() - unit.size());
+      break;
+    }
+  if (!lower.empty()) {
+    const char last = lower.back();
+    if (last == 'x' || last == 'y' || last == 'z') return std::string(1, last);
+  }
+  return std::string(1, "xyz"[position % 3]);
+}
+
+}  // namespace
+
 std::string allan_noise_block(const AllanResult& r, const std::string& source) {
-  if (!r.fit) throw Error("noise_block: too few tau for a noise fit");
-  const std::string header = fmt::format(
-      "Gyro noise identified by `meridian allan` from {} ({} samples, tau0 = {:.6g} s)\n"
-      "IEEE Std 952-1997 Annex C fit to OADEV over {:.4g} s .. {:.4g} s, chi2/dof = {:.3g}\n"
-      "Paste into a scenario file; `meridian budget` and `meridian montecarlo` read it as is.",
-      source, r.samples, r.tau0_s, r.fit->tau_min_s, r.fit->tau_max_s, r.fit->chi2_per_dof);
-  return noise_block_toml(*r.fit, header);
+  std::string out;
+  std::size_t fitted = 0;
+  const bool several = r.channels.size() > 1;
+  std::size_t n_gyro = 0, n_accel = 0;
+  for (const auto& c : r.channels) {
+    if (!c.fit) continue;
+    ++fitted;
+    const bool accel = c.sensor == "accel";
+    const std::size_t pos = accel ? n_accel++ : n_gyro++;
+    const std::string table =
+        std::string(accel ? "accel.noise" : "gyro.noise") + (several ? "." + axis_of(c.column, pos) : "");
+    const std::string header = fmt::format(
+        "{} noise identified by `meridian allan` from {} column '{}' ({} samples, tau0 = {:.6g} s)\n"
+        "IEEE Std 952-1997 Annex C fit to OADEV over {:.4g} s .. {:.4g} s, chi2/dof = {:.3g}",
+        accel ? "Accelerometer" : "Gyro", source, c.column, r.samples, r.tau0_s, c.fit->tau_min_s, c.fit->tau_max_s,
+        c.fit->chi2_per_dof);
+    out += (out.empty() ? "" : "\n") + noise_block_toml(*c.fit, header, table, accel);
+  }
+  if (fitted == 0) throw Error("noise_block: too few tau for a noise fit");
+  if (!several)
+    out.insert(out.find("\n") + 1,
+               "# Paste into a scenario file; `meridian budget` and `meridian montecarlo` read it as is.\n");
+  return out;
+}
+
+std::string allan_kalibr_yaml(const AllanResult& r, const std::string& source) {
+  // The largest value over each triad's axes (Kalibr takes one number per sensor). A random walk
+  // left out as not significant is written as its upper bound.
+  struct Worst {
+    double density = 0, walk = 0;
+    bool walk_bound = false, any = false;
+  } gyro, accel;
+  for (const auto& c : r.channels) {
+    if (!c.fit) continue;
+    Worst& w = c.sensor == "accel" ? accel : gyro;
+    w.any = true;
+    w.density = std::max(w.density, c.fit->arw_rad_sqrt_s);
+    for (const auto& p : c.fit->parameters)
+      if (p.name == "rate_random_walk") {
+        const double v = p.fitted ? p.value : p.upper_bound;
+        if (v > w.walk) {
+          w.walk = v;
+          w.walk_bound = !p.fitted;
+        }
+      }
+  }
+  if (!gyro.any && !accel.any) throw Error("yaml: no channel has a noise fit");
+  std::string out = fmt::format(
+      "# IMU noise for Kalibr / imu_utils, identified by `meridian allan` from {} ({} samples)\n"
+      "# noise density = IEEE 952 N (white noise), random walk = IEEE 952 K (the +1/2 slope), the largest over the "
+      "axes\n",
+      source, r.samples);
+  auto put = [&](const char* sensor, const Worst& w, const char* d_unit, const char* w_unit) {
+    if (!w.any) return;
+    out += fmt::format("{}_noise_density: {:.6e}  # {}\n", sensor, w.density, d_unit);
+    out += fmt::format("{}_random_walk: {:.6e}  # {}{}\n", sensor, w.walk, w_unit,
+                       w.walk_bound ? "; not resolved by the record: an upper bound" : "");
+  };
+  put("gyroscope", gyro, "rad/s/sqrt(Hz)", "rad/s^2/sqrt(Hz)");
+  put("accelerometer", accel, "m/s^2/sqrt(Hz)", "m/s^3/sqrt(Hz)");
+  out += fmt::format("update_rate: {:.6g}  # Hz\n", 1.0 / r.tau0_s);
+  return out;
 }
 
 }  // namespace meridian::allan

@@ -188,16 +188,21 @@ const char* noise_name(int alpha) {
 }
 
 namespace {
-double lag1_acf(const std::vector<double>& z) {
-  const std::size_t n = z.size();
+// Lag-1 autocorrelation of z(0..n-1), in long double about the mean (two passes).
+template <class Z>
+double lag1_acf_of(std::size_t n, Z z) {
   long double mean = 0;
-  for (double v : z) mean += v;
+  for (std::size_t i = 0; i < n; ++i) mean += z(i);
   mean /= n;
   long double num = 0, den = 0;
+  long double a = z(0) - mean;
   for (std::size_t i = 0; i < n; ++i) {
-    const long double a = z[i] - mean;
     den += a * a;
-    if (i + 1 < n) num += a * (z[i + 1] - mean);
+    if (i + 1 < n) {
+      const long double b = z(i + 1) - mean;
+      num += a * b;
+      a = b;
+    }
   }
   return den > 0 ? static_cast<double>(num / den) : 0.0;
 }
@@ -211,29 +216,33 @@ double b1_expected(double N, int alpha) {
 
 NoiseId identify_noise(const PhaseRecord& rec, std::size_t m, int fallback_alpha) {
   const std::vector<double>& x = rec.x_rad;
-  std::vector<double> z;
-  for (std::size_t i = 0; i < x.size(); i += m) z.push_back(x[i]);
+  const std::size_t L = x.empty() ? 0 : (x.size() - 1) / m + 1;  // decimated length
   NoiseId id;
-  if (z.size() >= 32) {
+  if (L >= 32) {
     // Riley & Greenhall (2004): difference until delta = r1/(1+r1) < 0.25 (dmax = 2); the phase
-    // PSD exponent is beta = -2 (delta + d), alpha = beta + 2.
+    // PSD exponent is beta = -2 (delta + d), alpha = beta + 2. The decimated, differenced series
+    // is formed on the fly (no copy of the record), with the same double differences as a copy.
     constexpr int dmax = 2;
     double p = 0;
     for (int dd = 0; dd <= dmax; ++dd) {
-      const double r1 = lag1_acf(z);
+      const double r1 = dd == 0   ? lag1_acf_of(L, [&](std::size_t i) { return x[i * m]; })
+                        : dd == 1 ? lag1_acf_of(L - 1, [&](std::size_t i) { return x[(i + 1) * m] - x[i * m]; })
+                                  : lag1_acf_of(L - 2, [&](std::size_t i) {
+                                      return (x[(i + 2) * m] - x[(i + 1) * m]) - (x[(i + 1) * m] - x[i * m]);
+                                    });
       const double delta = r1 / (1.0 + r1);
       if (delta < 0.25 || dd == dmax) {
         p = -2.0 * (delta + dd);
         break;
       }
-      for (std::size_t i = 0; i + 1 < z.size(); ++i) z[i] = z[i + 1] - z[i];
-      z.pop_back();
     }
     id.alpha_raw = p + 2.0;
     id.alpha = std::clamp(static_cast<int>(std::lround(id.alpha_raw)), -2, 2);
     id.method = NoiseId::Method::lag1_acf;
     return id;
   }
+  std::vector<double> z;  // few points: the B1 ratio
+  for (std::size_t i = 0; i < x.size(); i += m) z.push_back(x[i]);
   if (z.size() >= 5) {
     // B1 = (sample variance of the tau averages) / (Allan variance), compared with Barnes'
     // B1(N, mu) for each type; the nearest in log decides.

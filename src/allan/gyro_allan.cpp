@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "meridian/core/error.hpp"
+#include "meridian/core/statistics.hpp"
 #include "meridian/core/units.hpp"
 
 namespace meridian::allan {
@@ -119,7 +120,9 @@ GyroNoiseFit fit_gyro_noise(std::span<const AllanVariancePoint> pts_in, const Gy
         return tau * tau / 2.0;
     }
   };
-  const bool use[5] = {opt.fit_quantization, true, opt.fit_bias_instability, true, opt.fit_rate_ramp};
+  bool use[5] = {opt.fit_quantization, true, opt.fit_bias_instability, true, opt.fit_rate_ramp};
+  const bool allowed[5] = {use[0], use[1], use[2], use[3], use[4]};
+  std::vector<FitParameter> omitted_terms;
   std::vector<double> grid;
   if (opt.gauss_markov_terms > 0)
     for (double lk = std::log10(tmin / 3.0); lk <= std::log10(tmax * 3.0) + 1e-9; lk += 0.1)
@@ -133,50 +136,119 @@ GyroNoiseFit fit_gyro_noise(std::span<const AllanVariancePoint> pts_in, const Gy
     for (std::size_t i = 0; i < grid.size(); i += 2)
       for (std::size_t j = i + 4; j < grid.size(); j += 2) gm_sets.push_back({grid[i], grid[j]});
 
+  static const char* const kNames[5] = {"quantization", "angle_random_walk", "bias_instability", "rate_random_walk",
+                                        "rate_ramp"};
+  const double z_conf = normal_quantile(0.5 * (1.0 + opt.confidence));
+  double octaves = std::log2(tmax / tmin) + 1.0;
+  const double density = std::max(1.0, static_cast<double>(n) / octaves);
   std::vector<double> sigma(n);
-  for (std::size_t i = 0; i < n; ++i) sigma[i] = pts[i].avar * std::sqrt(2.0 / pts[i].edf);
   Solution best;
   GyroNoiseFit fit;
-  for (int pass = 0; pass < 3; ++pass) {
-    best = Solution{};
-    for (const auto& ks : gm_sets) {
-      std::vector<int> map;  // column -> basis id (0..4 power, 5+ GM)
-      for (int j = 0; j < 5; ++j)
-        if (use[j]) map.push_back(j);
-      for (std::size_t g = 0; g < ks.size(); ++g) map.push_back(5 + static_cast<int>(g));
-      Eigen::MatrixXd A(n, map.size());
-      Eigen::VectorXd b(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t c = 0; c < map.size(); ++c) {
-          const int id = map[c];
-          const double f = id < 5 ? power_basis(pts[i].tau_s, id) : gauss_markov_avar(pts[i].tau_s, 1.0, ks[id - 5]);
-          A(i, c) = f / sigma[i];
+  Eigen::VectorXd se;  // standard errors of the power coefficients (0 when not fitted)
+  for (int round = 0; round < 5; ++round) {
+    for (std::size_t i = 0; i < n; ++i) sigma[i] = pts[i].avar * std::sqrt(2.0 / pts[i].edf);
+    for (int pass = 0; pass < 3; ++pass) {
+      best = Solution{};
+      for (const auto& ks : gm_sets) {
+        std::vector<int> map;  // column -> basis id (0..4 power, 5+ GM)
+        for (int j = 0; j < 5; ++j)
+          if (use[j]) map.push_back(j);
+        for (std::size_t g = 0; g < ks.size(); ++g) map.push_back(5 + static_cast<int>(g));
+        Eigen::MatrixXd A(n, map.size());
+        Eigen::VectorXd b(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          for (std::size_t c = 0; c < map.size(); ++c) {
+            const int id = map[c];
+            const double f = id < 5 ? power_basis(pts[i].tau_s, id) : gauss_markov_avar(pts[i].tau_s, 1.0, ks[id - 5]);
+            A(i, c) = f / sigma[i];
+          }
+          b(i) = pts[i].avar / sigma[i];
         }
-        b(i) = pts[i].avar / sigma[i];
+        Solution s = best_subset(A, b);
+        if (s.chi2 < best.chi2) {
+          Eigen::VectorXd full = Eigen::VectorXd::Zero(5 + ks.size());
+          for (std::size_t c = 0; c < map.size(); ++c) full(map[c]) = s.coef(c);
+          best.chi2 = s.chi2;
+          best.coef = full;
+          best.gm_k = ks;
+        }
       }
-      Solution s = best_subset(A, b);
-      if (s.chi2 < best.chi2) {
-        Eigen::VectorXd full = Eigen::VectorXd::Zero(5 + ks.size());
-        for (std::size_t c = 0; c < map.size(); ++c) full(map[c]) = s.coef(c);
-        best.chi2 = s.chi2;
-        best.coef = full;
-        best.gm_k = ks;
+      if (!std::isfinite(best.chi2)) throw Error("gyro fit: no admissible non-negative fit");
+      fit = GyroNoiseFit{};
+      fit.quantization_rad = std::sqrt(best.coef(0));
+      fit.arw_rad_sqrt_s = std::sqrt(best.coef(1));
+      fit.bias_instability_rad_s = std::sqrt(best.coef(2));
+      fit.rrw_rad_s32 = std::sqrt(best.coef(3));
+      fit.rate_ramp_rad_s2 = std::sqrt(best.coef(4));
+      for (std::size_t g = 0; g < best.gm_k.size(); ++g)
+        if (best.coef(5 + g) > 0) fit.gauss_markov.push_back({best.coef(5 + g), best.gm_k[g]});
+      // Reweight on the model: the estimate's scatter is proportional to the true variance.
+      for (std::size_t i = 0; i < n; ++i) sigma[i] = fit.avar(pts[i].tau_s) * std::sqrt(2.0 / pts[i].edf);
+    }
+    // Covariance of the kept coefficients (file comment), on the final weights.
+    std::vector<int> kept;
+    for (int j = 0; j < best.coef.size(); ++j)
+      if (best.coef(j) > 0) kept.push_back(j);
+    Eigen::MatrixXd A(n, kept.size());
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < kept.size(); ++c) {
+        const int id = kept[c];
+        A(i, c) = (id < 5 ? power_basis(pts[i].tau_s, id) : gauss_markov_avar(pts[i].tau_s, 1.0, best.gm_k[id - 5])) /
+                  sigma[i];
+      }
+    const double dof = static_cast<double>(n) - static_cast<double>(kept.size());
+    const double chi2_dof = dof > 0 ? best.chi2 / dof : 0.0;
+    const Eigen::MatrixXd cov = (A.transpose() * A).inverse() * (density * std::max(1.0, chi2_dof));
+    se = Eigen::VectorXd::Zero(best.coef.size());
+    int weakest = -1;
+    double weakest_z = opt.significance_sigma;
+    for (std::size_t c = 0; c < kept.size(); ++c) {
+      se(kept[c]) = std::sqrt(std::max(0.0, cov(c, c)));
+      const double z = se(kept[c]) > 0 ? best.coef(kept[c]) / se(kept[c]) : 1e300;
+      if (kept[c] < 5 && kept[c] != 1 && z < weakest_z) {  // N (white noise) is always kept
+        weakest_z = z;
+        weakest = kept[c];
       }
     }
-    if (!std::isfinite(best.chi2)) throw Error("gyro fit: no admissible non-negative fit");
-    fit = GyroNoiseFit{};
-    fit.quantization_rad = std::sqrt(best.coef(0));
-    fit.arw_rad_sqrt_s = std::sqrt(best.coef(1));
-    fit.bias_instability_rad_s = std::sqrt(best.coef(2));
-    fit.rrw_rad_s32 = std::sqrt(best.coef(3));
-    fit.rate_ramp_rad_s2 = std::sqrt(best.coef(4));
-    for (std::size_t g = 0; g < best.gm_k.size(); ++g)
-      if (best.coef(5 + g) > 0) fit.gauss_markov.push_back({best.coef(5 + g), best.gm_k[g]});
-    // Reweight on the model: the estimate's scatter is proportional to the true variance.
-    for (std::size_t i = 0; i < n; ++i) sigma[i] = fit.avar(pts[i].tau_s) * std::sqrt(2.0 / pts[i].edf);
+    if (weakest < 0) break;
+    FitParameter o;
+    o.name = kNames[weakest];
+    o.z = weakest_z;
+    o.upper_bound = std::sqrt(best.coef(weakest) + z_conf * se(weakest));
+    omitted_terms.push_back(o);
+    use[weakest] = false;
   }
   std::size_t n_par = 0;
   for (int j = 0; j < best.coef.size(); ++j) n_par += best.coef(j) > 0;
+  for (int j = 0; j < 5; ++j) {
+    FitParameter p;
+    p.name = kNames[j];
+    const double c = best.coef(j);
+    if (c > 0) {
+      p.fitted = true;
+      p.value = std::sqrt(c);
+      p.sigma = se(j) / (2.0 * p.value);
+      p.z = se(j) > 0 ? c / se(j) : 0;
+      p.low = std::sqrt(std::max(0.0, c - z_conf * se(j)));
+      p.high = std::sqrt(c + z_conf * se(j));
+      fit.parameters.push_back(p);
+      continue;
+    }
+    const auto it = std::find_if(omitted_terms.begin(), omitted_terms.end(),
+                                 [&](const FitParameter& q) { return q.name == p.name; });
+    if (it != omitted_terms.end()) {
+      fit.parameters.push_back(*it);
+      fit.omitted.push_back(it->name);
+    } else if (allowed[j]) {
+      // Zero in the best admissible fit: the largest coefficient no point's upper limit excludes.
+      double bound = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < n; ++i)
+        bound = std::min(bound, (pts[i].avar + z_conf * sigma[i]) / power_basis(pts[i].tau_s, j));
+      p.upper_bound = std::sqrt(bound);
+      fit.parameters.push_back(p);
+      fit.omitted.push_back(p.name);
+    }
+  }
   fit.tau_min_s = tmin;
   fit.tau_max_s = tmax;
   fit.n_points = n;
@@ -184,7 +256,7 @@ GyroNoiseFit fit_gyro_noise(std::span<const AllanVariancePoint> pts_in, const Gy
   return fit;
 }
 
-std::string noise_block_toml(const GyroNoiseFit& fit, const std::string& header) {
+std::string noise_block_toml(const GyroNoiseFit& fit, const std::string& header, const std::string& table, bool accel) {
   std::string out;
   std::size_t start = 0;
   while (start <= header.size() && !header.empty()) {
@@ -193,29 +265,49 @@ std::string noise_block_toml(const GyroNoiseFit& fit, const std::string& header)
     if (nl == std::string::npos) break;
     start = nl + 1;
   }
+  for (const auto& name : fit.omitted) out += fmt::format("# {}: not significant, left out\n", name);
+  const char* t = table.c_str();
+  if (accel) {
+    // Accelerometer keys of [accel.noise] (docs/noise.md): SI m/s/sqrt(s), m/s^2, m/s^2/sqrt(s).
+    if (fit.arw_rad_sqrt_s > 0)
+      out += fmt::format("[{}.white]\nvrw_m_s_sqrt_h = {:.6g}  # IEEE 952 N of the accelerometer\n\n", t,
+                         fit.arw_rad_sqrt_s * 60.0);
+    if (fit.bias_instability_rad_s > 0)
+      out += fmt::format(
+          "[{}.bias_instability]\nbias_instability_ug = {:.6g}  # IEEE 952 B: floor / 0.664\ntau_min_s = {:.6g}\n"
+          "tau_max_s = {:.6g}\n\n",
+          t, fit.bias_instability_rad_s / u::micro_g, fit.tau_min_s, fit.tau_max_s);
+    if (fit.rrw_rad_s32 > 0)
+      out += fmt::format("[{}.acceleration_random_walk]\nrandom_walk_ug_per_sqrt_h = {:.6g}  # IEEE 952 K\n\n", t,
+                         fit.rrw_rad_s32 * 60.0 / u::micro_g);
+    if (fit.quantization_rad > 0)
+      out += fmt::format("[{}.quantization]\nquantum_m_s = {:.6g}  # q = sqrt(12) Q\n\n", t,
+                         std::sqrt(12.0) * fit.quantization_rad);
+    return out;
+  }
   if (fit.arw_rad_sqrt_s > 0)
-    out += fmt::format("[gyro.noise.white]\narw_dpsh = {:.6g}  # IEEE 952 N: -1/2 slope line at tau = 1 s\n\n",
+    out += fmt::format("[{}.white]\narw_dpsh = {:.6g}  # IEEE 952 N: -1/2 slope line at tau = 1 s\n\n", t,
                        fit.arw_rad_sqrt_s / u::deg_per_sqrt_h);
   if (fit.bias_instability_rad_s > 0)
     out += fmt::format(
-        "[gyro.noise.bias_instability]\nbias_instability_dph = {:.6g}  # IEEE 952 B: floor / 0.664\n"
+        "[{}.bias_instability]\nbias_instability_dph = {:.6g}  # IEEE 952 B: floor / 0.664\n"
         "tau_min_s = {:.6g}  # the fitted tau range: the 1/f band is only known there\n"
         "tau_max_s = {:.6g}\n\n",
-        fit.bias_instability_rad_s / u::deg_per_h, fit.tau_min_s, fit.tau_max_s);
+        t, fit.bias_instability_rad_s / u::deg_per_h, fit.tau_min_s, fit.tau_max_s);
   if (fit.rrw_rad_s32 > 0)
     out += fmt::format(
-        "[gyro.noise.rate_random_walk]\nrrw_dph_per_sqrt_h = {:.6g}  # IEEE 952 K: +1/2 slope line at tau = 3 s\n\n",
+        "[{}.rate_random_walk]\nrrw_dph_per_sqrt_h = {:.6g}  # IEEE 952 K: +1/2 slope line at tau = 3 s\n\n", t,
         fit.rrw_rad_s32 / u::deg_per_h_sqrt_h);
   if (fit.quantization_rad > 0)
     out += fmt::format(
-        "[gyro.noise.quantization]\nquantum_arcsec = {:.6g}  # q = sqrt(12) Q, IEEE 952 Q = {:.6g} arcsec "
+        "[{}.quantization]\nquantum_arcsec = {:.6g}  # q = sqrt(12) Q, IEEE 952 Q = {:.6g} arcsec "
         "(-1 slope line at tau = sqrt 3 s)\n\n",
-        std::sqrt(12.0) * fit.quantization_rad / u::arcsec, fit.quantization_rad / u::arcsec);
+        t, std::sqrt(12.0) * fit.quantization_rad / u::arcsec, fit.quantization_rad / u::arcsec);
   for (const auto& g : fit.gauss_markov)
     out += fmt::format(
-        "[[gyro.noise.gauss_markov]]\npsd_arcmin2_per_h3 = {:.6g}\ncorrelation_time_s = {:.6g}\n"
+        "[[{}.gauss_markov]]\npsd_arcmin2_per_h3 = {:.6g}\ncorrelation_time_s = {:.6g}\n"
         "start = \"stationary\"\n\n",
-        g.psd_rad2_s3 / u::arcmin2_per_h3, g.correlation_time_s);
+        t, g.psd_rad2_s3 / u::arcmin2_per_h3, g.correlation_time_s);
   if (fit.rate_ramp_rad_s2 > 0)
     out += fmt::format("# rate ramp R = {:.6g} deg/h^2 fitted (+1 slope); Meridian's noise model has no ramp term\n",
                        fit.rate_ramp_rad_s2 / (u::deg_per_h / u::hour));
@@ -236,6 +328,10 @@ std::vector<AllanVariancePoint> gyro_fit_points(const AllanAnalysis& a) {
     last_lm = lm;
     pts.push_back({a.tau_s[k], *oc->deviation[k] * *oc->deviation[k], *oc->edf[k]});
   }
+  // For one noise type the EDF of OADEV falls as tau grows (fewer independent averages; NIST
+  // SP 1065 Sec. 5.3); a rise means the noise identification at long tau (few subsamples, B1
+  // ratio) picked a type with more EDF, which would over-weight those points. Keep it monotone.
+  for (std::size_t i = 1; i < pts.size(); ++i) pts[i].edf = std::min(pts[i].edf, pts[i - 1].edf);
   return pts;
 }
 

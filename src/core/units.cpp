@@ -17,7 +17,7 @@ struct UnitEntry {
   std::string_view integrated;  // rate units: the angle unit they integrate to
 };
 
-constexpr std::array<UnitEntry, 18> kUnits{{
+constexpr std::array<UnitEntry, 25> kUnits{{
     {UnitKind::rate, "rad/s", rad / s, true, "rad"},
     {UnitKind::rate, "deg/h", deg_per_h, true, "deg"},
     {UnitKind::rate, "deg/s", deg / s, true, "deg"},
@@ -26,12 +26,19 @@ constexpr std::array<UnitEntry, 18> kUnits{{
     {UnitKind::rate, "rad_s", rad / s, false, "rad"},
     {UnitKind::rate, "deg_h", deg_per_h, false, "deg"},
     {UnitKind::rate, "dph", deg_per_h, false, "deg"},
+    {UnitKind::rate, "meru", meru, true, "rad"},
+    {UnitKind::rate, "dps", deg / s, false, "deg"},
+    {UnitKind::rate, "deg_s", deg / s, false, "deg"},
     {UnitKind::angle, "rad", rad, true, ""},
     {UnitKind::angle, "deg", deg, true, ""},
     {UnitKind::angle, "arcsec", arcsec, true, ""},
     {UnitKind::angle, "urad", 1e-6 * rad, false, ""},  // tiltmeters; accepted, not listed
     {UnitKind::accel, "m/s^2", 1.0, true, ""},
     {UnitKind::accel, "g", g0, true, ""},
+    {UnitKind::accel, "ug", 1e-6 * g0, true, ""},
+    {UnitKind::accel, "mg", 1e-3 * g0, true, ""},
+    {UnitKind::accel, "µg", 1e-6 * g0, false, ""},
+    {UnitKind::accel, "m/s²", 1.0, false, ""},
     {UnitKind::accel, "m_s2", 1.0, false, ""},
     {UnitKind::accel, "mps2", 1.0, false, ""},
     {UnitKind::velocity, "m/s", 1.0, true, ""},

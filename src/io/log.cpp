@@ -1,10 +1,12 @@
 #include "meridian/io/log.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <fmt/format.h>
 
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
+#include "meridian/io/input_file.hpp"
 
 namespace meridian::inline io {
 
@@ -42,26 +44,95 @@ double parse_angle_unit(std::string_view unit) {
   throw Error(fmt::format("unknown angle unit '{}'; valid: {}, urad", unit, u::unit_names(u::UnitKind::angle)));
 }
 
-std::string unit_from_column_name(std::string_view column, bool accel) {
-  auto ends = [&](std::string_view x) {
-    return column.size() >= x.size() && column.substr(column.size() - x.size()) == x;
-  };
-  if (accel) {
-    if (ends("_m_s2")) return "m/s^2";
-    if (ends("_m_s")) return "m/s";
-    return "";
-  }
-  if (ends("_rad_s")) return "rad/s";
-  if (ends("_dph") || ends("_deg_h")) return "deg/h";
-  if (ends("_arcsec")) return "arcsec";
-  if (ends("_rad")) return "rad";
+namespace {
+bool ends_with(std::string_view s, std::string_view x) {
+  return s.size() >= x.size() && s.substr(s.size() - x.size()) == x;
+}
+}  // namespace
+
+std::string unit_from_name(std::string_view column) {
+  std::string lower(column);
+  for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string_view s = lower;
+  // The ROS sensor_msgs/Imu fields are SI by definition (REP 103).
+  if (s.find("angular_velocity") != std::string_view::npos) return "rad/s";
+  if (s.find("linear_acceleration") != std::string_view::npos) return "m/s^2";
+  static const std::pair<std::string_view, std::string_view> suffixes[] = {
+      {"_rad_s", "rad/s"}, {"_dps", "deg/s"},         {"_deg_s", "deg/s"}, {"_dph", "deg/h"},
+      {"_deg_h", "deg/h"}, {"_arcsec_s", "arcsec/s"}, {"_meru", "meru"},   {"_m_s2", "m/s^2"},
+      {"_mps2", "m/s^2"},  {"_m_s", "m/s"},           {"_urad", "urad"},   {"_rad", "rad"},
+      {"_deg", "deg"},     {"_arcsec", "arcsec"},     {"_ug", "ug"},       {"_mg", "mg"},
+      {"_g", "g"}};
+  for (const auto& [suffix, unit] : suffixes)
+    if (ends_with(s, suffix)) return std::string(unit);
   return "";
 }
 
-LogReader::LogReader(const std::string& path, const TextTableOptions& table, LogColumns columns)
-    : table_(path, table), col_(std::move(columns)) {
+std::string_view sensor_of_unit(std::string_view unit) {
+  const std::string s(unit);
+  if (u::unit_factor(u::UnitKind::rate, s) || u::unit_factor(u::UnitKind::angle, s)) return "gyro";
+  if (u::unit_factor(u::UnitKind::accel, s) || u::unit_factor(u::UnitKind::velocity, s)) return "accel";
+  return "";
+}
+
+std::string unit_from_column_name(std::string_view column, bool accel) {
+  std::string unit = unit_from_name(column);
+  if (unit == "urad") return "";  // a tilt unit, not a gyro increment
+  return sensor_of_unit(unit) == (accel ? "accel" : "gyro") ? unit : "";
+}
+
+TimeUnit resolve_time_unit(std::string_view unit, std::string_view column, double t0, double dt) {
+  auto named = [](std::string_view n, TimeUnit& out) {
+    static const std::pair<std::string_view, double> units[] = {
+        {"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}, {"µs", 1e-6}, {"ns", 1e-9}};
+    for (const auto& [name, f] : units)
+      if (n == name) {
+        out.to_s = f;
+        out.name = name == "µs" ? "us" : std::string(name);
+        return true;
+      }
+    return false;
+  };
+  TimeUnit out;
+  if (unit != "auto") {
+    if (!named(unit, out))
+      throw Error(fmt::format("time_unit: expected s, ms, us, ns or auto, got '{}'", quote_input(unit)));
+    return out;
+  }
+  std::string lower(column);
+  for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower == "field.header.stamp") {  // ROS CSV exports: a stamp in ns (their %time too, by its size)
+    named("ns", out);
+    out.note = fmt::format("time column '{}' read in ns (a ROS CSV export); give time_unit to say otherwise",
+                           quote_input(column));
+    return out;
+  }
+  for (std::string_view s : {"_ns", "_us", "_ms", "_s"})
+    if (ends_with(lower, s)) {
+      named(s.substr(1), out);
+      return out;
+    }
+  const double a = std::abs(t0);
+  if (a > 1e11) {
+    named(a < 1e14 ? "ms" : a < 1e17 ? "us" : "ns", out);
+    out.note = fmt::format(
+        "time column '{}' read in {} (first stamp {:.6g}: an epoch in {}; in seconds it would be {:.0f} years); "
+        "give time_unit to say otherwise",
+        quote_input(column), out.name, t0, out.name, a / 3.15576e7);
+    return out;
+  }
+  if (dt >= 1000.0)
+    throw Error(fmt::format(
+        "time_unit: the time column '{}' steps by {:.6g} between its first rows: that is not a sample interval in "
+        "seconds; give time_unit ms, us or ns",
+        quote_input(column), dt));
+  return out;
+}
+
+LogReader::LogReader(const std::string& path, const LogFormat& format, LogColumns columns)
+    : table_(open_log(path, format)), col_(std::move(columns)) {
   auto add = [&](const std::string& name) {
-    idx_.push_back(table_.column_index(name));
+    idx_.push_back(table_->column_index(name));
     return static_cast<int>(idx_.size() - 1);
   };
   if (col_.gyro.size() != 1 && col_.gyro.size() != 3)
@@ -74,6 +145,10 @@ LogReader::LogReader(const std::string& path, const TextTableOptions& table, Log
       throw Error(path + ": no time column: give one (time_column) or a fixed sample rate > 0 Hz (sample_rate_hz)");
   } else {
     i_time_ = add(col_.time);
+    if (col_.time_unit != "auto") {
+      time_unit_ = resolve_time_unit(col_.time_unit, col_.time, 0, 0);
+      time_unit_known_ = true;
+    }
   }
   i_gyro_ = add(col_.gyro[0]);
   for (std::size_t k = 1; k < col_.gyro.size(); ++k) add(col_.gyro[k]);
@@ -93,15 +168,15 @@ LogReader::LogReader(const std::string& path, const TextTableOptions& table, Log
 }
 
 void LogReader::fail(long line, const std::string& message) const {
-  throw Error(fmt::format("{}:{}: {}", path(), line, message));
+  throw Error(fmt::format("{}: {}", table_->where(line), message));
 }
 
 bool LogReader::read_raw(LogSample& s) {
-  if (!table_.next(idx_, vals_)) return false;
+  if (!table_->next(idx_, vals_)) return false;
   s = LogSample{};
-  s.line = table_.line();
+  s.line = table_->line();
   if (i_time_ >= 0) {
-    s.t_s = vals_[i_time_];
+    s.t_s = vals_[i_time_] * time_unit_.to_s;  // raw until the unit is known (next() rescales)
   } else {
     const double i = static_cast<double>(rows_);
     s.t_s = (col_.gyro_unit.increment ? i + 1.0 : i + 0.5) / col_.sample_rate_hz;
@@ -113,8 +188,8 @@ bool LogReader::read_raw(LogSample& s) {
     s.position = vals_[i_pos_];
     // 4096 is the schedule module's limit on positions (docs/reliability.md).
     if (s.position != std::floor(s.position) || s.position < 1 || s.position > 4096)
-      table_.fail_column(idx_[i_pos_],
-                         fmt::format("position index must be a whole number from 1 to 4096, got {:.17g}", s.position));
+      table_->fail_column(idx_[i_pos_],
+                          fmt::format("position index must be a whole number from 1 to 4096, got {:.17g}", s.position));
   }
   if (i_angle_ >= 0) s.table_angle_rad = vals_[i_angle_] * col_.table_angle_to_rad;
   if (i_tn_ >= 0) s.tilt_north_rad = vals_[i_tn_] * col_.tilt_to_rad;
@@ -142,6 +217,12 @@ bool LogReader::next(LogSample& s) {
         if (!read_raw(pending_))
           fail(s.line, "the log has a single data row; at least two are needed to know the sample interval");
         have_pending_ = true;
+        if (!time_unit_known_) {
+          time_unit_ = resolve_time_unit("auto", col_.time, s.t_s, pending_.t_s - s.t_s);
+          time_unit_known_ = true;
+          s.t_s *= time_unit_.to_s;
+          pending_.t_s *= time_unit_.to_s;
+        }
         nominal_dt_ = pending_.t_s - s.t_s;
         if (!(nominal_dt_ > 0))
           fail(pending_.line, fmt::format("time {} s does not increase (previous row, line {}, has {} s)", pending_.t_s,

@@ -8,6 +8,8 @@
 #include "meridian/core/error.hpp"
 #include "meridian/io/input_file.hpp"
 
+#include <zlib.h>
+
 namespace meridian::inline io {
 
 namespace {
@@ -33,27 +35,37 @@ bool parse_finite_double(std::string_view text, double& out) {
 TextTableReader::TextTableReader(const std::string& path, TextTableOptions options)
     : path_(path), opt_(std::move(options)), buf_(kBufferSize) {
   check_input_path(path);
-  file_ = std::fopen(path.c_str(), "rb");
-  if (!file_) throw Error(path + ": cannot open file for reading (" + std::strerror(errno) + ")");
+  gzFile gz = gzopen(path.c_str(), "rb");
+  if (!gz) throw Error(path + ": cannot open file for reading (" + std::strerror(errno) + ")");
+  file_ = gz;
+  gzbuffer(gz, 1 << 17);
   std::string_view line;
   for (std::size_t i = 0; i < opt_.skip_lines; ++i)
     if (!read_line(line)) throw Error(fmt::format("{}: file ends within the {} lines to skip", path, opt_.skip_lines));
-  // First non-comment line: a header, or the first data row.
-  bool got = false;
+  // First non-comment line: a header, or the first data row. A ROS CSV export (rostopic echo -p,
+  // ROS 2 bag exports) starts its header with "%time", which the default comment prefix would eat.
+  bool got = false, ros = false;
   while (read_line(line)) {
-    if (is_comment(line)) continue;
+    if (line_no_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // UTF-8 BOM
+    if (opt_.header != TextTableOptions::Header::absent && line.substr(0, 5) == "%time") {
+      line.remove_prefix(1);
+      ros = true;
+    } else if (is_comment(line)) {
+      continue;
+    }
     got = true;
     break;
   }
   if (!got) throw Error(path + ": no data (only comments or blank lines)");
+  compressed_ = gzdirect(gz) == 0;
   if (opt_.delimiter == 0) opt_.delimiter = line.find(',') != std::string_view::npos ? ',' : ' ';
   split(line);
   if (fields_.size() > kMaxColumns)
     fail(fmt::format("{} fields: more than {} columns (the limit)", fields_.size(), kMaxColumns));
-  bool header = false;
+  bool header = ros;
   if (opt_.header == TextTableOptions::Header::present)
     header = true;
-  else if (opt_.header == TextTableOptions::Header::detect) {
+  else if (opt_.header == TextTableOptions::Header::detect && !header) {
     for (auto f : fields_) {
       double v;
       if (!parse_finite_double(f, v)) {
@@ -64,10 +76,14 @@ TextTableReader::TextTableReader(const std::string& path, TextTableOptions optio
   }
   if (header) {
     for (auto f : fields_) columns_.emplace_back(trim(f));
+    data_offset_ = offset_ + begin_;  // the data start after the header's newline
+    data_line_ = line_no_ + 1;
   } else {
     pending_.assign(line);
     has_pending_ = true;
     pending_line_ = line_no_;
+    data_offset_ = line_offset_;
+    data_line_ = line_no_;
     for (std::size_t i = 0; i < fields_.size(); ++i) columns_.push_back(std::to_string(i + 1));
   }
   if (!opt_.column_names.empty()) {
@@ -79,7 +95,7 @@ TextTableReader::TextTableReader(const std::string& path, TextTableOptions optio
 }
 
 TextTableReader::~TextTableReader() {
-  if (file_) std::fclose(file_);
+  if (file_) gzclose(static_cast<gzFile>(file_));
 }
 
 bool TextTableReader::is_comment(std::string_view line) const {
@@ -105,13 +121,17 @@ bool TextTableReader::read_line(std::string_view& out) {
                         carry_.size()));
       }
       offset_ += end_;
-      end_ = std::fread(buf_.data(), 1, buf_.size(), file_);
+      const int got = gzread(static_cast<gzFile>(file_), buf_.data(), static_cast<unsigned>(buf_.size()));
+      if (got < 0) {
+        int code = 0;
+        const char* what = gzerror(static_cast<gzFile>(file_), &code);
+        throw Error(fmt::format("{}: read error after byte {} ({}){}", path_, offset_, what,
+                                code == Z_DATA_ERROR ? ": corrupt gzip data" : ""));
+      }
+      end_ = static_cast<std::size_t>(got);
       begin_ = 0;
       check_not_binary(std::string_view(buf_.data(), end_), path_, offset_);
-      if (end_ < buf_.size()) {
-        if (std::ferror(file_)) throw Error(path_ + ": read error");
-        eof_ = true;
-      }
+      if (end_ < buf_.size()) eof_ = true;
       if (end_ == 0) continue;
     }
     const char* start = buf_.data() + begin_;
@@ -119,6 +139,7 @@ bool TextTableReader::read_line(std::string_view& out) {
     if (nl) {
       const std::size_t len = static_cast<const char*>(nl) - start;
       if (carry_.size() + len > kMaxLineBytes) line_too_long();
+      line_offset_ = offset_ + begin_ - carry_.size();
       begin_ += len + 1;
       ++line_no_;
       if (carry_.empty()) {
@@ -164,30 +185,34 @@ void TextTableReader::split(std::string_view line) {
   }
 }
 
-bool TextTableReader::has_column(std::string_view name) const {
-  for (const auto& c : columns_)
+bool ColumnSource::has_column(std::string_view name) const {
+  for (const auto& c : columns())
     if (c == name) return true;
   return false;
 }
 
-std::size_t TextTableReader::column_index(std::string_view name) const {
-  for (std::size_t i = 0; i < columns_.size(); ++i)
-    if (columns_[i] == name) return i;
+std::size_t ColumnSource::column_index(std::string_view name) const {
+  const auto& cols = columns();
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    if (cols[i] == name) return i;
   double v;
-  if (parse_finite_double(name, v) && v >= 1 && v <= static_cast<double>(columns_.size()) && v == std::floor(v))
+  if (parse_finite_double(name, v) && v >= 1 && v <= static_cast<double>(cols.size()) && v == std::floor(v))
     return static_cast<std::size_t>(v) - 1;
   std::string list;
-  for (const auto& c : columns_) list += (list.empty() ? "" : ", ") + c;
-  throw Error(fmt::format("{}: no column '{}'; the columns are: {}", path_, quote_input(name), quote_input(list)));
+  for (const auto& c : cols) list += (list.empty() ? "" : ", ") + c;
+  throw Error(fmt::format("{}: no column '{}'; the columns are: {}", path(), quote_input(name), quote_input(list)));
 }
 
-void TextTableReader::fail(const std::string& message) const {
-  throw Error(fmt::format("{}:{}: {}", path_, line_no_, message));
+std::string ColumnSource::where(long line) const { return fmt::format("{}:{}", path(), line); }
+
+void ColumnSource::fail(const std::string& message) const {
+  throw Error(fmt::format("{}: {}", where(line()), message));
 }
 
-void TextTableReader::fail_column(std::size_t col, const std::string& message) const {
-  throw Error(fmt::format("{}:{}: column '{}': {}", path_, line_no_,
-                          col < columns_.size() ? quote_input(columns_[col]) : "?", message));
+void ColumnSource::fail_column(std::size_t col, const std::string& message) const {
+  const auto& cols = columns();
+  throw Error(
+      fmt::format("{}: column '{}': {}", where(line()), col < cols.size() ? quote_input(cols[col]) : "?", message));
 }
 
 bool TextTableReader::next(std::span<const std::size_t> cols, std::span<double> values) {

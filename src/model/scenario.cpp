@@ -281,10 +281,22 @@ LogSettings parse_log(io::TableReader& r) {
   l.time_column = r.string("time_column");
   l.sample_rate_hz = r.number("sample_rate_hz");
   if (l.sample_rate_hz && !(*l.sample_rate_hz > 0)) throw_input_error(r.where("sample_rate_hz"), "expected a rate > 0");
-  l.gyro_columns = string_list(r, "gyro_columns");
-  l.accel_columns = string_list(r, "accel_columns");
-  l.comment_prefixes = string_list(r, "comment_prefixes");
-  l.column_names = string_list(r, "column_names");
+  // Keys are the flag names of `meridian solve` and `meridian allan` (docs/logs.md).
+  for (const auto& [was, is] : {std::pair{"gyro_columns", "gyro_column"}, std::pair{"accel_columns", "accel_column"},
+                                std::pair{"comment_prefixes", "comment_prefix"}, std::pair{"column_names", "names"}})
+    if (r.has(was)) throw_input_error(r.where(was), fmt::format("the key is now '{}' (the flag's name)", is));
+  l.format = r.string("format");
+  l.binary_layout = r.string("binary_layout");
+  l.time_unit = r.string("time_unit");
+  l.columns = string_list(r, "columns");
+  l.units = string_list(r, "unit");
+  l.no_header = r.boolean("no_header");
+  l.gyro_columns = string_list(r, "gyro_column");
+  l.accel_columns = string_list(r, "accel_column");
+  l.comment_prefixes = string_list(r, "comment_prefix");
+  l.column_names = string_list(r, "names");
+  l.window_s = r.number("window_s");
+  if (l.window_s && !(*l.window_s > 0)) throw_input_error(r.where("window_s"), "expected a window > 0 s");
   l.gyro_unit = r.string("gyro_unit");
   l.accel_unit = r.string("accel_unit");
   l.gyro_scale_rad = r.number("gyro_scale_rad");
@@ -302,8 +314,8 @@ LogSettings parse_log(io::TableReader& r) {
   l.skip_lines = r.integer("skip_lines");
   if (l.skip_lines && *l.skip_lines < 0) throw_input_error(r.where("skip_lines"), "expected a count >= 0");
   l.delimiter = r.string("delimiter");
-  if (l.delimiter && *l.delimiter != "comma" && *l.delimiter != "space")
-    throw_input_error(r.where("delimiter"), "expected \"comma\" or \"space\", got \"" + *l.delimiter + "\"");
+  if (l.delimiter && *l.delimiter != "comma" && *l.delimiter != "space" && *l.delimiter != "tab")
+    throw_input_error(r.where("delimiter"), "expected \"comma\", \"space\" or \"tab\", got \"" + *l.delimiter + "\"");
   l.from_s = r.number("from_s");
   l.to_s = r.number("to_s");
   l.max_gap_factor = r.number("max_gap_factor");
@@ -323,7 +335,8 @@ LogSettings parse_log(io::TableReader& r) {
 }  // namespace
 
 bool LogSettings::empty() const {
-  return !time_column && !sample_rate_hz && gyro_columns.empty() && accel_columns.empty() && comment_prefixes.empty() &&
+  return !format && !binary_layout && !time_unit && columns.empty() && units.empty() && !no_header && !window_s &&
+         !time_column && !sample_rate_hz && gyro_columns.empty() && accel_columns.empty() && comment_prefixes.empty() &&
          column_names.empty() && !gyro_unit && !accel_unit && !gyro_scale_rad && !accel_scale_m_s && !position_column &&
          !table_angle_column && !table_angle_unit && !table_mount && !tilt_north_column && !tilt_east_column &&
          !tilt_unit && !tilt_rate && !skip_lines && !delimiter && !from_s && !to_s && !max_gap_factor && !strapdown &&

@@ -29,6 +29,13 @@ void merge_log_settings(LogSettings& s, const LogSettings& f) {
   take_list(s.accel_columns, f.accel_columns);
   take_list(s.comment_prefixes, f.comment_prefixes);
   take_list(s.column_names, f.column_names);
+  take_list(s.columns, f.columns);
+  take_list(s.units, f.units);
+  take(s.format, f.format);
+  take(s.binary_layout, f.binary_layout);
+  take(s.time_unit, f.time_unit);
+  take(s.no_header, f.no_header);
+  take(s.window_s, f.window_s);
   take(s.gyro_unit, f.gyro_unit);
   take(s.accel_unit, f.accel_unit);
   take(s.gyro_scale_rad, f.gyro_scale_rad);
@@ -61,7 +68,7 @@ struct Resolved {
   const SolveRequest& req;
   LogSettings s;
   std::optional<Scenario> scenario;
-  TextTableOptions table;
+  LogFormat table;
   LogColumns columns;
   double lat = 0, g = 0, earth_rate = u::earth_rate;
   std::optional<double> lon;
@@ -71,24 +78,24 @@ struct Resolved {
   SolveOutcome out;
 };
 
-TextTableOptions table_options(const LogSettings& s) {
-  TextTableOptions t;
-  t.skip_lines = static_cast<std::size_t>(std::max<std::int64_t>(0, s.skip_lines.value_or(0)));
-  if (!s.comment_prefixes.empty()) t.comment_prefixes = s.comment_prefixes;
-  if (s.delimiter) {
-    const std::string& d = *s.delimiter;
-    if (d == "comma" || d == ",")
-      t.delimiter = ',';
-    else if (d == "space" || d == "whitespace")
-      t.delimiter = ' ';
-    else
-      throw Error("delimiter: expected comma or space");
+LogFormat table_options(const LogSettings& s) { return log_format(s); }
+
+// `columns` (sensor columns; each a gyro or an accelerometer by its unit) into gyro_columns and
+// accel_columns.
+void split_sensor_columns(LogSettings& s, const std::string& log) {
+  if (s.columns.empty()) return;
+  if (!s.gyro_columns.empty() || !s.accel_columns.empty())
+    throw Error("give the sensor columns either as columns or as gyro_column/accel_column, not both");
+  for (const std::string& c : split_comma_list(s.columns)) {
+    const std::string unit = unit_setting(s.units, c).value_or(unit_from_name(c));
+    const std::string_view sensor = sensor_of_unit(unit);
+    if (sensor.empty())
+      throw Error(
+          fmt::format("{}: columns: cannot tell whether '{}' is a gyro or an accelerometer channel; give its "
+                      "unit (unit {}=deg/h, ...) or use gyro_column/accel_column",
+                      log, c, c));
+    (sensor == "gyro" ? s.gyro_columns : s.accel_columns).push_back(c);
   }
-  if (!s.column_names.empty()) {
-    t.header = TextTableOptions::Header::absent;
-    t.column_names = split_comma_list(s.column_names);
-  }
-  return t;
 }
 
 void resolve_site(Resolved& r) {
@@ -143,18 +150,21 @@ void resolve_time(Resolved& r) {
   if (r.s.sample_rate_hz) r.columns.sample_rate_hz = *r.s.sample_rate_hz;
   if (r.s.time_column) {
     r.columns.time = *r.s.time_column == "none" ? std::string() : *r.s.time_column;
+    if (r.s.time_unit) r.columns.time_unit = *r.s.time_unit;
     return;
   }
-  const TextTableReader peek(r.req.log, r.table);
-  for (const char* n : {"time_s", "t_s"})
-    if (peek.has_column(n)) {
+  if (r.s.time_unit) r.columns.time_unit = *r.s.time_unit;
+  const auto peek = open_log(r.req.log, r.table);
+  for (const char* n : {"time_s", "t_s", "time"})
+    if (peek->has_column(n)) {
       r.columns.time = n;
       return;
     }
 }
 
 ChannelUnit channel_unit(const Resolved& r, const std::string& column, bool accel) {
-  const auto& given = accel ? r.s.accel_unit : r.s.gyro_unit;
+  const auto& role = accel ? r.s.accel_unit : r.s.gyro_unit;
+  const auto given = role ? role : unit_setting(r.s.units, column);
   const std::string name = given ? *given : unit_from_column_name(column, accel);
   if (name.empty())
     throw Error(fmt::format("{}: cannot tell the {} unit from column '{}'; give {}", r.req.log,
@@ -186,7 +196,7 @@ AzimuthSolution run_strapdown(Resolved& r) {
   sc.gyro_bias_sigma_rad_s = r.s.gyro_bias_sigma_dph.value_or(0) * u::deg_per_h;
   sc.accel_bias_sigma_m_s2 = r.s.accel_bias_sigma_ug.value_or(0) * u::micro_g;
   sc.detect_disturbance = q.detect_disturbance;
-  sc.window_s = q.window_s;
+  sc.window_s = r.s.window_s.value_or(q.window_s);
   sc.threshold_sigma = q.threshold_sigma;
   sc.exclude_disturbed = q.exclude_disturbed;
   frd_R_body(sc.axes);  // validate before reading
@@ -257,7 +267,7 @@ AzimuthSolution run_single_axis(Resolved& r) {
   sa.fit_g_sensitivity = q.fit_g_sensitivity;
   sa.noise_model = r.noise;
   sa.detect_disturbance = q.detect_disturbance;
-  sa.window_s = q.window_s;
+  sa.window_s = r.s.window_s.value_or(q.window_s);
   sa.threshold_sigma = q.threshold_sigma;
   sa.exclude_disturbed = q.exclude_disturbed;
   if (r.s.tilt_rate) {
@@ -325,6 +335,7 @@ SolveOutcome solve_log(const SolveRequest& request) {
   else if (!request.scenario.empty())
     r.scenario = load_scenario(request.scenario);
   if (r.scenario) merge_log_settings(r.s, r.scenario->log);
+  split_sensor_columns(r.s, request.log);
   r.table = table_options(r.s);
   resolve_site(r);
   resolve_time(r);

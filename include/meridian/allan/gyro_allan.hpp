@@ -14,7 +14,14 @@
 ///                      (q k^2 / tau) [1 - (k / 2 tau)(3 - 4 e^{-tau/k} + e^{-2 tau/k})]
 /// The coefficients are found by non-negative weighted least squares on the variances: each
 /// estimate has the relative standard deviation sqrt(2/edf) (chi-square), so the residuals are
-/// (model - estimate) / (model sqrt(2/edf)), iterated twice on the model. Non-negativity is exact:
+/// (model - estimate) / (model sqrt(2/edf)), iterated twice on the model.
+/// Significance and intervals: the coefficients' covariance is (A^T W A)^-1 on the terms kept,
+/// scaled by the Birge ratio chi2/dof when above 1 and by the density of the points (their number
+/// over the octaves they span, when above 1: estimates closer than an octave share most of their
+/// data, NIST SP 1065 Sec. 5.3, so they are not independent). A power-law term whose coefficient
+/// is below significance_sigma standard errors is dropped (the least significant first) and the
+/// fit repeated; it is reported with the upper bound sqrt(c + z sigma_c). A kept term's interval
+/// is sqrt(max(0, c -/+ z sigma_c)) with z the normal quantile of the confidence. Non-negativity is exact:
 /// every subset of terms is solved and the best admissible one kept (2^(5+G) small problems).
 /// Gauss-Markov correlation times come from a log grid (10 per decade over the fitted tau range,
 /// widened by 3 on each side).
@@ -42,6 +49,20 @@ struct GyroFitOptions {
   bool fit_rate_ramp = true;
   bool fit_quantization = true;
   bool fit_bias_instability = true;
+  /// A power-law term stays only if its variance coefficient is at least significance_sigma
+  /// standard errors above zero (see the file comment); 0 keeps every admissible term.
+  double significance_sigma = 2.0;
+  double confidence = 0.683;  ///< of the parameters' intervals
+};
+
+/// One IEEE 952 parameter of a fit: its value, standard error and interval (same unit), or, for a
+/// term the data do not support, its upper bound.
+struct FitParameter {
+  std::string name;  ///< "quantization", "angle_random_walk", "bias_instability", "rate_random_walk", "rate_ramp"
+  bool fitted = false;
+  double value = 0, sigma = 0, low = 0, high = 0;  ///< SI (Q rad, N rad/sqrt(s), B rad/s, K rad/s^1.5, R rad/s^2)
+  double upper_bound = 0;                          ///< omitted terms: the value at the interval's upper end
+  double z = 0;                                    ///< coefficient / its standard error (significance)
 };
 
 struct GaussMarkovFit {
@@ -59,6 +80,10 @@ struct GyroNoiseFit {
   double tau_min_s = 0, tau_max_s = 0;
   std::size_t n_points = 0;
   double chi2_per_dof = 0;  ///< weighted residual sum / (points - parameters)
+  /// Every power-law term (Q, N, B, K, R): fitted with its interval, or omitted with its bound.
+  std::vector<FitParameter> parameters;
+  /// Names of the terms left out as not significant (a subset of parameters' names).
+  std::vector<std::string> omitted;
   /// Allan variance of the fitted model, rad^2/s^2.
   double avar(double tau_s) const;
 };
@@ -84,7 +109,12 @@ std::optional<GyroNoiseFit> fit_gyro_noise(const PhaseRecord& x, const AllanAnal
 /// [gyro.noise.rate_random_walk] rrw_dph_per_sqrt_h, [gyro.noise.quantization] quantum_arcsec
 /// (q = sqrt(12) Q: a uniform read-out error of one quantum has Allan variance 3 q^2/(12 tau^2)),
 /// [[gyro.noise.gauss_markov]] psd_arcmin2_per_h3, correlation_time_s, start = "stationary".
-/// Terms whose coefficient is zero are left out. header is written as '#' comment lines.
-std::string noise_block_toml(const GyroNoiseFit& fit, const std::string& header);
+/// Terms whose coefficient is zero are left out (those dropped as not significant are named in a
+/// comment). header is written as '#' comment lines. table is the TOML table ("gyro.noise",
+/// "gyro.noise.x"); accel = true writes the accelerometer keys of [accel.noise] instead:
+/// [..white] vrw_m_s_sqrt_h, [..bias_instability] bias_instability_ug, tau_min_s, tau_max_s,
+/// [..acceleration_random_walk] random_walk_ug_per_sqrt_h, [..quantization] quantum_m_s.
+std::string noise_block_toml(const GyroNoiseFit& fit, const std::string& header,
+                             const std::string& table = "gyro.noise", bool accel = false);
 
 }  // namespace meridian::allan

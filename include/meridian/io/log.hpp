@@ -20,7 +20,8 @@
 /// repeats, no steps back); a gap (an interval longer than max_gap_factor times the first one) is an
 /// error except where the position index (or, without one, the table angle) changes — a slew — if
 /// gaps_allowed_at_position_change (set it false for carouseling and strapdown); text,
-/// NaN/Inf, empty fields and truncated lines come from TextTableReader. Memory is constant.
+/// NaN/Inf, empty fields and truncated lines come from the format's reader (io/column_source.hpp:
+/// text, gzip, npy, binary). Memory is constant.
 
 #include <array>
 #include <limits>
@@ -29,7 +30,7 @@
 #include <string_view>
 #include <vector>
 
-#include "meridian/io/text_table.hpp"
+#include "meridian/io/column_source.hpp"
 
 namespace meridian::inline io {
 
@@ -50,15 +51,35 @@ ChannelUnit parse_gyro_unit(std::string_view unit, double counts_scale_rad = 0.0
 ChannelUnit parse_accel_unit(std::string_view unit, double counts_scale_m_s = 0.0);
 /// Angle units for table angle and tilt, to rad: "rad", "deg", "arcsec", "urad".
 double parse_angle_unit(std::string_view unit);
-/// A column's unit from its name's suffix (docs/solve.md, "Log formats"): gyro _rad_s -> rad/s,
-/// _dph or _deg_h -> deg/h, _arcsec -> arcsec, _rad -> rad; accelerometer (accel) _m_s2 -> m/s^2,
-/// _m_s -> m/s. "" when the suffix names no unit.
+/// A column's unit from its name (docs/logs.md, "Units"): the suffix _rad_s, _dps or _deg_s,
+/// _dph or _deg_h, _arcsec_s, _meru (rates); _rad, _deg, _arcsec, _urad (increments per sample);
+/// _m_s2 or _mps2, _g, _mg, _ug (specific force); _m_s (velocity increments); and the ROS message
+/// fields angular_velocity (rad/s) and linear_acceleration (m/s^2). "" when the name says nothing.
+std::string unit_from_name(std::string_view column);
+/// The same, restricted to gyro units (accel = false) or accelerometer units (accel = true).
 std::string unit_from_column_name(std::string_view column, bool accel);
+/// What a unit measures: "gyro" (a rate or an angle increment), "accel" (specific force or a
+/// velocity increment), or "" (not a sensor unit).
+std::string_view sensor_of_unit(std::string_view unit);
+
+/// A time column's unit: to_s seconds per unit, its name, and a note when it was inferred.
+struct TimeUnit {
+  double to_s = 1.0;
+  std::string name = "s";
+  std::string note;  ///< e.g. "time column 'stamp' read in ns (values near 1.7e+18: ...)"; "" when given
+};
+/// Resolves a time-column unit: "s", "ms", "us" (or "µs"), "ns" as given; "auto" from the column
+/// name (suffix _s, _ms, _us, _ns; ROS "field.header.stamp" is ns) or else from the
+/// values: a first stamp beyond 1e11 is an epoch in ms (< 1e14), us (< 1e17) or ns, stated in
+/// the note; a first interval of 1000 or more in seconds is refused (say the unit).
+/// t0_raw and dt_raw are the first stamp and interval as read. Throws naming time_unit.
+TimeUnit resolve_time_unit(std::string_view unit, std::string_view column, double t0_raw, double dt_raw);
 
 struct LogColumns {
-  std::string time;               ///< time column (s); empty = fixed sample rate
-  double sample_rate_hz = 0.0;    ///< used when time is empty
-  std::vector<std::string> gyro;  ///< 1 (single-axis) or 3 (x, y, z) column names or 1-based numbers
+  std::string time;                ///< time column; empty = fixed sample rate
+  std::string time_unit = "auto";  ///< resolve_time_unit
+  double sample_rate_hz = 0.0;     ///< used when time is empty
+  std::vector<std::string> gyro;   ///< 1 (single-axis) or 3 (x, y, z) column names or 1-based numbers
   ChannelUnit gyro_unit;
   std::vector<std::string> accel;  ///< 0 or 3
   ChannelUnit accel_unit{1.0, false, "m/s^2"};
@@ -87,12 +108,16 @@ struct LogSample {
 
 class LogReader {
  public:
-  LogReader(const std::string& path, const TextTableOptions& table, LogColumns columns);
+  LogReader(const std::string& path, const LogFormat& format, LogColumns columns);
   /// Next sample inside the window [from_s, to_s]; false at the end of the file or of the window.
   bool next(LogSample& s);
-  const std::string& path() const { return table_.path(); }
+  const std::string& path() const { return table_->path(); }
   /// Line of the last row read (also beyond the window).
-  long line() const { return table_.line(); }
+  long line() const { return table_->line(); }
+  /// The time unit in use (resolved at the first rows; see resolve_time_unit).
+  const TimeUnit& time_unit() const { return time_unit_; }
+  /// What the file was read as ("text", "gzip text", "npy", "binary").
+  std::string format() const { return table_->kind(); }
   const LogColumns& columns() const { return col_; }
   /// Number of rows read so far (all rows, in or out of the window).
   long rows_read() const { return rows_; }
@@ -100,7 +125,9 @@ class LogReader {
 
  private:
   bool read_raw(LogSample& s);
-  TextTableReader table_;
+  std::unique_ptr<ColumnSource> table_;
+  TimeUnit time_unit_;
+  bool time_unit_known_ = false;
   LogColumns col_;
   std::vector<std::size_t> idx_;
   std::vector<double> vals_;

@@ -1,7 +1,9 @@
 #pragma once
 /// \file text_table.hpp
-/// Streaming reader for numeric instrument logs: CSV or whitespace-separated text, with an optional
-/// header line, comment lines and a number of leading lines to skip.
+/// Streaming reader for numeric instrument logs: CSV or whitespace-separated text, plain or
+/// gzip-compressed (zlib), with an optional header line, comment lines and a number of leading
+/// lines to skip. A UTF-8 byte-order mark is skipped; a ROS CSV header (`%time,field...`) is read as
+/// the header although `%` starts a comment.
 ///
 /// Memory does not grow with the file: the reader holds one buffer (1 MiB) and one row; a line
 /// longer than 1 MiB, more than 10000 columns, a NUL byte ("binary data at byte N") and a last line
@@ -17,45 +19,32 @@
 #include <string_view>
 #include <vector>
 
+#include "meridian/io/column_source.hpp"
+
 namespace meridian::inline io {
 
-struct TextTableOptions {
-  /// ',' or ' ' (any run of spaces/tabs) or 0 = detect from the first non-comment line.
-  char delimiter = 0;
-  /// Lines starting with any of these (after leading blanks) are skipped; blank lines too.
-  std::vector<std::string> comment_prefixes{"#", "%", "//"};
-  /// Lines skipped unconditionally at the top (before comments are considered).
-  std::size_t skip_lines = 0;
-  /// Header handling: detect (the first non-comment line is a header if any field is not a number),
-  /// always, or never (then column_names must be given, or columns are named "1", "2", ...).
-  enum class Header { detect, present, absent } header = Header::detect;
-  /// Column names to use when the file has no header (or to override it).
-  std::vector<std::string> column_names;
-};
-
-class TextTableReader {
+class TextTableReader final : public ColumnSource {
  public:
   TextTableReader(const std::string& path, TextTableOptions options = {});
-  ~TextTableReader();
+  ~TextTableReader() override;
   TextTableReader(const TextTableReader&) = delete;
   TextTableReader& operator=(const TextTableReader&) = delete;
 
-  const std::string& path() const { return path_; }
-  const std::vector<std::string>& columns() const { return columns_; }
-  /// True if a column of this name exists.
-  bool has_column(std::string_view name) const;
-  /// Index of a column by name, or by 1-based number given as text ("3"); error lists the columns.
-  std::size_t column_index(std::string_view name) const;
+  const std::string& path() const override { return path_; }
+  const std::vector<std::string>& columns() const override { return columns_; }
+  std::string kind() const override { return compressed_ ? "gzip text" : "text"; }
+  bool next(std::span<const std::size_t> cols, std::span<double> values) override;
+  long line() const override { return line_no_; }
 
-  /// Reads the next data row into values (one per requested column index, in that order).
-  /// Returns false at the end of the file. Throws meridian::Error on a bad row.
-  bool next(std::span<const std::size_t> cols, std::span<double> values);
-  /// Line number (1-based) of the row last returned.
-  long line() const { return line_no_; }
-  /// Throws meridian::Error "file:line: message" for the row last returned.
-  [[noreturn]] void fail(const std::string& message) const;
-  /// Throws "file:line: column 'name': message".
-  [[noreturn]] void fail_column(std::size_t col, const std::string& message) const;
+  /// The delimiter in use (',' or ' ' for any run of blanks), detected or given.
+  char delimiter() const { return opt_.delimiter; }
+  /// True when the file is gzip-compressed (read through zlib).
+  bool compressed() const { return compressed_; }
+  /// Byte offset (in the uncompressed text) and 1-based line of the first data row: where a bulk
+  /// reader may start (io/column_load.hpp). Valid right after construction.
+  std::size_t data_offset() const { return data_offset_; }
+  long data_line() const { return data_line_; }
+  const TextTableOptions& options() const { return opt_; }
 
  private:
   bool read_line(std::string_view& out);
@@ -65,10 +54,14 @@ class TextTableReader {
 
   std::string path_;
   TextTableOptions opt_;
-  std::FILE* file_ = nullptr;
+  void* file_ = nullptr;  // gzFile (zlib reads plain files unchanged)
+  bool compressed_ = false;
   std::vector<char> buf_;
   std::size_t begin_ = 0, end_ = 0;
-  std::size_t offset_ = 0;  // file offset of buf_[0]
+  std::size_t offset_ = 0;       // file offset of buf_[0]
+  std::size_t line_offset_ = 0;  // file offset of the line last read
+  std::size_t data_offset_ = 0;
+  long data_line_ = 0;
   bool eof_ = false;
   std::string carry_;
   long line_no_ = 0;

@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include "meridian/io/log_settings.hpp"
 #include "meridian/model/disturbance.hpp"
 #include "meridian/model/earth.hpp"
 #include "meridian/core/frames.hpp"
@@ -52,18 +53,17 @@ struct EarthOrientationSource {
 /// [log]: how `meridian solve` reads a recorded log and the instrument settings it needs, the same
 /// settings as its command-line flags (key = flag name with underscores; a flag given on the
 /// command line wins). Every field is optional; simulate, budget and the other jobs ignore them.
-struct LogSettings {
-  std::optional<std::string> time_column;  ///< "none" for a fixed sample rate
-  std::optional<double> sample_rate_hz;
-  std::vector<std::string> gyro_columns, accel_columns, comment_prefixes, column_names;
+/// [log]: how `meridian solve` reads a log (the reading settings shared with `allan`,
+/// io/log_settings.hpp) and the solve-only column roles and instrument settings.
+struct LogSettings : LogReadSettings {
+  std::vector<std::string> gyro_columns, accel_columns;  ///< keys gyro_column, accel_column
   std::optional<std::string> gyro_unit, accel_unit;
   std::optional<double> gyro_scale_rad, accel_scale_m_s;  ///< per count (--gyro-unit/--accel-unit counts)
   std::optional<std::string> position_column, table_angle_column, table_angle_unit, table_mount;
   std::optional<std::string> tilt_north_column, tilt_east_column, tilt_unit;
   std::optional<std::string> tilt_rate;  ///< tiltmeter tilt rate: "slope" (default) or "integrated"
-  std::optional<std::int64_t> skip_lines;
-  std::optional<std::string> delimiter;  ///< "comma" or "space"
-  std::optional<double> from_s, to_s, max_gap_factor;
+  std::optional<double> max_gap_factor;
+  std::optional<double> window_s;  ///< disturbance-detection window (s)
   std::optional<bool> strapdown;
   std::optional<std::string> axes;  ///< strapdown body axes, e.g. "RFU"
   std::optional<double> vrw_m_s_sqrt_h, gyro_bias_sigma_dph, accel_bias_sigma_ug;

@@ -1,0 +1,40 @@
+#pragma once
+/// \file column_load.hpp
+/// Whole columns of a log in memory, as fast as the storage allows (docs/performance.md).
+///
+/// Plain text (CSV or whitespace) is memory-mapped and parsed in parallel chunks split at line
+/// ends: newlines are counted first, so every column is allocated once at its exact size and each
+/// thread writes its rows in place (8 bytes per value, nothing else per row); numbers are parsed
+/// with fast_float (the algorithm of std::from_chars in recent C++ libraries: exact, locale-free).
+/// A chunk that holds anything but plain rows (a comment or blank line, a field that is not a
+/// finite number, a wrong field count, a last line without newline) sends the whole file through
+/// the row-by-row reader, which accepts what it accepts and reports the first bad line exactly.
+/// Binary and .npy records are copied column by column from the mapping; gzip text streams
+/// through zlib row by row.
+
+#include <cstddef>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "meridian/io/column_source.hpp"
+
+namespace meridian::inline io {
+
+struct ColumnLoadOptions {
+  std::size_t spare = 0;  ///< extra capacity per column (e.g. 1 for an in-place rate-to-phase integration)
+  unsigned threads = 0;   ///< 0 = the hardware's concurrency
+  std::function<void(double)> progress;  ///< fraction read (may be empty)
+};
+
+struct ColumnLoad {
+  std::vector<std::vector<double>> values;  ///< one vector per requested column, in request order
+  std::size_t rows = 0;
+  bool parallel = false;  ///< read by the parallel text path
+};
+
+/// Reads every row of the requested columns of a freshly opened source (nothing read from it yet).
+ColumnLoad load_columns(ColumnSource& source, std::span<const std::size_t> cols, const ColumnLoadOptions& options = {});
+
+}  // namespace meridian::inline io

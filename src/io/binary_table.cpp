@@ -1,0 +1,439 @@
+// Raw little-endian records and NumPy .npy files as column sources (column_source.hpp).
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "meridian/core/error.hpp"
+#include "meridian/io/column_source.hpp"
+#include "meridian/io/input_file.hpp"
+#include "meridian/io/text_list.hpp"
+#include "meridian/io/text_table.hpp"
+
+namespace meridian::inline io {
+
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "binary logs are read on little-endian hosts");
+
+enum class Type { f32, f64, i8, i16, i32, i64, u8, u16, u32, u64 };
+
+struct Field {
+  std::string name;
+  Type type = Type::f64;
+  std::size_t offset = 0;  // bytes from the record start
+  double scale = 1.0;
+};
+
+std::size_t type_size(Type t) {
+  switch (t) {
+    case Type::i8:
+    case Type::u8:
+      return 1;
+    case Type::i16:
+    case Type::u16:
+      return 2;
+    case Type::f32:
+    case Type::i32:
+    case Type::u32:
+      return 4;
+    default:
+      return 8;
+  }
+}
+
+bool parse_type(std::string_view s, Type& t) {
+  static const std::pair<std::string_view, Type> names[] = {
+      {"f32", Type::f32}, {"f64", Type::f64}, {"i8", Type::i8},   {"i16", Type::i16}, {"i32", Type::i32},
+      {"i64", Type::i64}, {"u8", Type::u8},   {"u16", Type::u16}, {"u32", Type::u32}, {"u64", Type::u64}};
+  for (const auto& [n, v] : names)
+    if (s == n) {
+      t = v;
+      return true;
+    }
+  return false;
+}
+
+template <class T>
+double load(const unsigned char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return static_cast<double>(v);
+}
+
+double value_at(const unsigned char* p, Type t) {
+  switch (t) {
+    case Type::f32:
+      return load<float>(p);
+    case Type::f64:
+      return load<double>(p);
+    case Type::i8:
+      return load<std::int8_t>(p);
+    case Type::i16:
+      return load<std::int16_t>(p);
+    case Type::i32:
+      return load<std::int32_t>(p);
+    case Type::i64:
+      return load<std::int64_t>(p);
+    case Type::u8:
+      return load<std::uint8_t>(p);
+    case Type::u16:
+      return load<std::uint16_t>(p);
+    case Type::u32:
+      return load<std::uint32_t>(p);
+    default:
+      return load<std::uint64_t>(p);
+  }
+}
+
+// A read-only mapping of a whole file.
+class Mapping {
+ public:
+  explicit Mapping(const std::string& path) {
+    check_input_path(path);
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw Error(path + ": cannot open file for reading (" + std::strerror(errno) + ")");
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd);
+      throw Error(path + ": binary logs must be regular files (they are memory-mapped)");
+    }
+    size_ = static_cast<std::size_t>(st.st_size);
+    if (size_ > 0) {
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+      if (p == MAP_FAILED) {
+        ::close(fd);
+        throw Error(path + ": cannot map file (" + std::strerror(errno) + ")");
+      }
+      data_ = static_cast<const unsigned char*>(p);
+      ::madvise(p, size_, MADV_SEQUENTIAL);
+    }
+    ::close(fd);
+  }
+  ~Mapping() {
+    if (data_) ::munmap(const_cast<unsigned char*>(data_), size_);
+  }
+  Mapping(const Mapping&) = delete;
+  Mapping& operator=(const Mapping&) = delete;
+  const unsigned char* data() const { return data_; }
+  std::size_t size() const { return size_; }
+
+ private:
+  const unsigned char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+class RecordReader final : public ColumnSource {
+ public:
+  RecordReader(const std::string& path, std::string kind) : path_(path), kind_(std::move(kind)), map_(path) {}
+
+  void set_layout(std::vector<Field> fields, std::size_t record_bytes, std::size_t data_offset,
+                  const std::vector<std::string>& names) {
+    fields_ = std::move(fields);
+    record_ = record_bytes;
+    begin_ = data_offset;
+    if (!names.empty()) {
+      if (names.size() != fields_.size())
+        throw Error(fmt::format("{}: {} column names given but the records have {} fields", path_, names.size(),
+                                fields_.size()));
+      for (std::size_t i = 0; i < names.size(); ++i) fields_[i].name = names[i];
+    }
+    for (const auto& f : fields_) names_.push_back(f.name);
+    if (record_ == 0) throw Error(path_ + ": empty record layout");
+    const std::size_t bytes = map_.size() > begin_ ? map_.size() - begin_ : 0;
+    rows_ = bytes / record_;
+    if (bytes % record_ != 0)
+      throw Error(
+          fmt::format("{}: {} bytes of data are not a whole number of {}-byte records ({} records and {} bytes over): "
+                      "truncated file or wrong layout?",
+                      path_, bytes, record_, rows_, bytes % record_));
+    if (rows_ == 0) throw Error(path_ + ": no data records");
+  }
+
+  const std::string& path() const override { return path_; }
+  const std::vector<std::string>& columns() const override { return names_; }
+  std::string kind() const override { return kind_; }
+  long line() const override { return static_cast<long>(row_); }
+  std::string where(long line) const override { return fmt::format("{}: record {}", path_, line); }
+
+  bool next(std::span<const std::size_t> cols, std::span<double> values) override {
+    if (row_ >= rows_) return false;
+    const unsigned char* r = map_.data() + begin_ + row_ * record_;
+    ++row_;
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      const Field& f = fields_[cols[i]];
+      values[i] = value_at(r + f.offset, f.type) * f.scale;
+      if (!std::isfinite(values[i])) fail_column(cols[i], "not a finite number (NaN or Inf)");
+    }
+    return true;
+  }
+
+  bool read_all(std::span<const std::size_t> cols, std::vector<std::vector<double>>& out, std::size_t spare) override {
+    const std::size_t n = rows_ - row_;
+    out.resize(cols.size());
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      const Field& f = fields_[cols[i]];
+      auto& v = out[i];
+      const std::size_t start = v.size();
+      v.reserve(start + n + spare);
+      v.resize(start + n);
+      const unsigned char* p = map_.data() + begin_ + row_ * record_ + f.offset;
+      double* dst = v.data() + start;
+      auto copy = [&]<class T>(T) {
+        for (std::size_t k = 0; k < n; ++k, p += record_) dst[k] = load<T>(p) * f.scale;
+      };
+      switch (f.type) {
+        case Type::f32:
+          copy(float{});
+          break;
+        case Type::f64:
+          copy(double{});
+          break;
+        case Type::i16:
+          copy(std::int16_t{});
+          break;
+        case Type::i32:
+          copy(std::int32_t{});
+          break;
+        default:
+          for (std::size_t k = 0; k < n; ++k, p += record_) dst[k] = value_at(p, f.type) * f.scale;
+      }
+      for (std::size_t k = 0; k < n; ++k)
+        if (!std::isfinite(dst[k])) {
+          row_ += k + 1;
+          fail_column(cols[i], "not a finite number (NaN or Inf)");
+        }
+    }
+    row_ = rows_;
+    return true;
+  }
+
+  const Mapping& map() const { return map_; }
+
+ private:
+  std::string path_, kind_;
+  Mapping map_;
+  std::vector<Field> fields_;
+  std::vector<std::string> names_;
+  std::size_t record_ = 0, begin_ = 0, rows_ = 0, row_ = 0;
+};
+
+std::vector<Field> parse_layout(const std::string& layout, std::size_t& record_bytes) {
+  std::vector<Field> fields;
+  std::size_t offset = 0;
+  for (const std::string& item : split_comma_list(layout)) {
+    Field f;
+    std::string_view s = item;
+    if (const auto colon = s.find(':'); colon != std::string_view::npos) {
+      f.name = std::string(s.substr(0, colon));
+      s.remove_prefix(colon + 1);
+    }
+    if (const auto star = s.find('*'); star != std::string_view::npos) {
+      if (!parse_finite_double(s.substr(star + 1), f.scale) || f.scale == 0)
+        throw Error(fmt::format("binary_layout: field '{}': scale '{}' is not a finite non-zero number",
+                                quote_input(item), quote_input(s.substr(star + 1))));
+      s = s.substr(0, star);
+    }
+    if (!parse_type(s, f.type))
+      throw Error(fmt::format(
+          "binary_layout: field '{}': unknown type '{}'; expected f32, f64, i8, i16, i32, i64, u8, u16, u32 or u64 "
+          "(as [name:]type[*scale])",
+          quote_input(item), quote_input(s)));
+    if (f.name.empty()) f.name = std::to_string(fields.size() + 1);
+    f.offset = offset;
+    offset += type_size(f.type);
+    fields.push_back(std::move(f));
+  }
+  if (fields.empty()) throw Error("binary_layout: no fields; expected e.g. time_s:f64,gx:f32,gy:f32,gz:f32");
+  record_bytes = offset;
+  return fields;
+}
+
+// --- NumPy .npy (format versions 1.0, 2.0, 3.0) ---
+
+bool npy_type(std::string_view descr, Type& t) {
+  if (descr.size() < 3) return false;
+  const char order = descr[0];
+  if (order != '<' && order != '|' && order != '=') return false;
+  const std::string_view code = descr.substr(1);
+  static const std::pair<std::string_view, Type> names[] = {
+      {"f4", Type::f32}, {"f8", Type::f64}, {"i1", Type::i8},  {"i2", Type::i16}, {"i4", Type::i32},
+      {"i8", Type::i64}, {"u1", Type::u8},  {"u2", Type::u16}, {"u4", Type::u32}, {"u8", Type::u64}};
+  for (const auto& [n, v] : names)
+    if (code == n) {
+      t = v;
+      return true;
+    }
+  return false;
+}
+
+// The value of `key` in the header dict: the text after "'key':" up to the matching end.
+std::string_view dict_value(std::string_view h, std::string_view key, const std::string& path) {
+  const std::string k = fmt::format("'{}'", key);
+  auto p = h.find(k);
+  if (p == std::string_view::npos) throw Error(fmt::format("{}: .npy header has no '{}'", path, key));
+  p = h.find(':', p + k.size());
+  if (p == std::string_view::npos) throw Error(fmt::format("{}: malformed .npy header", path));
+  ++p;
+  while (p < h.size() && h[p] == ' ') ++p;
+  std::size_t e = p;
+  int depth = 0;
+  char quote = 0;
+  for (; e < h.size(); ++e) {
+    const char c = h[e];
+    if (quote) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '\'' || c == '"')
+      quote = c;
+    else if (c == '(' || c == '[' || c == '{')
+      ++depth;
+    else if (c == ')' || c == ']' || c == '}') {
+      if (depth == 0) break;
+      --depth;
+    } else if (c == ',' && depth == 0)
+      break;
+  }
+  return h.substr(p, e - p);
+}
+
+std::vector<std::string_view> quoted_strings(std::string_view s) {
+  std::vector<std::string_view> out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != '\'' && s[i] != '"') continue;
+    const auto j = s.find(s[i], i + 1);
+    if (j == std::string_view::npos) break;
+    out.push_back(s.substr(i + 1, j - i - 1));
+    i = j;
+  }
+  return out;
+}
+
+std::unique_ptr<ColumnSource> open_npy(const std::string& path, const TextTableOptions& text) {
+  auto r = std::make_unique<RecordReader>(path, "npy");
+  const unsigned char* d = r->map().data();
+  const std::size_t size = r->map().size();
+  if (size < 10 || std::memcmp(d, "\x93NUMPY", 6) != 0) throw Error(path + ": not a NumPy .npy file");
+  const int major = d[6];
+  std::size_t hlen = 0, hstart = 0;
+  if (major == 1) {
+    hlen = d[8] | (std::size_t{d[9]} << 8);
+    hstart = 10;
+  } else if (major == 2 || major == 3) {
+    if (size < 12) throw Error(path + ": truncated .npy header");
+    hlen = d[8] | (std::size_t{d[9]} << 8) | (std::size_t{d[10]} << 16) | (std::size_t{d[11]} << 24);
+    hstart = 12;
+  } else {
+    throw Error(fmt::format("{}: .npy format version {} (1, 2 or 3 are read)", path, major));
+  }
+  if (hstart + hlen > size) throw Error(path + ": truncated .npy header");
+  const std::string_view h(reinterpret_cast<const char*>(d + hstart), hlen);
+  if (dict_value(h, "fortran_order", path).substr(0, 4) != "Fals")
+    throw Error(path + ": a Fortran-order .npy array; save it in C order (np.ascontiguousarray)");
+  const std::string_view descr = dict_value(h, "descr", path);
+  const std::string_view shape = dict_value(h, "shape", path);
+  std::vector<std::size_t> dims;
+  for (std::size_t i = 0; i < shape.size();) {
+    if (shape[i] >= '0' && shape[i] <= '9') {
+      std::size_t v = 0;
+      while (i < shape.size() && shape[i] >= '0' && shape[i] <= '9')
+        v = v * 10 + static_cast<std::size_t>(shape[i++] - '0');
+      dims.push_back(v);
+    } else {
+      ++i;
+    }
+  }
+  std::vector<Field> fields;
+  std::size_t record = 0;
+  auto bad_type = [&](std::string_view t) {
+    return Error(
+        fmt::format("{}: .npy dtype '{}': expected little-endian f4, f8, i1..i8 or u1..u8", path, quote_input(t)));
+  };
+  if (!descr.empty() && descr.front() == '[') {  // structured: [('t', '<f8'), ('gx', '<f4'), ...]
+    const auto names = quoted_strings(descr);
+    if (names.size() % 2 != 0) throw Error(path + ": cannot read the .npy structured dtype");
+    for (std::size_t i = 0; i < names.size(); i += 2) {
+      Field f;
+      f.name = std::string(names[i]);
+      if (!npy_type(names[i + 1], f.type)) throw bad_type(names[i + 1]);
+      f.offset = record;
+      record += type_size(f.type);
+      fields.push_back(std::move(f));
+    }
+    if (dims.size() != 1) throw Error(path + ": a structured .npy array must be one-dimensional");
+  } else {
+    const auto q = quoted_strings(descr);
+    Type t{};
+    if (q.size() != 1 || !npy_type(q[0], t)) throw bad_type(q.empty() ? descr : q[0]);
+    if (dims.empty() || dims.size() > 2)
+      throw Error(fmt::format("{}: a .npy array of {} dimensions; 1 (one channel) or 2 (rows x columns) are read", path,
+                              dims.size()));
+    const std::size_t ncol = dims.size() == 2 ? dims[1] : 1;
+    if (ncol == 0 || ncol > kMaxColumns) throw Error(fmt::format("{}: {} columns in the .npy array", path, ncol));
+    for (std::size_t c = 0; c < ncol; ++c) {
+      fields.push_back({std::to_string(c + 1), t, record, 1.0});
+      record += type_size(t);
+    }
+  }
+  const std::size_t data = hstart + hlen;
+  const std::size_t expect = (dims.empty() ? 0 : dims[0]) * record;
+  if (size - data != expect)
+    throw Error(fmt::format("{}: .npy data is {} bytes, the header's shape needs {}: truncated file?", path,
+                            size - data, expect));
+  r->set_layout(std::move(fields), record, data, text.column_names);
+  return r;
+}
+
+bool starts_with_npy_magic(const std::string& path) {
+  check_input_path(path);
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw Error(path + ": cannot open file for reading (" + std::strerror(errno) + ")");
+  char head[6] = {};
+  const std::size_t got = std::fread(head, 1, sizeof head, f);
+  std::fclose(f);
+  return got == 6 && std::memcmp(head, "\x93NUMPY", 6) == 0;
+}
+
+}  // namespace
+
+char parse_delimiter(std::string_view s) {
+  if (s.empty()) return 0;
+  if (s == "," || s == "comma") return ',';
+  if (s == " " || s == "space" || s == "whitespace" || s == "tab" || s == "\t") return ' ';
+  throw Error(fmt::format("delimiter: expected comma (','), space or tab, got '{}'", quote_input(s)));
+}
+
+std::unique_ptr<ColumnSource> open_log(const std::string& path, const LogFormat& f) {
+  std::string kind = f.format;
+  if (kind == "auto") {
+    if (!f.binary_layout.empty())
+      kind = "binary";
+    else
+      kind = starts_with_npy_magic(path) ? "npy" : "text";
+  }
+  if (kind == "text") {
+    if (!f.binary_layout.empty()) throw Error("binary_layout is given but format is text");
+    return std::make_unique<TextTableReader>(path, f.text);
+  }
+  if (kind == "npy") return open_npy(path, f.text);
+  if (kind == "binary") {
+    if (f.binary_layout.empty())
+      throw Error("format binary needs binary_layout, e.g. time_s:f64,gx:f32,gy:f32,gz:f32 ([name:]type[*scale])");
+    std::size_t record = 0;
+    auto fields = parse_layout(f.binary_layout, record);
+    auto r = std::make_unique<RecordReader>(path, "binary");
+    r->set_layout(std::move(fields), record, 0, f.text.column_names);
+    return r;
+  }
+  throw Error(fmt::format("format: expected auto, text, npy or binary, got '{}'", quote_input(f.format)));
+}
+
+}  // namespace meridian::inline io

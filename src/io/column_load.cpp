@@ -1,0 +1,247 @@
+// Whole columns of a log, in parallel where the format allows (column_load.hpp).
+#include "meridian/io/column_load.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <cstdint>
+#include <cmath>
+#include <cstring>
+#include <fast_float/fast_float.h>
+#include <thread>
+
+#include "meridian/core/error.hpp"
+#include "meridian/io/text_table.hpp"
+
+namespace meridian::inline io {
+
+namespace {
+
+struct Target {
+  std::size_t column;  // field index in the line
+  double* out;         // where row 0 of this chunk goes
+};
+
+inline bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+// Drops the pages of [from, to) of a read-only file mapping from this process (they stay in the
+// page cache), so that reading a file does not add its size to the resident memory; from advances.
+void release(const char*& from, const char* to) {
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto a = (reinterpret_cast<std::uintptr_t>(from) + page - 1) & ~(page - 1);
+  const auto z = reinterpret_cast<std::uintptr_t>(to) & ~(page - 1);
+  if (z <= a) return;
+  ::madvise(reinterpret_cast<void*>(a), z - a, MADV_DONTNEED);
+  from = reinterpret_cast<const char*>(z);
+}
+
+// Newlines in [b, e), eight bytes at a time: a byte of x = w ^ 0x0a..0a is zero exactly where w
+// holds '\n', and ~(((x & 0x7f..) + 0x7f..) | x) keeps the high bit of exactly those bytes.
+std::size_t count_newlines(const char* b, const char* e) {
+  std::size_t n = 0;
+  constexpr std::uint64_t nl = 0x0a0a0a0a0a0a0a0aULL, lo7 = 0x7f7f7f7f7f7f7f7fULL;
+  while (b < e && (reinterpret_cast<std::uintptr_t>(b) & 7) != 0) n += *b++ == '\n';
+  const char* released = b;
+  for (; e - b >= 8; b += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, b, 8);
+    const std::uint64_t x = w ^ nl;
+    n += static_cast<std::size_t>(std::popcount(~(((x & lo7) + lo7) | x | lo7)));
+    if (b - released >= (std::ptrdiff_t{8} << 20)) release(released, b);
+  }
+  while (b < e) n += *b++ == '\n';
+  return n;
+}
+
+// Large columns are backed by transparent huge pages where the kernel offers them on request:
+// 512 times fewer page faults while the columns fill.
+void advise_huge_pages(std::vector<double>& v) {
+  if (v.capacity() * sizeof(double) < (std::size_t{8} << 20)) return;
+  const auto page = std::uintptr_t{2} << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(v.data()) + page - 1) & ~(page - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(v.data() + v.capacity())) & ~(page - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
+// Parses the rows of [b, e) (whole lines, each ending in '\n'). Returns false at the first thing
+// that is not a plain row of ncol finite numbers where wanted; targets sorted by column.
+bool parse_chunk(const char* b, const char* e, char delim, std::size_t ncol, std::span<const Target> targets,
+                 std::size_t rows, const std::function<void(double)>* progress) {
+  const char* p = b;
+  const char* released = b;
+  const std::size_t last_col = targets.back().column;
+  for (std::size_t r = 0; r < rows; ++r) {
+    std::size_t t = 0, col = 0;
+    if (delim == ' ')
+      while (p < e && blank(*p)) ++p;
+    if (p >= e || *p == '\n') return false;  // blank line
+    for (;;) {
+      // p is at the start of field `col` (blanks skipped for ' ').
+      if (t < targets.size() && targets[t].column == col) {
+        while (delim == ',' && blank(*p)) ++p;
+        double v;
+        const auto res = fast_float::from_chars(p, e, v);
+        if (res.ec != std::errc() || !std::isfinite(v)) return false;
+        p = res.ptr;
+        targets[t].out[r] = v;
+        ++t;
+        while (p < e && blank(*p) && *p != '\n') ++p;
+        if (p >= e) return false;
+        if (*p == '\n') break;
+        if (delim == ',') {
+          if (*p != ',') return false;
+          ++p;
+        }
+      } else if (col > last_col && delim == ',') {
+        // Only the field count is left to check: count the commas to the end of the line.
+        const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(e - p)));
+        if (!nl) return false;
+        col += static_cast<std::size_t>(std::count(p, nl, ','));
+        p = nl;
+        break;
+      } else {
+        // Skip an unwanted field.
+        if (delim == ',') {
+          while (p < e && *p != ',' && *p != '\n') ++p;
+          if (p >= e) return false;
+          if (*p == '\n') break;
+          ++p;
+        } else {
+          while (p < e && !blank(*p) && *p != '\n') ++p;
+          while (p < e && blank(*p)) ++p;
+          if (p >= e) return false;
+          if (*p == '\n') break;
+        }
+      }
+      ++col;
+    }
+    if (col + 1 != ncol || t != targets.size()) return false;
+    ++p;  // past '\n'
+    if ((r & 0x3FFFF) == 0) {
+      if (p - released >= (std::ptrdiff_t{8} << 20)) release(released, p);
+      if (progress) (*progress)(static_cast<double>(p - b) / static_cast<double>(e - b));
+    }
+  }
+  return p == e;
+}
+
+class FileMap {
+ public:
+  explicit FileMap(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      size_ = static_cast<std::size_t>(st.st_size);
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+      if (p != MAP_FAILED) {
+        data_ = static_cast<const char*>(p);
+        ::madvise(p, size_, MADV_SEQUENTIAL);
+      }
+    }
+    ::close(fd);
+  }
+  ~FileMap() {
+    if (data_) ::munmap(const_cast<char*>(data_), size_);
+  }
+  FileMap(const FileMap&) = delete;
+  FileMap& operator=(const FileMap&) = delete;
+  const char* data() const { return data_; }
+  std::size_t size() const { return size_; }
+
+ private:
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+// The parallel path; false when the file is not plain rows (nothing kept then).
+bool load_text_parallel(const TextTableReader& reader, std::span<const std::size_t> cols, const ColumnLoadOptions& opt,
+                        ColumnLoad& out) {
+  if (reader.compressed() || cols.empty()) return false;
+  FileMap map(reader.path());
+  if (!map.data() || reader.data_offset() >= map.size()) return false;
+  const char* begin = map.data() + reader.data_offset();
+  const char* end = map.data() + map.size();
+  if (end[-1] != '\n') return false;  // the row reader names the truncated line
+  unsigned threads = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t bytes = static_cast<std::size_t>(end - begin);
+  threads = static_cast<unsigned>(std::clamp<std::size_t>(bytes >> 22, 1, threads));  // >= 4 MiB a chunk
+  std::vector<const char*> cut(threads + 1);
+  cut[0] = begin;
+  cut[threads] = end;
+  for (unsigned k = 1; k < threads; ++k) {
+    const char* s = begin + bytes * k / threads;
+    s = static_cast<const char*>(std::memchr(s, '\n', static_cast<std::size_t>(end - s)));
+    cut[k] = s ? s + 1 : end;
+  }
+  std::vector<std::size_t> rows(threads, 0);
+  {
+    std::vector<std::thread> pool;
+    for (unsigned k = 0; k < threads; ++k) pool.emplace_back([&, k] { rows[k] = count_newlines(cut[k], cut[k + 1]); });
+    for (auto& t : pool) t.join();
+  }
+  std::size_t total = 0;
+  std::vector<std::size_t> first(threads);
+  for (unsigned k = 0; k < threads; ++k) {
+    first[k] = total;
+    total += rows[k];
+  }
+  std::vector<std::vector<double>> values(cols.size());
+  for (auto& v : values) {
+    v.reserve(total + opt.spare);
+    advise_huge_pages(v);
+    v.resize(total);
+  }
+  // Targets sorted by field index (a column asked twice is parsed once per request).
+  std::vector<std::size_t> order(cols.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cols[a] < cols[b]; });
+  for (std::size_t i = 1; i < order.size(); ++i)
+    if (cols[order[i]] == cols[order[i - 1]]) return false;  // duplicates: the row reader copes
+  std::atomic<bool> ok{true};
+  {
+    std::vector<std::thread> pool;
+    for (unsigned k = 0; k < threads; ++k)
+      pool.emplace_back([&, k] {
+        std::vector<Target> targets;
+        for (std::size_t i : order) targets.push_back({cols[i], values[i].data() + first[k]});
+        const std::function<void(double)>* progress = (k == 0 && opt.progress) ? &opt.progress : nullptr;
+        if (!parse_chunk(cut[k], cut[k + 1], reader.delimiter(), reader.columns().size(), targets, rows[k], progress))
+          ok = false;
+      });
+    for (auto& t : pool) t.join();
+  }
+  if (!ok) return false;
+  out.values = std::move(values);
+  out.rows = total;
+  out.parallel = true;
+  return true;
+}
+
+}  // namespace
+
+ColumnLoad load_columns(ColumnSource& source, std::span<const std::size_t> cols, const ColumnLoadOptions& opt) {
+  ColumnLoad out;
+  if (const auto* text = dynamic_cast<const TextTableReader*>(&source))
+    if (load_text_parallel(*text, cols, opt, out)) return out;
+  out.values.assign(cols.size(), {});
+  if (source.read_all(cols, out.values, opt.spare)) {
+    out.rows = out.values.empty() ? 0 : out.values[0].size();
+    return out;
+  }
+  std::vector<double> row(cols.size());
+  while (source.next(cols, row)) {
+    for (std::size_t i = 0; i < cols.size(); ++i) out.values[i].push_back(row[i]);
+    if (++out.rows % 1000000 == 0 && opt.progress) opt.progress(-static_cast<double>(out.rows));
+  }
+  for (auto& v : out.values) v.reserve(v.size() + opt.spare);
+  return out;
+}
+
+}  // namespace meridian::inline io
