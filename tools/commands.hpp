@@ -1,7 +1,11 @@
 #pragma once
 // Each subcommand registers itself on the app and returns a function to run when it was chosen.
 #include <CLI/CLI.hpp>
+#include <array>
 #include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
 
 namespace meridian::cli {
 
@@ -20,5 +24,28 @@ Runner register_reduce(CLI::App& app);
 Runner register_calibrate(CLI::App& app);
 Runner register_allan(CLI::App& app);
 Runner register_completion(CLI::App& app);
+Runner register_man(CLI::App& app);
+
+/// The exit statuses of every subcommand, defined once: the help footer (meridian.cpp), the man
+/// page's EXIT STATUS (cmd_man.cpp) and the README's table say the same.
+struct ExitStatus {
+  int code;
+  std::string_view brief;    // the help footer's words
+  std::string_view meaning;  // the man page's
+};
+inline constexpr std::array<ExitStatus, 5> kExitStatuses{{
+    {0, "success", "success"},
+    {1, "bad input or data", "bad input or data (a file, key, value or row), or a result that would not be finite"},
+    {2, "usage", "usage: an unknown subcommand or option, a malformed or out-of-range option value"},
+    {3, "internal error", "internal error (please report it)"},
+    {4, "target not met (design)", "target not met (design)"},
+}};
+
+/// `meridian help [CMD]` is answered before CLI11 parses (meridian.cpp), so it is no CLI11
+/// subcommand; the completion scripts and the man page list it with this description.
+inline constexpr std::string_view kHelpDescription = "Describe the subcommands, or one: meridian help CMD";
+
+/// The values of an option checked by CLI::IsMember (its type name ends ":{a,b,c}"), else none.
+std::vector<std::string> option_choices(const CLI::Option& o);
 
 }  // namespace meridian::cli

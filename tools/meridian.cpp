@@ -58,9 +58,11 @@ int main(int argc, char** argv) {
                "meridian"};
   app.set_version_flag("--version", std::string("meridian ") + meridian::version_string);
   app.require_subcommand(1);
-  app.footer(
-      "Exit status: 0 success, 1 bad input or data, 2 usage, 3 internal error, 4 target not met (design).\n"
-      "meridian help CMD (or meridian CMD --help) describes one subcommand.");
+  std::string exit_statuses;
+  for (const meridian::cli::ExitStatus& s : meridian::cli::kExitStatuses)
+    exit_statuses += fmt::format("{}{} {}", exit_statuses.empty() ? "" : ", ", s.code, s.brief);
+  app.footer("Exit status: " + exit_statuses +
+             ".\nmeridian help CMD (or meridian CMD --help) describes one subcommand.");
   std::vector<std::pair<CLI::App*, meridian::cli::Runner>> commands;
   auto add = [&](meridian::cli::Runner (*reg)(CLI::App&)) {
     const std::size_t before = app.get_subcommands({}).size();
@@ -81,6 +83,7 @@ int main(int argc, char** argv) {
   add(meridian::cli::register_calibrate);
   add(meridian::cli::register_allan);
   add(meridian::cli::register_completion);
+  add(meridian::cli::register_man);
   meridian::cli::make_numbers_strict(app);
 
   // meridian help [CMD]; an unknown subcommand is named as such.

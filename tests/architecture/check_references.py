@@ -11,7 +11,7 @@ import sys
 src = os.path.abspath(sys.argv[1])
 SELF = os.path.relpath(os.path.abspath(__file__), src)
 # Maintained elsewhere while this check was written; remove once it is clean.
-EXCLUDED = {"docs/performance.md"}
+EXCLUDED = set()
 PATTERNS = [
     (re.compile(r"\.\./" + "sha" + "red"), "a path outside the repository"),
     (re.compile(r"(?<![\w.])/(work|home|Users|root)/"), "an absolute path outside the repository"),

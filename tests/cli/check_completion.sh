@@ -1,14 +1,31 @@
 #!/usr/bin/env bash
-# `meridian completion bash` is a valid bash script that completes every subcommand of
-# `meridian --help`, a subcommand's options and the values of an option that takes one of a set.
+# The bash and zsh completion scripts and the man page are generated from the one CLI definition
+# and cannot drift from it:
+#  - `meridian completion bash` is valid bash and completes every subcommand of `meridian --help`, a
+#    subcommand's options and the values of an option that takes one of a set;
+#  - `meridian completion zsh` is a `#compdef meridian` script that `zsh -n` accepts and that a real
+#    zsh completes the same way (skipped, saying so, without zsh);
+#  - `meridian man` is a roff page that `groff -man -ww -z` and `man --warnings -l` read without a
+#    warning (each skipped without its program), with a section per subcommand;
+#  - for every subcommand, every option `meridian CMD --help` lists is in the bash script's options
+#    for CMD, in the zsh function of CMD and in the man page's section of CMD.
 #   usage: MERIDIAN=path/to/meridian check_completion.sh
 set -u
-script=$(mktemp); trap 'rm -f "$script"' EXIT
-"$MERIDIAN" completion bash >"$script" || { echo "FAIL: meridian completion bash failed"; exit 1; }
-bash -n "$script" || { echo "FAIL: the script is not valid bash"; exit 1; }
-# shellcheck source=/dev/null
-source "$script"
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 fail=0
+bad() { echo "FAIL: $*"; fail=1; }
+
+"$MERIDIAN" completion bash >"$work/bash" || { echo "FAIL: meridian completion bash failed"; exit 1; }
+"$MERIDIAN" completion zsh >"$work/_meridian" || { echo "FAIL: meridian completion zsh failed"; exit 1; }
+"$MERIDIAN" man >"$work/meridian.1" || { echo "FAIL: meridian man failed"; exit 1; }
+subs=$("$MERIDIAN" --help | awk '/^Subcommands:/ {on = 1; next} on && /^  [a-z]/ {print $1} on && /^$/ {exit}')
+[[ -n "$subs" ]] || { echo "FAIL: no subcommands in meridian --help"; exit 1; }
+
+# --- bash ---
+bash -n "$work/bash" || { echo "FAIL: the bash script is not valid bash"; exit 1; }
+# shellcheck source=/dev/null
+source "$work/bash"
 complete_words() {  # the words typed so far (the last one being completed) -> COMPREPLY
   COMP_WORDS=("$@"); COMP_CWORD=$(($# - 1)); COMPREPLY=()
   _meridian
@@ -16,10 +33,8 @@ complete_words() {  # the words typed so far (the last one being completed) -> C
 expect() {  # want words...  (every `want` must be among the completions of words)
   local want=$1; shift
   complete_words "$@"
-  [[ " ${COMPREPLY[*]} " == *" $want "* ]] || { echo "FAIL: completing '$*' gives '${COMPREPLY[*]}', not '$want'"; fail=1; }
+  [[ " ${COMPREPLY[*]} " == *" $want "* ]] || bad "bash: completing '$*' gives '${COMPREPLY[*]}', not '$want'"
 }
-subs=$("$MERIDIAN" --help | awk '/^Subcommands:/ {on = 1; next} on && /^  [a-z]/ {print $1} on && /^$/ {exit}')
-[[ -n "$subs" ]] || { echo "FAIL: no subcommands in meridian --help"; exit 1; }
 for s in $subs; do
   expect "$s" meridian ""
   expect "$s" meridian help ""
@@ -32,6 +47,78 @@ expect dwell-means meridian montecarlo x.toml --method d
 expect --strapdown meridian solve log.csv --str
 expect kalman meridian solve log.csv --strapdown --method ""
 expect bash meridian completion ""
+expect zsh meridian completion ""
 expect --version meridian --v
+
+# --- every option of `meridian CMD --help` in all three ---
+help_options() {  # CMD -> its option names, one a line, from the left column of --help
+  "$MERIDIAN" "$1" --help | awk '/^Options:/ {on = 1; next} on && /^  -/ {print $1}' | tr ',' '\n' | grep '^-'
+}
+section() {  # CMD FILE -> the man page's section of CMD (from its .SS line to the next .SS or .SH)
+  awk -v head=".SS \\\\fBmeridian ${1//-/\\\\-}\\\\fR" '$0 == head {on = 1; next} on && /^\.S[SH] / {exit} on' "$2"
+}
+n_opts=0
+for s in $subs; do
+  bash_opts=" $(awk -v s="    $s)" '$0 == s {on = 1; next} on && /opts="/ {sub(/.*opts="/, ""); sub(/".*/, ""); print; exit}' "$work/bash") "
+  fn="_meridian_${s//-/_}"
+  zsh_fn=$(awk -v f="$fn() {" '$0 == f {on = 1; next} on && /^}/ {exit} on' "$work/_meridian")
+  man_sec=$(section "$s" "$work/meridian.1")
+  [[ -n "$zsh_fn" ]] || bad "zsh: no function $fn"
+  [[ -n "$man_sec" ]] || bad "man: no section for $s"
+  for o in $(help_options "$s"); do
+    n_opts=$((n_opts + 1))
+    [[ "$bash_opts" == *" $o "* ]] || bad "bash: $s has no $o"
+    [[ "$zsh_fn" == *")$o["* || "$zsh_fn" == *")$o=["* || "$zsh_fn" == *")*$o=["* ]] || bad "zsh: $fn has no $o"
+    [[ "$man_sec" == *"\\fB${o//-/\\-}\\fR"* ]] || bad "man: the section of $s has no $o"
+  done
+done
+echo "options: $n_opts options of $(echo "$subs" | wc -w) subcommands in the bash and zsh scripts and the man page"
+
+# --- zsh ---
+head -1 "$work/_meridian" | grep -qx '#compdef meridian' || bad "zsh: the script does not start with #compdef meridian"
+if command -v zsh >/dev/null; then
+  zsh -n "$work/_meridian" || bad "zsh: the script is not valid zsh (zsh -n)"
+  zexpect() {  # want words typed
+    local want=$1 typed=$2
+    if ! zsh -f "$here/zsh_complete.zsh" "$work" "$(dirname "$MERIDIAN")" "$work/cands" "$typed"; then
+      bad "zsh: completing '$typed' did not finish"; return
+    fi
+    grep -qx "CAND:$want" "$work/cands" || bad "zsh: completing '$typed' gives '$(sed -n 's/^CAND://p' "$work/cands" | tr '\n' ' ')', not '$want'"
+  }
+  for s in $subs help; do zexpect "$s" "meridian "; done
+  zexpect solve "meridian sol"
+  zexpect --method "meridian solve log.csv --meth"
+  zexpect kalman "meridian solve log.csv --method "
+  zexpect gls "meridian budget x.toml --estimator "
+  zexpect simulate-imu "meridian help simulate-"
+  zexpect zsh "meridian completion "
+  zexpect --version "meridian --v"
+  echo "zsh: zsh -n and $(( $(echo "$subs" | wc -w) + 8 )) completions checked"
+else
+  echo "SKIP: zsh is not installed (zsh -n and the zsh completions not checked)"
+fi
+
+# --- man ---
+for s in $subs; do
+  grep -qxF "\\fB${s//-/\\-}\\fR" "$work/meridian.1" || bad "man: SUBCOMMANDS does not list $s"
+done
+grep -q '^\.SH "EXIT STATUS"' "$work/meridian.1" || bad "man: no EXIT STATUS section"
+for code in 0 1 2 3 4; do
+  awk '/^\.SH "EXIT STATUS"/ {on = 1} on' "$work/meridian.1" | grep -qx ".B $code" || bad "man: exit status $code missing"
+done
+if command -v groff >/dev/null; then
+  warnings=$(groff -man -ww -z "$work/meridian.1" 2>&1)
+  [[ -z "$warnings" ]] || bad "man: groff -man -ww -z warns: $warnings"
+  echo "man: groff -man -ww -z: no warnings"
+else
+  echo "SKIP: groff is not installed"
+fi
+if command -v man >/dev/null; then
+  warnings=$(MANWIDTH=80 man --warnings -l "$work/meridian.1" 2>&1 >/dev/null)
+  [[ -z "$warnings" ]] || bad "man: man --warnings -l warns: $warnings"
+  echo "man: man --warnings -l: no warnings"
+else
+  echo "SKIP: man is not installed"
+fi
 echo "completion: $(echo "$subs" | wc -w) subcommands checked"
 exit $fail
