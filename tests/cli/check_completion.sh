@@ -78,22 +78,27 @@ echo "options: $n_opts options of $(echo "$subs" | wc -w) subcommands in the bas
 head -1 "$work/_meridian" | grep -qx '#compdef meridian' || bad "zsh: the script does not start with #compdef meridian"
 if command -v zsh >/dev/null; then
   zsh -n "$work/_meridian" || bad "zsh: the script is not valid zsh (zsh -n)"
-  zexpect() {  # want words typed
-    local want=$1 typed=$2
-    if ! zsh -f "$here/zsh_complete.zsh" "$work" "$(dirname "$MERIDIAN")" "$work/cands" "$typed"; then
-      bad "zsh: completing '$typed' did not finish"; return
-    fi
-    grep -qx "CAND:$want" "$work/cands" || bad "zsh: completing '$typed' gives '$(sed -n 's/^CAND://p' "$work/cands" | tr '\n' ' ')', not '$want'"
-  }
-  for s in $subs help; do zexpect "$s" "meridian "; done
-  zexpect solve "meridian sol"
-  zexpect --method "meridian solve log.csv --meth"
-  zexpect kalman "meridian solve log.csv --method "
-  zexpect gls "meridian budget x.toml --estimator "
-  zexpect simulate-imu "meridian help simulate-"
-  zexpect zsh "meridian completion "
-  zexpect --version "meridian --v"
-  echo "zsh: zsh -n and $(( $(echo "$subs" | wc -w) + 8 )) completions checked"
+  # want<TAB>typed pairs, all completed in one zsh session (compinit once)
+  zcases=()
+  for s in $subs help; do zcases+=("$s"$'\t'"meridian "); done
+  zcases+=(solve$'\t'"meridian sol" --method$'\t'"meridian solve log.csv --meth"
+           kalman$'\t'"meridian solve log.csv --method " gls$'\t'"meridian budget x.toml --estimator "
+           simulate-imu$'\t'"meridian help simulate-" zsh$'\t'"meridian completion "
+           --version$'\t'"meridian --v" --time-column$'\t'"meridian allan x.csv --ti")
+  typed=()
+  for c in "${zcases[@]}"; do typed+=("${c#*$'\t'}"); done
+  zsh -f "$here/zsh_complete.zsh" "$work" "$(dirname "$MERIDIAN")" "$work/cands" "${typed[@]}" ||
+    bad "zsh: the completions did not all finish"
+  # Split the candidates by line: block k holds what zsh offered for typed[k].
+  awk -v dir="$work" 'BEGIN {k = 0} /^END$/ {k++; next} {sub(/^CAND:/, ""); print > (dir "/cand." k)}' "$work/cands"
+  k=0
+  for c in "${zcases[@]}"; do
+    want=${c%%$'\t'*}; line=${c#*$'\t'}
+    grep -qxF -- "$want" "$work/cand.$k" 2>/dev/null ||
+      bad "zsh: completing '$line' gives '$(tr '\n' ' ' <"$work/cand.$k" 2>/dev/null)', not '$want'"
+    k=$((k + 1))
+  done
+  echo "zsh: zsh -n and ${#zcases[@]} completions checked"
 else
   echo "SKIP: zsh is not installed (zsh -n and the zsh completions not checked)"
 fi

@@ -182,10 +182,15 @@ meridian_cli_test(solve_calibration --stdout "\"instrument_constant_arcsec\": 1\
   -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800
      --xp-arcsec 0.2 --yp-arcsec 0.3 --xi-arcsec 3 --eta-arcsec -5 --xi-sigma-arcsec 1 --eta-sigma-arcsec 1 --utm
      --calibration ${CLI_DATA}/instrument_calibration.toml --json)
-# docs/uncertainty.md: one campaign, every command as printed.
-add_test(NAME cli.uncertainty_walkthrough COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_doc_commands.sh
-  ${PROJECT_SOURCE_DIR}/docs/uncertainty.md ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.uncertainty_walkthrough PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
+# Every command of every docs/*.md page runs as printed, in order, in a folder like a fresh clone
+# (tests/cli/doc_commands.py states the convention the pages follow). README.md: below.
+file(GLOB doc_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+foreach(page IN LISTS doc_pages)
+  get_filename_component(page_name ${page} NAME_WE)
+  add_test(NAME cli.doc_commands.${page_name}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/doc_commands.py ${PROJECT_SOURCE_DIR} ${page})
+  set_tests_properties(cli.doc_commands.${page_name} PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
+endforeach()
 # solve --plot for strapdown inertial|kalman: the heading against time with its 1-sigma band.
 add_test(NAME cli.solve_kalman_plot COMMAND bash -c
   "d=$(mktemp -d) && trap 'rm -rf $d' EXIT && \"$MERIDIAN\" simulate-imu $d/imu.csv --latitude-deg 34 --heading-deg 200 --duration-s 120 --sample-rate-hz 50 --arw-dpsh 0.002 --vrw-m-s-sqrt-h 0.01 --sway-amplitude-deg 0.5 0.5 0 --sway-period-s 5 6 7 --seed 3 && \"$MERIDIAN\" solve $d/imu.csv --strapdown --latitude-deg 34 --method kalman --arw-dpsh 0.002 --vrw-m-s-sqrt-h 0.01 --plot $d/k.svg >/dev/null && grep -q 'heading (deg)' $d/k.svg && grep -q 'heading 1σ (arcsec)' $d/k.svg && \"$MERIDIAN\" solve $d/imu.csv --strapdown --latitude-deg 34 --method inertial --arw-dpsh 0.002 --vrw-m-s-sqrt-h 0.01 --plot $d/i.svg >/dev/null && grep -q 'heading (deg)' $d/i.svg")
@@ -249,13 +254,15 @@ meridian_cli_test(json_simulate_no_noise_e2_null --stdout "\"e2_arcsec\": null" 
   --stdout "\"deterministic_first_order_arcsec\"" -- simulate ${CLI_DATA}/noise_mixed.toml --no-noise --json)
 meridian_cli_test(json_reduce_no_grid_null --stdout "\"grid\": null" --stdout "\"eop\": null" --stdout "\"warnings\": \\[\\]"
   -- reduce --azimuth-deg 30 --latitude-deg 45 --longitude-deg -71 --xp-arcsec 0.1 --yp-arcsec 0.3 --json)
-# meridian help [CMD] and --version; bash completion generated from the CLI definition.
+# meridian help [CMD] and --version; bash and zsh completion and the man page, generated from the CLI definition.
 meridian_cli_test(help_lists_subcommands --stdout "^Usage: meridian \\[OPTIONS\\] SUBCOMMAND" --stdout "^  simulate-imu " --stdout "^  completion "
   -- help)
 meridian_cli_test(help_subcommand --stdout "^Usage: meridian solve \\[OPTIONS\\] log" --stdout "--strapdown" -- help solve)
 meridian_cli_test(help_unknown_subcommand --exit 2 --stderr "unknown subcommand 'nope'.*completion" -- help nope)
-add_test(NAME cli.completion_bash COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_completion.sh)
-set_tests_properties(cli.completion_bash PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}")
-# The README's command table lists every subcommand of `meridian --help`.
-add_test(NAME cli.readme_command_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_readme_commands.py ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.readme_command_table PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}")
+add_test(NAME cli.completion_and_man COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_completion.sh)
+set_tests_properties(cli.completion_and_man PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
+# README.md: its command table is `meridian --help`'s, its exit statuses the man page's, its
+# dependencies scripts/setup.sh's; every command runs as printed, the walk-through's numbers hold
+# their physics (tests/cli/check_readme_commands.py).
+add_test(NAME cli.readme_walkthrough COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_readme_commands.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.readme_walkthrough PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
