@@ -158,14 +158,17 @@ TEST(Scenario, LogTableForSolve) {
   // [log]: the solve flags as keys; every one is read (column lists as a string or an array).
   const Scenario sc = parse_scenario(std::string(kMinimal) + R"([log]
 time_column = "t"
-gyro_columns = ["gx", "gy", "gz"]
-accel_columns = "ax"
+time_unit = "ms"
+gyro_column = ["gx", "gy", "gz"]
+accel_column = "ax"
 gyro_unit = "counts"
 gyro_scale_rad = 1e-7
 accel_unit = "m/s"
 skip_lines = 3
-comment_prefixes = ["#", ";"]
+comment_prefix = ["#", ";"]
 delimiter = "space"
+window_s = 20
+unit = ["gx=deg/h", "g"]
 from_s = 600
 to_s = 1800.5
 strapdown = true
@@ -178,6 +181,9 @@ accel_bias_sigma_ug = 60
   const LogSettings& l = sc.log;
   EXPECT_FALSE(l.empty());
   EXPECT_EQ(*l.time_column, "t");
+  EXPECT_EQ(*l.time_unit, "ms");
+  EXPECT_DOUBLE_EQ(*l.window_s, 20.0);
+  EXPECT_EQ(l.units, (std::vector<std::string>{"gx=deg/h", "g"}));
   EXPECT_EQ(l.gyro_columns, (std::vector<std::string>{"gx", "gy", "gz"}));
   EXPECT_EQ(l.accel_columns, (std::vector<std::string>{"ax"}));
   EXPECT_EQ(*l.gyro_unit, "counts");
@@ -190,16 +196,19 @@ accel_bias_sigma_ug = 60
   EXPECT_EQ(*l.axes, "FRD");
   EXPECT_DOUBLE_EQ(*l.accel_bias_sigma_ug, 60.0);
   EXPECT_TRUE(parse_scenario(kMinimal, "case.toml").log.empty());
-  // Located errors: unknown key (with the valid ones listed), wrong type, bad values.
-  const std::string unknown = error_of(std::string(kMinimal) + "[log]\ngyro_column = \"g\"\n");
+  // Located errors: unknown key (with the valid ones listed), a key renamed to its flag's name,
+  // wrong type, bad values.
+  const std::string unknown = error_of(std::string(kMinimal) + "[log]\ngyro_colum = \"g\"\n");
   EXPECT_NE(unknown.find("case.toml:9"), std::string::npos) << unknown;
-  EXPECT_NE(unknown.find("log.gyro_column"), std::string::npos) << unknown;
-  EXPECT_NE(unknown.find("gyro_columns"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("log.gyro_colum"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("gyro_column"), std::string::npos) << unknown;
+  const std::string renamed = error_of(std::string(kMinimal) + "[log]\ngyro_columns = \"g\"\n");
+  EXPECT_NE(renamed.find("the key is now 'gyro_column'"), std::string::npos) << renamed;
   EXPECT_NE(error_of(std::string(kMinimal) + "[log]\nskip_lines = \"three\"\n").find("log.skip_lines"),
             std::string::npos);
-  EXPECT_NE(error_of(std::string(kMinimal) + "[log]\ngyro_columns = [1, 2]\n").find("array of strings"),
+  EXPECT_NE(error_of(std::string(kMinimal) + "[log]\ngyro_column = [1, 2]\n").find("array of strings"),
             std::string::npos);
-  EXPECT_NE(error_of(std::string(kMinimal) + "[log]\ndelimiter = \"tab\"\n").find("\"comma\" or \"space\""),
+  EXPECT_NE(error_of(std::string(kMinimal) + "[log]\ndelimiter = \"pipe\"\n").find("\"comma\", \"space\" or \"tab\""),
             std::string::npos);
   EXPECT_NE(error_of(std::string(kMinimal) + "[log]\naccel_bias_sigma_ug = -1\n").find(">= 0"), std::string::npos);
 }
@@ -251,5 +260,5 @@ TEST(ScenarioLimits, DeepTomlIsRefusedBeforeParsing) {
   EXPECT_NE(error_of(std::string(5000, 'k') + " = 1\n").find("a key longer than 1024 bytes"), std::string::npos);
   EXPECT_NE(error_of(std::string("[site]\0x", 8)).find("binary data at byte 6"), std::string::npos);
   // Ordinary nesting still parses: inline tables, arrays of arrays, floats with dots, dotted keys.
-  EXPECT_EQ(error_of(std::string(kMinimal) + "[log]\ngyro_columns = [\"a\", \"b\"]\n"), "(no error)");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[log]\ngyro_column = [\"a\", \"b\"]\n"), "(no error)");
 }

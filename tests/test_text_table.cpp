@@ -122,7 +122,7 @@ TEST(TextTable, ErrorsNameFileLineAndColumn) {
     r.column_index("gyro");
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("no column 'gyro'; the columns are: t, w"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("no column 'gyro'; the log has: t, w"), std::string::npos);
   }
 }
 

@@ -270,15 +270,7 @@ py::dict analyse(const DoubleArray& data, double rate_hz, const std::string& inp
       src = &own;
       oc = &own.curves.front();
     }
-    std::vector<allan::AllanVariancePoint> pts;
-    double last = -1e300;
-    for (std::size_t k = 0; k < src->m.size(); ++k) {
-      if (!oc->deviation[k] || !oc->edf[k]) continue;
-      const double lm = std::log10(static_cast<double>(src->m[k]));
-      if (lm - last < 0.01) continue;
-      last = lm;
-      pts.push_back({src->tau_s[k], *oc->deviation[k] * *oc->deviation[k], *oc->edf[k]});
-    }
+    const std::vector<allan::AllanVariancePoint> pts = allan::gyro_fit_points(*src);  // as the CLI
     allan::GyroFitOptions fo = allan::default_gyro_fit_options();
     fo.gauss_markov_terms = gm_terms;
     if (pts.size() >= 2) fit = allan::fit_gyro_noise(pts, fo);

@@ -158,25 +158,25 @@ std::string time_column(const AllanRequest& q, const ColumnSource& src) {
 }
 
 // Checks that the stamps are uniform (see the header) and returns tau0 (s).
-double uniform_interval(const std::vector<double>& t, double to_s, const std::string& file, long first_line,
-                        bool lines_exact) {
+double uniform_interval(const std::vector<double>& t, double to_s, const std::string& file, const std::string& column,
+                        long first_line, bool lines_exact) {
   const std::size_t n = t.size();
-  // The mean interval over the record (the first one alone carries the stamps' rounding: an
-  // epoch in ns read as a double is good to 128 ns).
-  const double dt = (t[n - 1] - t[0]) / static_cast<double>(n - 1);
-  const double tol = std::max(1e-3 * dt, 4.0 * std::abs(t[0]) * std::numeric_limits<double>::epsilon());
+  // Each interval against the first (a gap or jitter is found where it is); the stamps' own
+  // rounding is allowed for (an epoch in ns read as a double is good to 128 ns).
+  const double dt = t[1] - t[0];
   auto where = [&](std::size_t i) {
     return lines_exact ? fmt::format("{}:{}", file, first_line + static_cast<long>(i))
                        : fmt::format("{}: data row {}", file, i + 1);
   };
-  if (!(t[1] > t[0])) throw Error(fmt::format("{}: time must increase (first {} , then {})", where(1), t[0], t[1]));
-  for (std::size_t i = 1; i < n; ++i) {
-    const double expect = t[0] + static_cast<double>(i) * dt;
-    if (std::abs(t[i] - expect) > tol)
+  if (!(dt > 0)) throw Error(fmt::format("{}: time must increase (first {}, then {})", where(1), t[0], t[1]));
+  const double tol = 1e-3 * dt + 8.0 * std::abs(t[0]) * std::numeric_limits<double>::epsilon();
+  for (std::size_t i = 2; i < n; ++i) {
+    const double step = t[i] - t[i - 1];
+    if (std::abs(step - dt) > tol)
       throw Error(
-          fmt::format("{}: sampling is not uniform: expected t = {:.12g} s (mean interval {:.9g} s), found "
-                      "{:.12g} s; gaps and jitter are not supported",
-                      where(i), expect * to_s, dt * to_s, t[i] * to_s));
+          fmt::format("{}: column '{}': sampling is not uniform: the time steps by {:.9g} s here after {:.9g} s "
+                      "between the first rows; gaps and jitter are not supported",
+                      where(i), column, step * to_s, dt * to_s));
   }
   return (t[n - 1] - t[0]) / static_cast<double>(n - 1) * to_s;
 }
@@ -226,7 +226,7 @@ AllanResult run_allan(const AllanRequest& q) {
     std::vector<double>& t = load.values.back();
     const TimeUnit tu = resolve_time_unit(q.log.time_unit.value_or("auto"), time, t[0], t[1] - t[0]);
     if (!tu.note.empty()) out.notes.push_back(tu.note);
-    out.tau0_s = uniform_interval(t, tu.to_s, q.file, data_line, load.parallel || !text);
+    out.tau0_s = uniform_interval(t, tu.to_s, q.file, time, data_line, load.parallel || !text);
     out.time = fmt::format("column '{}' ({})", time, tu.name);
     if (q.log.from_s || q.log.to_s) {
       t_s = std::move(t);
@@ -338,15 +338,13 @@ std::string allan_noise_block(const AllanResult& r, const std::string& source) {
         std::string(accel ? "accel.noise" : "gyro.noise") + (several ? "." + axis_of(c.column, pos) : "");
     const std::string header = fmt::format(
         "{} noise identified by `meridian allan` from {} column '{}' ({} samples, tau0 = {:.6g} s)\n"
-        "IEEE Std 952-1997 Annex C fit to OADEV over {:.4g} s .. {:.4g} s, chi2/dof = {:.3g}",
+        "IEEE Std 952-1997 Annex C fit to OADEV over {:.4g} s .. {:.4g} s, chi2/dof = {:.3g}{}",
         accel ? "Accelerometer" : "Gyro", source, c.column, r.samples, r.tau0_s, c.fit->tau_min_s, c.fit->tau_max_s,
-        c.fit->chi2_per_dof);
+        c.fit->chi2_per_dof,
+        several ? "" : "\nPaste into a scenario file; `meridian budget` and `meridian montecarlo` read it as is.");
     out += (out.empty() ? "" : "\n") + noise_block_toml(*c.fit, header, table, accel);
   }
   if (fitted == 0) throw Error("noise_block: too few tau for a noise fit");
-  if (!several)
-    out.insert(out.find("\n") + 1,
-               "# Paste into a scenario file; `meridian budget` and `meridian montecarlo` read it as is.\n");
   return out;
 }
 

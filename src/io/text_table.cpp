@@ -200,7 +200,7 @@ std::size_t ColumnSource::column_index(std::string_view name) const {
     return static_cast<std::size_t>(v) - 1;
   std::string list;
   for (const auto& c : cols) list += (list.empty() ? "" : ", ") + c;
-  throw Error(fmt::format("{}: no column '{}'; the columns are: {}", path(), quote_input(name), quote_input(list)));
+  throw Error(fmt::format("{}: no column '{}'; the log has: {}", path(), quote_input(name), quote_input(list)));
 }
 
 std::string ColumnSource::where(long line) const { return fmt::format("{}:{}", path(), line); }

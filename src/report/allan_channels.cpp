@@ -109,6 +109,7 @@ std::string allan_result_json(const allan::AllanResult& r, const std::string& fi
                     {"unit", c.unit},
                     {"unit_from", c.unit_from},
                     {"increments", c.increments}};
+    if (c.sensor == "accel") j["gyro"] = nullptr;  // its parameters (accelerometer units) are in "parameters"
     j["parameters"] = parameters_json(c);
     nlohmann::json omitted = nlohmann::json::array();
     if (c.fit)
@@ -117,12 +118,8 @@ std::string allan_result_json(const allan::AllanResult& r, const std::string& fi
     return j;
   };
   nlohmann::json j;
-  if (r.channels.size() == 1) {
-    j = channel_json(r.channels[0]);
-  } else {
-    j["channels"] = nlohmann::json::array();
-    for (const auto& c : r.channels) j["channels"].push_back(channel_json(c));
-  }
+  j["channels"] = nlohmann::json::array();
+  for (const auto& c : r.channels) j["channels"].push_back(channel_json(c));
   j["file"] = file;
   j["format"] = r.format;
   j["time"] = r.time;

@@ -154,15 +154,18 @@ tau0, m1, _, dev, lo, hi = number(allan, r"^ +([0-9.]+) +(1) +(\d+) +([0-9.e+-]+
 white_tau0 = N_in / math.sqrt(tau0)
 if not lo <= white_tau0 <= hi:
     fail(f"allan: N/sqrt(tau0) = {white_tau0:.6e} rad/s is outside the printed interval [{lo:.6e}, {hi:.6e}]")
-N_fit, = number(allan, r"angle random walk +N = ([0-9.e+-]+) deg/sqrt\(h\)", "allan N")
-B_fit, = number(allan, r"bias instability +B = ([0-9.e+-]+) deg/h", "allan B")
-K_fit, = number(allan, r"rate random walk +K = ([0-9.e+-]+) deg/h/sqrt\(h\)", "allan K")
-N_fit, B_fit, K_fit = N_fit * deg / 60, B_fit * deg / 3600, K_fit * deg / 3600 / 60
-for name, fit, put, tol in [("N", N_fit, N_in, 0.05), ("B", B_fit, B_in, 0.15)]:
-    if abs(fit / put - 1) > tol:
-        fail(f"allan: {name} = {fit:.4g} is not within {tol:.0%} of the {put:.4g} put in")
-if not 0.5 <= K_fit / K_in <= 2:
-    fail(f"allan: K = {K_fit:.4g} is not within a factor 2 of the {K_in:.4g} put in")
+# Each IEEE 952 parameter is printed as "X = value [low, high] unit" at the command's confidence
+# (3 sigma here): the value put in must lie in its interval.
+fits = {}
+for name, label, unit, si, put in [("N", "angle random walk", r"deg/sqrt\(h\)", deg / 60, N_in),
+                                   ("B", "bias instability", r"deg/h", deg / 3600, B_in),
+                                   ("K", "rate random walk", r"deg/h/sqrt\(h\)", deg / 3600 / 60, K_in)]:
+    v, lo_p, hi_p = number(allan, label + r" +" + name + r" = ([0-9.e+-]+) +\[([0-9.e+-]+), ([0-9.e+-]+)\] " + unit,
+                           "allan " + name)
+    fits[name] = v * si
+    if not lo_p * si <= put <= hi_p * si:
+        fail(f"allan: the {name} put in, {put / si:.6g}, is outside the printed interval [{lo_p}, {hi_p}]")
+N_fit, B_fit, K_fit = fits["N"], fits["B"], fits["K"]
 
 site = heredoc("site.toml")
 truth_arcsec = site["platform"]["azimuth_arcsec"]

@@ -22,7 +22,7 @@ def runs(src, tmp):
     d = os.path.join(src, "tests", "cli", "data")
     ex = os.path.join(src, "examples")
     data = lambda f: os.path.join(d, f)
-    imu = [data("imu_static.csv"), "--strapdown", "--latitude-deg", "34.2", "--from", "600", "--to", "1800"]
+    imu = [data("imu_static.csv"), "--strapdown", "--latitude-deg", "34.2", "--from-s", "600", "--to-s", "1800"]
     reduce_full = ["--xp-arcsec", "0.2", "--yp-arcsec", "0.3", "--xi-arcsec", "3", "--eta-arcsec", "-5", "--utm"]
     r = [
         ("demo", [], 0),
@@ -63,11 +63,12 @@ def runs(src, tmp):
                     "--azimuth-sigma-arcsec", "2", "--calibration", data("instrument_calibration.toml")], 0),
         ("calibrate", [data("calibration.toml")], 0),
         ("calibrate", [data("calibration_unweighted.toml")], 0),
-        ("allan", [data("allan_nbs14_1000.csv"), "--rate-hz", "1", "--estimators", "oadev,mdev,theo1,mtie",
+        ("allan", [data("allan_nbs14_1000.csv"), "--sample-rate-hz", "1", "--estimators", "oadev,mdev,theo1,mtie",
                    "--gm-terms", "1"], 0),
-        ("allan", [os.path.join(tmp, "gm.csv"), "--column", "rate_rad_s", "--rate-hz", "10", "--gm-terms", "1"], 0),
-        ("allan", [os.path.join(tmp, "gm.csv"), "--column", "rate_rad_s", "--rate-hz", "10", "--taus", "1"], 0),
-        ("allan", [data("allan_nbs14_phase.txt"), "--input", "angle", "--rate-hz", "1", "--taus", "1,2",
+        ("allan", [os.path.join(tmp, "gm.csv"), "--columns", "rate_rad_s", "--sample-rate-hz", "10", "--gm-terms", "1"], 0),
+        ("allan", [os.path.join(tmp, "gm.csv"), "--columns", "rate_rad_s", "--sample-rate-hz", "10", "--taus", "1"], 0),
+        ("allan", [data("imu_static.csv"), "--columns", "ALL"], 0),
+        ("allan", [data("allan_nbs14_phase.txt"), "--input", "angle", "--sample-rate-hz", "1", "--taus", "1,2",
                    "--estimators", "adev,tdev,totdev"], 0),
     ]
     for f in sorted(os.listdir(ex)):  # every example scenario: its budget and a short Monte Carlo

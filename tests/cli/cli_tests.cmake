@@ -27,12 +27,12 @@ meridian_cli_test(design_needs_noise --exit 1 --stderr "has no \\[gyro.noise\\]"
 meridian_cli_test(solve_four_table --stdout "azimuth 0\\.00833" --stdout "report's difference" -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45)
 meridian_cli_test(solve_four_json --json-key azimuth_deg --json-key sigma_deg --json-key warnings --json-key positions -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --json)
 meridian_cli_test(solve_four_plot --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_plot --exists out.svg -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --plot out.svg)
-meridian_cli_test(solve_strapdown_issue --json-key azimuth_deg --json-key sigma_deg --json-key pitch_deg --json-key roll_deg --json-key warnings --stdout "\"azimuth_deg\": (199\\.9|200\\.0)" -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFU --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800 --json)
-meridian_cli_test(solve_strapdown_bias_sigma --json-key sigma_bias_arcsec --stdout "\"sigma_basis\": \"residuals [+] constant biases\"" -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFU --latitude-deg 34.2 --from 600 --to 1800 --gyro-bias-sigma-dph 0.01 --accel-bias-sigma-ug 100 --json)
+meridian_cli_test(solve_strapdown_issue --json-key azimuth_deg --json-key sigma_deg --json-key pitch_deg --json-key roll_deg --json-key warnings --stdout "\"azimuth_deg\": (199\\.9|200\\.0)" -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFU --latitude-deg 34.2 --longitude-deg 108.9 --from-s 600 --to-s 1800 --json)
+meridian_cli_test(solve_strapdown_bias_sigma --json-key sigma_bias_arcsec --stdout "\"sigma_basis\": \"residuals [+] constant biases\"" -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFU --latitude-deg 34.2 --from-s 600 --to-s 1800 --gyro-bias-sigma-dph 0.01 --accel-bias-sigma-ug 100 --json)
 meridian_cli_test(solve_bias_sigma_single_axis --exit 1 --stderr "apply to --strapdown only" -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --accel-bias-sigma-ug 100)
 # [log] in the scenario file carries the solve settings; a flag given on the command line wins.
 meridian_cli_test(solve_log_table --stdout "\"azimuth_deg\": (199\\.9|200\\.0)" --stdout "\"samples_used\": 1200," --stdout "constant biases" -- solve ${CLI_DATA}/imu_static.csv --scenario ${CLI_DATA}/imu_log.toml --json)
-meridian_cli_test(solve_log_table_flag_wins --stdout "\"samples_used\": 600," -- solve ${CLI_DATA}/imu_static.csv --scenario ${CLI_DATA}/imu_log.toml --to 1200 --json)
+meridian_cli_test(solve_log_table_flag_wins --stdout "\"samples_used\": 600," -- solve ${CLI_DATA}/imu_static.csv --scenario ${CLI_DATA}/imu_log.toml --to-s 1200 --json)
 meridian_cli_test(solve_strapdown_bad_axes --exit 1 --stderr "--axes 'RFD'.*right-handed" -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFD --latitude-deg 34.2)
 meridian_cli_test(solve_bad_truncated --exit 1 --stderr "bad_truncated.csv:13: expected 3 fields, found 2" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad1 --absent out.svg -- solve ${CLI_DATA}/bad_truncated.csv --schedule four-position --latitude-deg 45 --plot out.svg)
 meridian_cli_test(solve_bad_text --exit 1 --stderr "bad_text.csv:13: column 'rate_rad_s': expected a finite number, got 'abc'" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad2 --absent out.svg -- solve ${CLI_DATA}/bad_text.csv --schedule four-position --latitude-deg 45 --plot out.svg)
@@ -40,7 +40,7 @@ meridian_cli_test(solve_bad_nan --exit 1 --stderr "bad_nan.csv:13: column 'rate_
 meridian_cli_test(solve_bad_backwards --exit 1 --stderr "bad_backwards.csv:13: time .* steps back" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad4 --absent out.svg -- solve ${CLI_DATA}/bad_backwards.csv --schedule four-position --latitude-deg 45 --plot out.svg)
 meridian_cli_test(solve_bad_repeat --exit 1 --stderr "bad_repeat.csv:13: time .* repeats" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad5 --absent out.svg -- solve ${CLI_DATA}/bad_repeat.csv --schedule four-position --latitude-deg 45 --plot out.svg)
 meridian_cli_test(solve_bad_gap --exit 1 --stderr "bad_gap.csv:13: gap in time" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad6 --absent out.svg -- solve ${CLI_DATA}/bad_gap.csv --schedule four-position --latitude-deg 45 --plot out.svg)
-meridian_cli_test(solve_bad_columns --exit 1 --stderr "bad_columns.csv: no column 'rate_rad_s'.*the columns are: t_s, position, gyro" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad7 --absent out.svg -- solve ${CLI_DATA}/bad_columns.csv --schedule four-position --latitude-deg 45 --plot out.svg)
+meridian_cli_test(solve_bad_columns --exit 1 --stderr "bad_columns.csv: no column 'rate_rad_s'.*the log has: t_s, position, gyro" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad7 --absent out.svg -- solve ${CLI_DATA}/bad_columns.csv --schedule four-position --latitude-deg 45 --plot out.svg)
 meridian_cli_test(solve_bad_short --exit 1 --stderr "bad_short.csv:17: the log ends within its first position" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad8 --absent out.svg -- solve ${CLI_DATA}/bad_short.csv --schedule four-position --latitude-deg 45 --plot out.svg)
 # Noise budget, Monte Carlo, noisy simulate
 meridian_cli_test(budget_table --stdout "gauss_markov \\(production\\)" --stdout "report's own formula N T/16" --stdout "report's printed table value" --stdout "random total" -- budget ${CLI_DATA}/noise_mixed.toml)
@@ -93,36 +93,35 @@ endforeach()
 meridian_cli_test(allan_nbs14_table --stdout "9\\.122945e\\+01" --stdout "1\\.158082e\\+02" --stdout "8\\.595287e\\+01"
   --stdout "9\\.390379e\\+01" --stdout "8\\.635831e\\+01"
   -- allan ${CLI_DATA}/allan_nbs14.txt --time-column t --taus 1,2 --estimators adev,oadev,mdev,tdev,hdev,ohdev,totdev)
-meridian_cli_test(allan_nbs14_1000_json --json-key tau_s --json-key oadev --json-key mdev --json-key n_terms
-  --json-key confidence_bounds --json-key edf --json-key noise_type --json-key gyro --stdout "0\\.0324134"
-  -- allan ${CLI_DATA}/allan_nbs14_1000.csv --rate-hz 1 --taus decade --estimators oadev,mdev --json)
-meridian_cli_test(allan_all_taus --stdout "^ +499 +499 +3 " -- allan ${CLI_DATA}/allan_nbs14_1000.csv --rate-hz 1 --taus all)
+meridian_cli_test(allan_nbs14_1000_json --json-key channels --json-key notes --stdout "0\\.0324134"
+  -- allan ${CLI_DATA}/allan_nbs14_1000.csv --sample-rate-hz 1 --taus decade --estimators oadev,mdev --json)
+meridian_cli_test(allan_all_taus --stdout "^ +499 +499 +3 " -- allan ${CLI_DATA}/allan_nbs14_1000.csv --sample-rate-hz 1 --taus all)
 meridian_cli_test(allan_plot_and_block --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_allan_out --exists p.svg --exists b.toml
-  --absent p.svg.gp.tmp -- allan ${CLI_DATA}/allan_nbs14_1000.csv --rate-hz 10 --units deg/h --plot p.svg --noise-block b.toml)
+  --absent p.svg.gp.tmp -- allan ${CLI_DATA}/allan_nbs14_1000.csv --sample-rate-hz 10 --unit deg/h --plot p.svg --noise-block b.toml)
 meridian_cli_test(allan_bad_value --exit 1 --stderr "allan_bad_value\\.csv:6: column 'rate_dph': expected a finite number"
   --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_allan_bad --absent b.toml --absent p.svg
   -- allan ${CLI_DATA}/allan_bad_value.csv --time-column time_s --noise-block b.toml --plot p.svg)
 meridian_cli_test(allan_gap --exit 1 --stderr "allan_gap\\.csv:6: column 'time_s': sampling is not uniform"
   -- allan ${CLI_DATA}/allan_gap.csv --time-column time_s)
-meridian_cli_test(allan_missing_file --exit 1 --stderr "nope\\.csv: cannot open" -- allan nope.csv --rate-hz 1)
-meridian_cli_test(allan_bad_units --exit 1 --stderr "--units 'furlong/s'" -- allan ${CLI_DATA}/allan_nbs14_1000.csv --rate-hz 1 --units furlong/s)
+meridian_cli_test(allan_missing_file --exit 1 --stderr "nope\\.csv: cannot open" -- allan nope.csv --sample-rate-hz 1)
+meridian_cli_test(allan_bad_units --exit 1 --stderr "unit 'furlong/s' of column 'y'" -- allan ${CLI_DATA}/allan_nbs14_1000.csv --sample-rate-hz 1 --unit furlong/s)
 meridian_cli_test(allan_no_interval --exit 1 --stderr "sample interval is unknown" -- allan ${CLI_DATA}/allan_nbs14_1000.csv)
-meridian_cli_test(allan_bad_tau --exit 1 --stderr "tau 1\\.5 s is not a whole multiple" -- allan ${CLI_DATA}/allan_nbs14_1000.csv --rate-hz 1 --taus 1.5)
-meridian_cli_test(allan_bad_estimator --exit 1 --stderr "unknown estimator 'avar'" -- allan ${CLI_DATA}/allan_nbs14_1000.csv --rate-hz 1 --estimators oadev,avar)
-meridian_cli_test(allan_no_header_columns --stdout "9\\.122945e\\+01" -- allan ${CLI_DATA}/allan_nbs14.txt --skip-lines 2 --no-header --columns t,y --column y --rate-hz 1 --taus 1)
+meridian_cli_test(allan_bad_tau --exit 1 --stderr "tau 1\\.5 s is not a whole multiple" -- allan ${CLI_DATA}/allan_nbs14_1000.csv --sample-rate-hz 1 --taus 1.5)
+meridian_cli_test(allan_bad_estimator --exit 1 --stderr "unknown estimator 'avar'" -- allan ${CLI_DATA}/allan_nbs14_1000.csv --sample-rate-hz 1 --estimators oadev,avar)
+meridian_cli_test(allan_no_header_columns --stdout "9\\.122945e\\+01" -- allan ${CLI_DATA}/allan_nbs14.txt --skip-lines 2 --no-header --names t,y --columns y --sample-rate-hz 1 --taus 1)
 meridian_cli_test(allan_angle_input --stdout "9\\.122945e\\+01" --stdout "8\\.595287e\\+01" --stdout "rad/s"
-  -- allan ${CLI_DATA}/allan_nbs14_phase.txt --input angle --rate-hz 1 --taus 1,2)
+  -- allan ${CLI_DATA}/allan_nbs14_phase.txt --input angle --sample-rate-hz 1 --taus 1,2)
 meridian_cli_test(allan_angle_bad_units --exit 1 --stderr "angle data take rad, deg or arcsec"
-  -- allan ${CLI_DATA}/allan_nbs14_phase.txt --input angle --units deg/h --rate-hz 1)
-meridian_cli_test(solve_fixed_rate_whitespace --stdout "azimuth 0\\.00833333" -- solve ${CLI_DATA}/four_fixed_rate.txt --columns position,rate --gyro-column rate --gyro-unit deg/h --time-column none --sample-rate-hz 10 --schedule four-position --latitude-deg 45)
+  -- allan ${CLI_DATA}/allan_nbs14_phase.txt --input angle --unit deg/h --sample-rate-hz 1)
+meridian_cli_test(solve_fixed_rate_whitespace --stdout "azimuth 0\\.00833333" -- solve ${CLI_DATA}/four_fixed_rate.txt --names position,rate --gyro-column rate --gyro-unit deg/h --time-column none --sample-rate-hz 10 --schedule four-position --latitude-deg 45)
 meridian_cli_test(solve_g_unobservable --exit 1 --stderr "four.csv:82: k_sra_rad_s_per_m_s2, k_ira_rad_s_per_m_s2 not observable" -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --fit-g-sensitivity)
 meridian_cli_test(solve_no_latitude --exit 1 --stderr "give the site latitude" -- solve ${CLI_DATA}/four.csv --schedule four-position)
-meridian_cli_test(solve_strapdown_plot --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_plot_sd --exists imu.svg -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from 600 --to 1800 --plot imu.svg)
+meridian_cli_test(solve_strapdown_plot --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_plot_sd --exists imu.svg -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from-s 600 --to-s 1800 --plot imu.svg)
 meridian_cli_test(solve_carousel --json-key angle_bins --stdout "\"azimuth_deg\": 69\\." --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_car --exists car.svg -- solve ${CLI_DATA}/carousel.csv --carousel --latitude-deg 45 --json --plot car.svg)
 # solve reports the reduction chain side by side when its inputs are given.
 meridian_cli_test(solve_reductions --stdout "\"azimuth_ctp_deg\": (199|200)" --stdout "\"azimuth_geodetic_deg\": (199|200)"
   --stdout "\"azimuth_grid_deg\": (19|20)" --stdout "\"polar_motion_source\": \"fixed\""
-  -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFU --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFU --latitude-deg 34.2 --longitude-deg 108.9 --from-s 600 --to-s 1800
      --xp-arcsec 0.2 --yp-arcsec 0.3 --xi-arcsec 3 --eta-arcsec -5 --utm --json)
 meridian_cli_test(solve_reductions_eop --stdout "x_p .0.00..″, y_p .0.40..″ .eop." --stdout "azimuth, astronomic .conventional pole."
   -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --eop builtin --at 2024-05-01T00:00:00Z)
@@ -138,25 +137,24 @@ set_tests_properties(cli.hostile_file_names PROPERTIES ENVIRONMENT "MERIDIAN=${M
 meridian_cli_test(allan_total_table --stdout "7\\.550203e\\+01" --stdout "4\\.359112e\\+01" --stdout "7\\.080607e\\+01"
   --stdout "1\\.448889e\\+02" --stdout "^pdev \\(rad/s\\)" --stdout "^mtie \\(rad\\)" --stdout "^ttotdev \\(rad\\)"
   -- allan ${CLI_DATA}/allan_nbs14.txt --time-column t --taus 1,2 --estimators mtotdev,ttotdev,htotdev,theo1,mtie,tierms,pdev)
-meridian_cli_test(allan_total_json --json-key mtotdev --json-key ttotdev --json-key htotdev --json-key theo1 --json-key mtie
-  --json-key tierms --json-key pdev --json-key estimator_tau_s --stdout "0\\.1075739"
-  -- allan ${CLI_DATA}/allan_nbs14_1000.csv --rate-hz 1 --estimators mtotdev,ttotdev,htotdev,theo1,mtie,tierms,pdev --json)
+meridian_cli_test(allan_total_json --json-key channels --json-key notes --stdout "0\\.1075739"
+  -- allan ${CLI_DATA}/allan_nbs14_1000.csv --sample-rate-hz 1 --estimators mtotdev,ttotdev,htotdev,theo1,mtie,tierms,pdev --json)
 meridian_cli_test(allan_total_angle_plot --exit 1 --stderr "nothing to plot"
-  -- allan ${CLI_DATA}/allan_nbs14_1000.csv --rate-hz 1 --estimators mtie,tierms --plot never.svg)
+  -- allan ${CLI_DATA}/allan_nbs14_1000.csv --sample-rate-hz 1 --estimators mtie,tierms --plot never.svg)
 # North on a base that moves (docs/alignment.md): --method inertial|kalman, the heading history, the
 # base-motion simulator's flags and its truth file, bad input.
 meridian_cli_test(solve_alignment_kalman --json-key heading_deg --json-key heading_sigma_deg --json-key heading_interval_s
   --stdout "\"azimuth_deg\": (199\\.9|200\\.0)" --stdout "\"method\": \"strapdown-kalman\""
-  -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFU --latitude-deg 34.2 --from 600 --to 1800 --method kalman
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --axes RFU --latitude-deg 34.2 --from-s 600 --to-s 1800 --method kalman
      --arw-dpsh 0.005 --vrw-m-s-sqrt-h 0.01 --heading-interval-s 60 --json)
 meridian_cli_test(solve_alignment_inertial_table --stdout "strapdown-inertial" --stdout "azimuth (199\\.9|200\\.0)"
-  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from 600 --to 1800 --method inertial --arw-dpsh 0.005 --vrw-m-s-sqrt-h 0.01)
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from-s 600 --to-s 1800 --method inertial --arw-dpsh 0.005 --vrw-m-s-sqrt-h 0.01)
 meridian_cli_test(solve_alignment_static_heading --json-key heading_deg --stdout "\"method\": \"strapdown\""
-  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from 600 --to 1800 --method static --json)
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from-s 600 --to-s 1800 --method static --json)
 meridian_cli_test(solve_alignment_needs_noise --exit 1 --stderr "needs the sensor noise"
   -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --method kalman)
 meridian_cli_test(solve_alignment_short --exit 1 --stderr "is 50.0 s long: the alignment needs at least 60 s"
-  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --method kalman --to 50 --arw-dpsh 0.005 --vrw-m-s-sqrt-h 0.01)
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --method kalman --to-s 50 --arw-dpsh 0.005 --vrw-m-s-sqrt-h 0.01)
 meridian_cli_test(solve_alignment_bad_method --exit 2 --stderr "ekf not in"
   -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --method ekf)
 meridian_cli_test(solve_alignment_single_axis --exit 1 --stderr "--method applies to --strapdown only"
@@ -179,7 +177,7 @@ meridian_cli_test(reduce_calibration --stdout "instrument constant E \\+1\\.5000
   -- reduce --azimuth-deg 30 --latitude-deg 45 --longitude-deg -71 --xp-arcsec 0 --yp-arcsec 0 --azimuth-sigma-arcsec 2
      --calibration ${CLI_DATA}/instrument_calibration.toml)
 meridian_cli_test(solve_calibration --stdout "\"instrument_constant_arcsec\": 1\\.5" --stdout "instrument calibration"
-  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --from-s 600 --to-s 1800
      --xp-arcsec 0.2 --yp-arcsec 0.3 --xi-arcsec 3 --eta-arcsec -5 --xi-sigma-arcsec 1 --eta-sigma-arcsec 1 --utm
      --calibration ${CLI_DATA}/instrument_calibration.toml --json)
 # Every command of every docs/*.md page runs as printed, in order, in a folder like a fresh clone
@@ -209,11 +207,11 @@ set_tests_properties(cli.plot_signal_cleanup PROPERTIES ENVIRONMENT "MERIDIAN=${
 # Warnings go to stderr, one line each with the one prefix "meridian: warning: ", never to stdout.
 meridian_cli_test(warnings_solve_stderr --stderr "^meridian: warning: .*predicted \\(P\\) polar motion"
   --no-stderr "warning: meridian: warning" --no-stdout "warning"
-  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --from-s 600 --to-s 1800
      --eop builtin --at 2026-09-01T00:00:00Z)
 meridian_cli_test(warnings_solve_json_stderr --stderr "^meridian: warning: .*predicted" --no-stderr "warning: meridian: warning"
   --stdout "\"warnings\": .$" --no-stdout "\"meridian: warning"
-  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --from 600 --to 1800
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --longitude-deg 108.9 --from-s 600 --to-s 1800
      --eop builtin --at 2026-09-01T00:00:00Z --json)
 meridian_cli_test(warnings_reduce_stderr --stderr "^meridian: warning: .*predicted" --no-stderr "warning: meridian: warning"
   -- reduce --azimuth-deg 30 --latitude-deg 45 --longitude-deg -71 --eop builtin --at 2026-09-01T00:00:00Z)
@@ -249,7 +247,7 @@ set_tests_properties(cli.json_schema PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN
 # Not applicable is null, never 0: strapdown has no chi-square, a noise-free run no realised e2.
 meridian_cli_test(json_strapdown_chi2_null --stdout "\"chi2\": null" --stdout "\"dof\": null" --stdout "\"positions\": null"
   --stdout "\"schema_version\": 1" --stdout "\"meridian_version\": \"[0-9]+\\.[0-9]+\\.[0-9]+\""
-  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from 600 --to 1800 --json)
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from-s 600 --to-s 1800 --json)
 meridian_cli_test(json_simulate_no_noise_e2_null --stdout "\"e2_arcsec\": null" --stdout "\"seed\": null"
   --stdout "\"deterministic_first_order_arcsec\"" -- simulate ${CLI_DATA}/noise_mixed.toml --no-noise --json)
 meridian_cli_test(json_reduce_no_grid_null --stdout "\"grid\": null" --stdout "\"eop\": null" --stdout "\"warnings\": \\[\\]"

@@ -46,8 +46,8 @@ check() {
   if [[ -n "$bad" ]]; then echo "FAIL [$label] $(printf '%q' "$want"):$bad"; fails=$((fails + 1)); fi
 }
 for n in "${names[@]}"; do
-  check "allan --plot" "$n.svg" allan allan_nbs14_1000.csv --rate-hz 10 --units deg/h --plot "$n.svg"
-  check "allan --noise-block" "$n.toml" allan allan_nbs14_1000.csv --rate-hz 10 --units deg/h --noise-block "$n.toml"
+  check "allan --plot" "$n.svg" allan allan_nbs14_1000.csv --sample-rate-hz 10 --unit deg/h --plot "$n.svg"
+  check "allan --noise-block" "$n.toml" allan allan_nbs14_1000.csv --sample-rate-hz 10 --unit deg/h --noise-block "$n.toml"
   check "budget --plot" "$n.svg" budget noisy.toml --sweep latitude_deg=0:80:40 --plot "$n.svg"
   check "budget --csv" "$n.csv" budget noisy.toml --sweep latitude_deg=0:80:40 --csv "$n.csv"
   check "design --plot" "$n.png" design noisy.toml --target-arcsec 300 --families two-position,four-position --plot "$n.png"
@@ -58,7 +58,7 @@ for n in "${names[@]}"; do
   # A log whose own name is hostile: its name goes into the plot titles.
   dir="$root/in$runs"; mkdir -p "$dir"; cp "$data/four.csv" "$dir/$n.csv"; cp "$data/allan_nbs14_1000.csv" "$dir/$n.dat"
   check "solve LOG title" "out.svg" solve "$dir/$n.csv" --schedule four-position --latitude-deg 45 --plot out.svg
-  check "allan LOG title" "out.svg" allan "$dir/$n.dat" --rate-hz 10 --units deg/h --plot out.svg
+  check "allan LOG title" "out.svg" allan "$dir/$n.dat" --sample-rate-hz 10 --unit deg/h --plot out.svg
 done
 echo "$((runs - fails)) passed, $fails failed"
 [[ $fails -eq 0 ]]

@@ -11,7 +11,7 @@ printf '#!/bin/sh\nsleep 3\n' >"$root/bin/gnuplot"; chmod +x "$root/bin/gnuplot"
 fail=0
 for sig in INT TERM HUP; do
   w="$root/w$sig"; t="$root/t$sig"; mkdir -p "$w" "$t"
-  (cd "$w" && PATH="$root/bin:$PATH" TMPDIR="$t" exec "$MERIDIAN" allan "$data/allan_nbs14_1000.csv" --rate-hz 1 --plot p.svg \
+  (cd "$w" && PATH="$root/bin:$PATH" TMPDIR="$t" exec "$MERIDIAN" allan "$data/allan_nbs14_1000.csv" --sample-rate-hz 1 --plot p.svg \
      >/dev/null 2>&1 </dev/null) &
   pid=$!
   for _ in $(seq 50); do compgen -G "$t/meridian-plot-*/plot.gp" >/dev/null && break; sleep 0.1; done

@@ -331,9 +331,9 @@ def test_against_formula_transcriptions(name):
 
 
 def cli_json(cli, path, estimators, taus, extra=()):
-    out = subprocess.run([cli, "allan", str(path), "--rate-hz", "1", "--column", "y", "--taus", taus, "--estimators",
+    out = subprocess.run([cli, "allan", str(path), "--sample-rate-hz", "1", "--columns", "y", "--taus", taus, "--estimators",
                           ",".join(estimators), "--json", *extra], check=True, capture_output=True, text=True).stdout
-    return json.loads(out)
+    return json.loads(out)["channels"][0]
 
 
 def test_against_cli_same_input(cli, big):

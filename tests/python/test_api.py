@@ -182,8 +182,8 @@ def test_solve_errors():
 def test_allan_matches_cli(cli):
     y = np.loadtxt(DATA / "allan_nbs14_1000.csv", skiprows=1)
     est = ["oadev", "mdev", "totdev", "mtotdev", "theo1"]
-    j = json.loads(subprocess.run([cli, "allan", str(DATA / "allan_nbs14_1000.csv"), "--rate-hz", "1", "--taus", "octave",
-                                   "--estimators", ",".join(est), "--json"], check=True, capture_output=True, text=True).stdout)
+    j = json.loads(subprocess.run([cli, "allan", str(DATA / "allan_nbs14_1000.csv"), "--sample-rate-hz", "1", "--taus", "octave",
+                                   "--estimators", ",".join(est), "--json"], check=True, capture_output=True, text=True).stdout)["channels"][0]
     a = meridian.allan(y, rate_hz=1.0, estimators=est, taus="octave")
     np.testing.assert_allclose(a.tau_s, j["tau_s"])
     assert a.noise_alpha.tolist() == j["noise_alpha"] and a.noise_type == j["noise_type"]

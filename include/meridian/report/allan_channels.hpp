@@ -13,8 +13,8 @@ std::string allan_fit_table(const allan::AllanChannel& channel, double confidenc
 /// The whole result as a table: how it was read (format, time, notes), then per channel its
 /// deviations and its fit.
 std::string allan_result_table(const allan::AllanResult& result, const std::string& file);
-/// The whole result as one JSON object (docs/json.md): one channel → the single-channel object
-/// with "file", "format", "channel" and "notes" added; several → {"channels": [...]}.
+/// The whole result as one JSON object (docs/json.md): how it was read, and "channels": one object
+/// per channel (its deviations, noise identification, fit, parameters with intervals, terms left out).
 std::string allan_result_json(const allan::AllanResult& result, const std::string& file);
 
 }  // namespace meridian::inline report
