@@ -12,7 +12,8 @@ function(meridian_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-meridian_gtest(test_core test_frames.cpp test_scenario.cpp test_four_position.cpp test_text_table.cpp test_sweep.cpp test_reproduction.cpp test_design.cpp)
+meridian_gtest(test_core test_frames.cpp test_scenario.cpp test_four_position.cpp test_text_table.cpp test_log_formats.cpp test_sweep.cpp test_reproduction.cpp test_design.cpp)
+target_link_libraries(test_core PRIVATE ZLIB::ZLIB)  # test_log_formats writes gzip files
 meridian_gtest(test_allan test_allan_nbs14.cpp test_allan_stats.cpp test_allan_gyro.cpp test_allan_total.cpp)
 
 # CLI tests run the real binary: tests/cli/expect.sh checks exit code, output and files.

@@ -176,7 +176,9 @@ bool LogReader::read_raw(LogSample& s) {
   s = LogSample{};
   s.line = table_->line();
   if (i_time_ >= 0) {
-    s.t_s = vals_[i_time_] * time_unit_.to_s;  // raw until the unit is known (next() rescales)
+    // Raw until the unit is known (next() rescales). An epoch stamp counts from the first row: in
+    // seconds since 1970 a double resolves only 0.24 us.
+    s.t_s = time_ready_ ? (vals_[i_time_] - time_origin_raw_) * time_unit_.to_s : vals_[i_time_];
   } else {
     const double i = static_cast<double>(rows_);
     s.t_s = (col_.gyro_unit.increment ? i + 1.0 : i + 0.5) / col_.sample_rate_hz;
@@ -220,9 +222,15 @@ bool LogReader::next(LogSample& s) {
         if (!time_unit_known_) {
           time_unit_ = resolve_time_unit("auto", col_.time, s.t_s, pending_.t_s - s.t_s);
           time_unit_known_ = true;
-          s.t_s *= time_unit_.to_s;
-          pending_.t_s *= time_unit_.to_s;
         }
+        if (time_unit_.name != "s" && std::abs(s.t_s * time_unit_.to_s) > 1e6) {
+          time_origin_raw_ = s.t_s;
+          time_unit_.note += fmt::format("{}log time counts from the first stamp ({:.17g} {})",
+                                         time_unit_.note.empty() ? "" : "; ", s.t_s, time_unit_.name);
+        }
+        s.t_s = (s.t_s - time_origin_raw_) * time_unit_.to_s;
+        pending_.t_s = (pending_.t_s - time_origin_raw_) * time_unit_.to_s;
+        time_ready_ = true;
         nominal_dt_ = pending_.t_s - s.t_s;
         if (!(nominal_dt_ > 0))
           fail(pending_.line, fmt::format("time {} s does not increase (previous row, line {}, has {} s)", pending_.t_s,

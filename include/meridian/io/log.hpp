@@ -95,7 +95,7 @@ struct LogColumns {
 };
 
 struct LogSample {
-  double t_s = 0;                      ///< time stamp as in the file (s)
+  double t_s = 0;                      ///< time stamp as in the file (s; an epoch in ms/us/ns from its first stamp)
   double t_mid_s = 0;                  ///< middle of the sample's interval (s)
   double dt_s = 0;                     ///< the sample's interval (s)
   std::array<double, 3> gyro_rad_s{};  ///< mean rate over the interval (only [0] for single-axis)
@@ -128,6 +128,8 @@ class LogReader {
   std::unique_ptr<ColumnSource> table_;
   TimeUnit time_unit_;
   bool time_unit_known_ = false;
+  double time_origin_raw_ = 0.0;  // an epoch stamp's first value (raw units), else 0
+  bool time_ready_ = false;       // unit and origin known: rows are converted as read
   LogColumns col_;
   std::vector<std::size_t> idx_;
   std::vector<double> vals_;
