@@ -14,6 +14,10 @@ endfunction()
 
 meridian_gtest(test_core test_frames.cpp test_scenario.cpp test_four_position.cpp test_text_table.cpp test_sweep.cpp test_reproduction.cpp test_design.cpp)
 meridian_gtest(test_allan test_allan_nbs14.cpp test_allan_stats.cpp test_allan_gyro.cpp test_allan_total.cpp)
+# Plots as people read them (the multi-channel Allan plot); skipped, saying so, without gnuplot.
+add_executable(test_plots test_plots.cpp)
+target_link_libraries(test_plots PRIVATE meridian::meridian GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_plots DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 
 # CLI tests run the real binary: tests/cli/expect.sh checks exit code, output and files.
 set(MERIDIAN_CLI $<TARGET_FILE:meridian_cli>)

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <iostream>
+#include <optional>
 
 #include "meridian/report/allan_report.hpp"
 #include "cli_checks.hpp"
@@ -11,6 +12,7 @@
 #include "field_flags.hpp"
 #include "meridian/allan/allan_request.hpp"
 #include "meridian/core/error.hpp"
+#include "meridian/core/units.hpp"
 #include "meridian/io/atomic_file.hpp"
 
 namespace meridian::cli {
@@ -19,7 +21,7 @@ namespace {
 
 struct AllanOpts {
   allan::AllanRequest req;
-  std::string plot, noise_block;
+  std::string plot, noise_block, plot_unit;
   bool json = false;
   FieldFlags flags;
 };
@@ -52,6 +54,12 @@ int run_allan(const AllanOpts& o) {
   allan::AllanRequest q = o.req;
   allan::AllanResult r;
   std::string block;
+  std::optional<allan::AllanUnits> plot_units;  // --plot-unit: checked before the analysis runs
+  if (!o.plot_unit.empty()) {
+    if (!units::unit_factor(units::UnitKind::rate, o.plot_unit))
+      throw Error(fmt::format("--plot-unit '{}': expected {}", o.plot_unit, units::unit_names(units::UnitKind::rate)));
+    plot_units = allan::allan_units("rate", o.plot_unit);
+  }
   try {
     Progress read_progress("reading"), analysis_progress("allan");
     q.read_progress = [&](long n) { read_progress.lines(n); };
@@ -63,7 +71,8 @@ int run_allan(const AllanOpts& o) {
   }
   const allan::GyroNoiseFit* fit = r.fit ? &*r.fit : nullptr;
   if (!o.noise_block.empty()) write_file_atomic(o.noise_block, block);
-  if (!o.plot.empty()) allan_plot(o.plot, r.analysis, r.units, fit, fmt::format("{}  ({})", q.file, q.estimators));
+  if (!o.plot.empty())
+    allan_plot(o.plot, r.analysis, plot_units.value_or(r.units), fit, fmt::format("{}  ({})", q.file, q.estimators));
   if (o.json)
     std::cout << allan_json(r.analysis, r.units, fit) << "\n";
   else
@@ -101,6 +110,8 @@ Runner register_allan(CLI::App& app) {
       ->check(in_range(0.01, 0.9999));
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_option("--plot", o->plot, "write a log-log plot with gnuplot (SVG, or PNG if FILE ends .png)");
+  cmd->add_option("--plot-unit", o->plot_unit,
+                  "unit of the plotted deviations: rad/s, deg/h, deg/s, arcsec/s or arcsec/h (default: --units)");
   cmd->add_option(f("--noise-block", "noise_block"), o->noise_block,
                   "write the fitted [gyro.noise] block (TOML) to this file");
   cmd->add_option("--gm-terms", o->req.gm_terms, "Gauss-Markov terms in the noise fit: 0 (default), 1 or 2");

@@ -16,12 +16,14 @@ Runner register_reproduce(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "reproduce", "Regenerate every number of the 1972 report (printed / own formula / exact) as Markdown with plots");
   struct Opts {
-    std::string output = "docs";
+    std::string output = "meridian-reproduction";
     bool no_plots = false;
     std::string format = "svg";
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("--output", o->output, "folder for reproduction.md and reproduction/*.svg (default: docs)");
+  cmd->add_option("--output", o->output,
+                  "folder for reproduction.md and reproduction/*.svg|png (default: ./meridian-reproduction; the "
+                  "repository's page is --output docs)");
   cmd->add_flag("--no-plots", o->no_plots, "write only the Markdown");
   cmd->add_option("--format", o->format, "plot format: svg (default, linked from the Markdown) or png")
       ->check(CLI::IsMember({"svg", "png"}));
@@ -34,8 +36,10 @@ Runner register_reproduce(CLI::App& app) {
       fs::create_directories(dir);
       write_reproduction_plots(dir.string(), d, o->format);
     }
-    std::cout << "wrote " << (fs::path(o->output) / "reproduction.md").string() << (o->no_plots ? "" : " and plots")
-              << "\n";
+    const fs::path out = fs::absolute(o->output).lexically_normal();
+    std::cout << "wrote " << (out / "reproduction.md").string();
+    if (!o->no_plots) std::cout << " and 4 plots in " << (out / "reproduction").string() << "/ (" << o->format << ")";
+    std::cout << "\n";
     return 0;
   };
 }

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <algorithm>
+#include <functional>
 
 #include "meridian/core/error.hpp"
 #include "meridian/io/atomic_file.hpp"
@@ -143,71 +145,304 @@ std::string allan_table(const allan::AllanAnalysis& a, const AllanUnits& u, cons
   return out;
 }
 
+namespace {
+
+// ---- plot ----
+
+// A rate unit as angle / time (deg/h = deg per h; m/s^2 = m/s per s), so that each IEEE Std 952
+// coefficient is labelled in the units a data sheet uses: N angle/√time, B rate, K rate/√time,
+// R rate/time, Q angle (arcsec for gyros, as in the table).
+struct RateUnitParts {
+  std::string rate, angle, time;
+  double time_s = 1.0;
+  bool accelerometer = false;
+};
+
+RateUnitParts rate_unit_parts(const std::string& rate_name) {
+  static const struct {
+    const char *name, *canonical, *angle, *time;
+    double time_s;
+    bool accel;
+  } known[] = {{"rad/s", "rad/s", "rad", "s", 1, false},        {"rad_s", "rad/s", "rad", "s", 1, false},
+               {"deg/h", "deg/h", "deg", "h", 3600, false},     {"deg_h", "deg/h", "deg", "h", 3600, false},
+               {"dph", "deg/h", "deg", "h", 3600, false},       {"deg/s", "deg/s", "deg", "s", 1, false},
+               {"arcsec/s", "arcsec/s", "arcsec", "s", 1, false}, {"arcsec/h", "arcsec/h", "arcsec", "h", 3600, false},
+               {"m/s^2", "m/s^2", "m/s", "s", 1, true},         {"m_s2", "m/s^2", "m/s", "s", 1, true},
+               {"mps2", "m/s^2", "m/s", "s", 1, true},          {"m/s²", "m/s^2", "m/s", "s", 1, true}};
+  for (const auto& k : known)
+    if (rate_name == k.name) return {k.canonical, k.angle, k.time, k.time_s, k.accel};
+  const auto slash = rate_name.rfind('/');
+  if (slash != std::string::npos && (rate_name.substr(slash) == "/s" || rate_name.substr(slash) == "/h"))
+    return {rate_name, rate_name.substr(0, slash), rate_name.substr(slash + 1), rate_name.back() == 'h' ? 3600.0 : 1.0,
+            false};
+  const bool accel = rate_name == "g" || rate_name == "mg" || rate_name == "ug";
+  return {rate_name, rate_name + "·s", "s", 1.0, accel};  // a unit without a time: its integral over seconds
+}
+
+// "rate/time" written as one power where the rate ends in that time: deg/h per h = deg/h².
+std::string per_time(const RateUnitParts& p) {
+  const std::string t = "/" + p.time;
+  if (p.rate.size() > t.size() && p.rate.compare(p.rate.size() - t.size(), t.size(), t) == 0) return p.rate + "^2";
+  if (p.rate.size() > 4 && p.rate.compare(p.rate.size() - 4, 4, "/s^2") == 0)
+    return p.rate.substr(0, p.rate.size() - 1) + "3";
+  return p.rate + t;
+}
+
+std::string value3(double v) { return fmt::format("{:#.3g}", v); }
+
+// One fitted IEEE Std 952 term: its Allan variance (SI) and its key label with value and unit.
+struct FitTerm {
+  std::string label;
+  std::function<double(double)> avar;
+};
+
+std::vector<FitTerm> fit_terms(const allan::GyroNoiseFit& f, const AllanUnits& u) {
+  namespace un = units;
+  const RateUnitParts p = rate_unit_parts(u.rate_name);
+  const double r = u.rate, t = p.time_s, sqrt_t = std::sqrt(t);
+  const bool gyro = !p.accelerometer;
+  std::vector<FitTerm> out;
+  if (f.quantization_rad > 0) {
+    const double q = f.quantization_rad;
+    const std::string value = gyro && un::unit_factor(un::UnitKind::angle, p.angle)
+                                  ? value3(q / un::arcsec) + " arcsec"
+                                  : value3(q / (r * t)) + " " + unit_label(p.angle);
+    out.push_back({"quantisation Q = " + value, [q](double tau) { return 3 * q * q / (tau * tau); }});
+  }
+  if (f.arw_rad_sqrt_s > 0) {
+    const double n = f.arw_rad_sqrt_s;
+    out.push_back({fmt::format("{} random walk N = {} {}/√{}", gyro ? "angle" : "velocity", value3(n / (r * sqrt_t)),
+                               unit_label(p.angle), p.time),
+                   [n](double tau) { return n * n / tau; }});
+  }
+  if (f.bias_instability_rad_s > 0) {
+    const double b = f.bias_instability_rad_s;
+    out.push_back({fmt::format("bias instability B = {} {}", value3(b / r), unit_label(p.rate)),
+                   [b](double) { return 2 * std::numbers::ln2 / std::numbers::pi * b * b; }});
+  }
+  if (f.rrw_rad_s32 > 0) {
+    const double k = f.rrw_rad_s32;
+    out.push_back({fmt::format("{} random walk K = {} {}/√{}", gyro ? "rate" : "acceleration", value3(k / r * sqrt_t),
+                               unit_label(p.rate), p.time),
+                   [k](double tau) { return k * k * tau / 3; }});
+  }
+  if (f.rate_ramp_rad_s2 > 0) {
+    const double rr = f.rate_ramp_rad_s2;
+    out.push_back({fmt::format("{} ramp R = {} {}", gyro ? "rate" : "acceleration", value3(rr / r * t),
+                               unit_label(per_time(p))),
+                   [rr](double tau) { return rr * rr * tau * tau / 2; }});
+  }
+  for (const auto& g : f.gauss_markov) {
+    const double q = g.psd_rad2_s3, k = g.correlation_time_s;
+    // Stationary sigma of a first-order Gauss-Markov process driven by white noise of PSD q: sqrt(q k / 2).
+    out.push_back({fmt::format("Gauss–Markov σ = {} {}, correlation time {} s", value3(std::sqrt(q * k / 2) / r),
+                               unit_label(p.rate), value3(k)),
+                   [q, k](double tau) { return allan::gauss_markov_avar(tau, q, k); }});
+  }
+  return out;
+}
+
+// A term is worth a line when it carries 1 % of the fitted variance somewhere in the fit's range.
+bool significant(const FitTerm& term, const allan::GyroNoiseFit& f) {
+  const double lo = std::log10(f.tau_min_s), hi = std::log10(std::max(f.tau_max_s, f.tau_min_s));
+  for (int i = 0; i <= 60; ++i) {
+    const double tau = std::pow(10.0, lo + (hi - lo) * i / 60.0);
+    const double total = f.avar(tau);
+    if (total > 0 && term.avar(tau) >= 0.01 * total) return true;
+  }
+  return false;
+}
+
+struct DrawnPoint {
+  double tau, dev, lo, hi;
+};
+
+// The points of one curve in plot units, thinned to at most `per_decade` per decade (a point is
+// kept when it lies at least 1/per_decade decade beyond the last kept one; the last always).
+std::vector<DrawnPoint> curve_points(const allan::AllanAnalysis& a, const allan::EstimatorCurve& c, double unit,
+                                     std::size_t per_decade, std::size_t& total) {
+  std::vector<DrawnPoint> all;
+  for (std::size_t k = 0; k < a.m.size(); ++k)
+    if (c.deviation[k] && std::isfinite(*c.deviation[k])) {
+      const double d = *c.deviation[k] / unit;  // no interval (no EDF): a bar of zero length
+      const double lo = c.lo[k] && std::isfinite(*c.lo[k]) ? *c.lo[k] / unit : d;
+      const double hi = c.hi[k] && std::isfinite(*c.hi[k]) ? *c.hi[k] / unit : d;
+      all.push_back({tau_of(a, c, k), d, lo, hi});
+    }
+  total = all.size();
+  if (per_decade == 0 || all.size() < 3) return all;
+  const double step = 1.0 / static_cast<double>(per_decade);
+  std::vector<DrawnPoint> kept{all.front()};
+  for (std::size_t k = 1; k + 1 < all.size(); ++k)
+    if (std::log10(all[k].tau / kept.back().tau) >= step * (1 - 1e-9)) kept.push_back(all[k]);
+  kept.push_back(all.back());
+  return kept;
+}
+
+std::string deviation_name(const std::vector<AllanPlotChannel>& channels) {
+  using E = Estimator;
+  bool allan = true, modified = true, hadamard = true;
+  for (const auto& ch : channels)
+    for (const auto& c : ch.analysis.curves) {
+      if (allan::is_angle_statistic(c.estimator)) continue;
+      allan &= c.estimator == E::adev || c.estimator == E::oadev;
+      modified &= c.estimator == E::mdev;
+      hadamard &= c.estimator == E::hdev || c.estimator == E::ohdev;
+    }
+  return allan ? "Allan deviation" : modified ? "modified Allan deviation" : hadamard ? "Hadamard deviation" : "deviation";
+}
+
+std::string thousands(std::size_t n) {
+  std::string s = std::to_string(n);
+  for (int p = static_cast<int>(s.size()) - 3; p > 0; p -= 3) s.insert(static_cast<std::size_t>(p), " ");
+  return s;
+}
+
+}  // namespace
+
+void allan_plot_channels(const std::string& path, const std::vector<AllanPlotChannel>& channels,
+                         const std::string& title, const AllanPlotOptions& options) {
+  using FitLines = AllanPlotOptions::FitLines;
+  if (channels.empty()) throw Error(path + ": nothing to plot (no channel)");
+  if (channels.size() > 6) throw Error(fmt::format("{}: {} channels on one plot; at most 6", path, channels.size()));
+  const std::string unit = channels.front().units.rate_name;
+  for (const auto& ch : channels)
+    if (rate_unit_parts(ch.units.rate_name).rate != rate_unit_parts(unit).rate)
+      throw Error(fmt::format("{}: channels in {} and {} cannot share an axis", path, unit, ch.units.rate_name));
+  const bool multi = channels.size() > 1;
+  // A triad: x, y, z in three colours, point types and dash types.
+  static constexpr int kChannelDash[] = {1, 2, 4, 5, 3, 6};
+  static constexpr int kChannelPoint[] = {7, 5, 9, 13, 11, 15};
+  std::string s, plots, notes;
+  double ymin = 1e300, ymax = 0, xmin = 1e300, xmax = 0;
+  std::size_t drawn = 0, total = 0;
+  int block = 0;
+  bool band_shown = false;  // a shared key entry for the bands of several channels
+  auto add = [&plots](const std::string& p) { plots += (plots.empty() ? "" : ", ") + p; };
+  for (std::size_t ci = 0; ci < channels.size(); ++ci) {
+    const AllanPlotChannel& ch = channels[ci];
+    std::size_t ei = 0, n_rate = 0;
+    for (const auto& c : ch.analysis.curves) n_rate += !allan::is_angle_statistic(c.estimator);
+    if (n_rate == 0)
+      throw Error(fmt::format("--plot: nothing to plot{} (TDEV, TTOT, MTIE and TIE rms are angles; add a rate estimator)",
+                              ch.label.empty() ? "" : " for " + ch.label));
+    for (const auto& c : ch.analysis.curves) {
+      if (allan::is_angle_statistic(c.estimator)) continue;  // an angle, not on the rate axis
+      std::size_t n_all = 0;
+      const std::vector<DrawnPoint> pts = curve_points(ch.analysis, c, ch.units.rate, options.tau_per_decade, n_all);
+      drawn += pts.size();
+      total += n_all;
+      if (pts.empty()) continue;
+      s += fmt::format("$d{} << EOD\n", block);
+      for (const auto& p : pts) {
+        s += fmt::format("{:.9g} {:.9g} {:.9g} {:.9g}\n", p.tau, p.dev, p.lo, p.hi);
+        ymin = std::min(ymin, p.lo);
+        ymax = std::max(ymax, p.hi);
+        xmin = std::min(xmin, p.tau);
+        xmax = std::max(xmax, p.tau);
+      }
+      s += "EOD\n";
+      const std::string name(allan::estimator_name(c.estimator));
+      const std::string key = multi ? ch.label + (n_rate > 1 ? " " + name : "") : name;
+      const std::string colour = gp_colour(series_colour(multi ? ci : ei));
+      const int dash = multi ? kChannelDash[ci] : 1;
+      const int point = multi ? kChannelPoint[ci] : kChannelPoint[ei % 6];
+      const bool band = pts.size() > 40 || multi;
+      const std::string interval = fmt::format("{:.3g} % interval", 100 * ch.analysis.confidence);
+      if (band) {  // one band per curve; a triad's bands share one key entry (below)
+        add(fmt::format("$d{} using 1:3:4 with filledcurves fc {} fs transparent solid 0.2 noborder {}", block, colour,
+                        multi ? "notitle" : "title " + gp_text(key + ", " + interval)));
+        if (multi)
+          add(fmt::format("$d{} using 1:2 with linespoints lw 2 lc {} dt {} pt {} ps 0.9 pi {} title {}", block, colour,
+                          dash, point, std::max<std::size_t>(1, pts.size() / 12), gp_text(key)));
+        else
+          add(fmt::format("$d{} using 1:2 with lines lw 2 lc {} title {}", block, colour, gp_text(key)));
+        band_shown = multi;
+      } else {
+        add(fmt::format("$d{0} using 1:2:3:4 with yerrorbars lw 1.5 lc {1} pt {2} ps 0.8 title {3}, $d{0} using 1:2 "
+                        "with lines lw 2 lc {1} dt {4} notitle",
+                        block, colour, point, gp_text(key + " (" + interval + ")"), dash));
+      }
+      ++block;
+      ++ei;
+    }
+  }
+  if (plots.empty()) throw Error("--plot: nothing to plot (no deviation has a value)");
+  if (band_shown)
+    add(fmt::format("keyentry with filledcurves fc rgb '#999999' fs transparent solid 0.35 noborder title {}",
+                    gp_text(fmt::format("shaded: {:.3g} % confidence interval", 100 * channels.front().analysis.confidence))));
+  // Fit lines, sampled 50 per decade over the plotted tau (they do not set the y range).
+  const double lx0 = std::log10(xmin / 1.5), lx1 = std::log10(xmax * 1.5);
+  const int n_fit = std::max(2, static_cast<int>(std::ceil((lx1 - lx0) * 50)));
+  auto fit_block = [&](const std::function<double(double)>& avar, double unit_rate) {
+    s += fmt::format("$f{} << EOD\n", block);
+    for (int i = 0; i <= n_fit; ++i) {
+      const double tau = std::pow(10.0, lx0 + (lx1 - lx0) * i / n_fit), v = avar(tau);
+      if (v > 0 && std::isfinite(v)) s += fmt::format("{:.9g} {:.9g}\n", tau, std::sqrt(v) / unit_rate);
+    }
+    s += "EOD\n";
+    return fmt::format("$f{}", block++);
+  };
+  std::vector<std::string> hidden;
+  static constexpr PlotColour kTermColour[] = {PlotColour::vermillion, PlotColour::green, PlotColour::purple,
+                                               PlotColour::sky, PlotColour::orange};
+  static constexpr int kTermDash[] = {2, 4, 5, 3, 6};
+  for (std::size_t ci = 0; ci < channels.size() && options.fit_lines != FitLines::none; ++ci) {
+    const AllanPlotChannel& ch = channels[ci];
+    if (!ch.fit) continue;
+    const allan::GyroNoiseFit& f = *ch.fit;
+    const std::string prefix = multi ? ch.label + " " : "";
+    if (options.fit_lines == FitLines::terms) {
+      int k = 0;
+      for (const FitTerm& t : fit_terms(f, ch.units)) {
+        if (!significant(t, f)) {
+          hidden.push_back(prefix + t.label);
+          continue;
+        }
+        const std::string colour = gp_colour(multi ? series_colour(ci) : kTermColour[k % 5]);
+        add(fmt::format("{} using 1:2 with lines lw 2 lc {} dt {} title {}", fit_block(t.avar, ch.units.rate), colour,
+                        kTermDash[k % 5], gp_text(prefix + t.label)));
+        ++k;
+      }
+    }
+    const std::string model = fit_block([&f](double tau) { return f.avar(tau); }, ch.units.rate);
+    const std::string fit_key = fmt::format("{}IEEE 952 fit{} (τ {:.4g} s – {:.4g} s)", prefix,
+                                            multi ? "" : ": sum of the terms", f.tau_min_s, f.tau_max_s);
+    if (multi)
+      add(fmt::format("{} using 1:2 with lines lw 1.2 lc {} dt 3 title {}", model, gp_colour(series_colour(ci)),
+                      gp_text(fit_key)));
+    else
+      add(fmt::format("{} using 1:2 with lines lw 2.5 lc {} title {}", model, gp_colour(PlotColour::black),
+                      gp_text(fit_key)));
+  }
+  if (drawn < total)
+    notes += fmt::format("τ drawn: {} of {} (at most {} per decade, log-spaced); the table and --json hold every τ",
+                         thousands(drawn), thousands(total), options.tau_per_decade);
+  if (!hidden.empty()) {
+    std::string h;
+    for (const auto& x : hidden) h += (h.empty() ? "" : "; ") + x;
+    notes += std::string(notes.empty() ? "" : "\n") + "not drawn (below 1 % of the fitted variance): " + h;
+  }
+  const std::string pretty_unit = unit_label(rate_unit_parts(unit).rate);
+  s += "set logscale xy\nset format x '10^{%T}'\nset format y '10^{%T}'\nset grid xtics ytics mxtics mytics\n";
+  // The key outside on the right, where no curve runs; the graph keeps a fixed width.
+  s += "set key at screen 0.67, screen 0.93 left top Left reverse spacing 1.25\nset lmargin at screen 0.08\n"
+       "set rmargin at screen 0.64\n";
+  s += "set xlabel " + gp_text("averaging time τ (s)") + "\n";
+  s += "set ylabel " + gp_text(fmt::format("{} ({})", deviation_name(channels), pretty_unit)) + "\n";
+  s += "set title " + gp_text(title) + "\n";
+  s += fmt::format("set xrange [{:.6g}:{:.6g}]\n", xmin / 1.5, xmax * 1.5);
+  if (ymax > 0) s += fmt::format("set yrange [{:.6g}:{:.6g}]\n", ymin / 3, ymax * 3);
+  if (!notes.empty()) s += "set bmargin 5\nset label 100 " + gp_text(notes) + " at screen 0.01, screen 0.03 font ',10'\n";
+  s += "plot " + plots + "\n";
+  run_gnuplot(path, {1250, 720}, s);
+}
+
 void allan_plot(const std::string& path, const allan::AllanAnalysis& a, const AllanUnits& u,
                 const allan::GyroNoiseFit* fit, const std::string& title) {
-  std::string s;
-  s += "set logscale xy\nset format x '10^{%T}'\nset format y '10^{%T}'\nset grid xtics ytics mxtics mytics\n";
-  s += "set key outside right top\nset xlabel 'averaging time τ (s)'\n";
-  s += fmt::format("set ylabel {} noenhanced\n", gp_quote(fmt::format("deviation ({})", u.rate_name)));
-  s += fmt::format("set title {} noenhanced\n", gp_quote(title));
-  // y range from the plotted points and their intervals, so that the noise lines do not stretch it.
-  double ymin = 1e300, ymax = 0;
-  for (const auto& c : a.curves)
-    if (!allan::is_angle_statistic(c.estimator))
-      for (std::size_t k = 0; k < a.m.size(); ++k)
-        if (c.deviation[k]) {
-          ymin = std::min(ymin, (c.lo[k] && std::isfinite(*c.lo[k]) ? *c.lo[k] : *c.deviation[k]) / u.rate);
-          ymax = std::max(ymax, (c.hi[k] && std::isfinite(*c.hi[k]) ? *c.hi[k] : *c.deviation[k]) / u.rate);
-        }
-  if (ymax > 0) s += fmt::format("set yrange [{:.6g}:{:.6g}]\n", ymin / 3, ymax * 3);
-  std::string plots;
-  int idx = 0;
-  for (const auto& c : a.curves) {
-    if (allan::is_angle_statistic(c.estimator)) continue;  // an angle, not on the rate axis
-    s += fmt::format("$d{} << EOD\n", idx);
-    for (std::size_t k = 0; k < a.m.size(); ++k)
-      if (c.deviation[k]) {
-        const double d = *c.deviation[k] / u.rate;  // no interval (no EDF): a bar of zero length
-        s += fmt::format("{:.9g} {:.9g} {:.9g} {:.9g}\n", tau_of(a, c, k), d, c.lo[k] ? *c.lo[k] / u.rate : d,
-                         c.hi[k] ? *c.hi[k] / u.rate : d);
-      }
-    s += "EOD\n";
-    const std::string name(allan::estimator_name(c.estimator));
-    plots += fmt::format(
-        "{0}$d{1} using 1:2:3:4 with yerrorbars pt 7 ps 0.5 lc {3} title {2}, $d{1} using 1:2 with lines notitle lc "
-        "{3}",
-        plots.empty() ? "" : ", ", idx, gp_quote(name), idx + 1);
-    ++idx;
-  }
-  if (plots.empty())  // before the fit lines, which would otherwise start the list with a comma
-    throw Error("--plot: nothing to plot (TDEV, TTOT, MTIE and TIE rms are angles; add a rate estimator)");
-  if (fit) {
-    const double r = u.rate;
-    auto line = [&](const std::string& expr, const std::string& label) {
-      plots += fmt::format(", {} with lines dt 2 lw 1.5 title '{}'", expr, label);
-    };
-    if (fit->quantization_rad > 0) line(fmt::format("sqrt(3)*{:.9g}/x", fit->quantization_rad / r), "quantization");
-    if (fit->arw_rad_sqrt_s > 0) line(fmt::format("{:.9g}/sqrt(x)", fit->arw_rad_sqrt_s / r), "angle random walk");
-    if (fit->bias_instability_rad_s > 0)
-      line(fmt::format("{:.9g}", std::sqrt(2 * std::numbers::ln2 / std::numbers::pi) * fit->bias_instability_rad_s / r),
-           "bias instability");
-    if (fit->rrw_rad_s32 > 0) line(fmt::format("{:.9g}*sqrt(x/3)", fit->rrw_rad_s32 / r), "rate random walk");
-    if (fit->rate_ramp_rad_s2 > 0) line(fmt::format("{:.9g}*x/sqrt(2)", fit->rate_ramp_rad_s2 / r), "rate ramp");
-    int g = 0;
-    for (const auto& t : fit->gauss_markov) {
-      // Gauss-Markov Allan deviation, as in gyro_allan.cpp (closed form; fine at plotted tau).
-      const double q = t.psd_rad2_s3 / (r * r), k = t.correlation_time_s;
-      line(fmt::format("sqrt({0:.9g}*{1:.9g}**2/x*(1-{1:.9g}/(2*x)*(3-4*exp(-x/{1:.9g})+exp(-2*x/{1:.9g}))))", q, k),
-           fmt::format("Gauss-Markov {}", ++g));
-    }
-    // Total model: sample the fitted Allan variance on the analysis tau.
-    s += "$model << EOD\n";
-    for (double tau : a.tau_s) s += fmt::format("{:.9g} {:.9g}\n", tau, std::sqrt(fit->avar(tau)) / r);
-    s += "EOD\n";
-    plots += ", $model using 1:2 with lines lw 2 lc rgb 'black' title 'fitted model'";
-  }
-  s += "plot " + plots + "\n";
-  run_gnuplot(path, "size 1000,700 enhanced font 'sans,11'", s);
+  AllanPlotOptions o;
+  o.fit_lines = AllanPlotOptions::FitLines::terms;
+  allan_plot_channels(path, {{"", a, u, fit}}, title, o);
 }
 
 }  // namespace meridian::inline report

@@ -1,6 +1,9 @@
 #include "meridian/report/budget_sweep.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 #include <fmt/format.h>
 
 #include "meridian/io/atomic_file.hpp"
@@ -84,26 +87,98 @@ void write_sweep_csv(const std::string& path, const BudgetSweep& s) {
   f.commit();
 }
 
+namespace {
+
+// A scenario key as an axis label: its last part in words, its unit suffix as "(unit)":
+// site.latitude_deg → "latitude (deg)", schedule.dwell_s → "dwell (s)",
+// gyro.noise.white.arw_dpsh → "white: arw (deg/√h)". Longest suffix first.
+std::string key_axis_label(const std::string& key) {
+  static const std::pair<const char*, const char*> suffixes[] = {
+      {"_arcmin2_per_h3", "arcmin²/h³"},
+      {"_dph_per_sqrt_h", "deg/h/√h"},
+      {"_meru_per_g", "meru/g"},
+      {"_arcsec_per_h", "″/h"},
+      {"_m_s_sqrt_h", "m/s/√h"},
+      {"_dph_per_h", "deg/h²"},
+      {"_per_sqrt_h", "/√h"},
+      {"_arcsec", "arcsec"},
+      {"_hours", "h"},
+      {"_m_s2", "m/s²"},
+      {"_meru", "meru"},
+      {"_dpsh", "deg/√h"},
+      {"_ppm", "ppm"},
+      {"_deg", "deg"},
+      {"_dph", "deg/h"},
+      {"_hz", "Hz"},
+      {"_ug", "µg"},
+      {"_s", "s"},
+      {"_m", "m"},
+      {"_h", "h"},
+  };
+  const auto dot = key.rfind('.');
+  std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);
+  std::string unit;
+  for (const auto& [suffix, name] : suffixes) {
+    const std::string sfx(suffix);
+    if (leaf.size() > sfx.size() && leaf.compare(leaf.size() - sfx.size(), sfx.size(), sfx) == 0) {
+      leaf.resize(leaf.size() - sfx.size());
+      unit = name;
+      break;
+    }
+  }
+  std::replace(leaf.begin(), leaf.end(), '_', ' ');
+  // A noise key names its component: gyro.noise.white.arw_dpsh → "white: arw".
+  std::string table = dot == std::string::npos ? "" : key.substr(0, dot);
+  if (table.rfind("gyro.noise.", 0) == 0) {
+    table = table.substr(table.rfind('.') + 1);
+    std::replace(table.begin(), table.end(), '_', ' ');
+    leaf = table + ": " + leaf;
+  }
+  return unit.empty() ? leaf : leaf + " (" + unit + ")";
+}
+
+// A budget term as people name it (design/error_budget.hpp names: e1..e5 and the noise components).
+std::string term_label(const BudgetTerm& t) {
+  static const std::pair<const char*, const char*> names[] = {{"e1", "e1 East tilt rate"},
+                                                              {"e3", "e3 North tilt"},
+                                                              {"e4", "e4 polar motion"},
+                                                              {"e5", "e5 latitude used"},
+                                                              {"deterministic", "deterministic (noise-free)"},
+                                                              {"white", "white noise (ARW)"},
+                                                              {"gauss_markov", "Gauss–Markov drift"},
+                                                              {"rate_random_walk", "rate random walk"},
+                                                              {"bias_instability", "bias instability"},
+                                                              {"quantization", "quantisation"},
+                                                              {"turn_on_bias", "turn-on bias"},
+                                                              {"scale_factor", "scale factor"}};
+  const std::string base = t.name.substr(0, t.name.find('['));
+  std::string label = t.name;
+  for (const auto& [n, l] : names)
+    if (base == n) label = l + t.name.substr(base.size());
+  std::replace(label.begin(), label.end(), '_', ' ');
+  return label + (t.random ? " (1σ)" : "");
+}
+
+}  // namespace
+
 void write_sweep_plot(const std::string& path, const BudgetSweep& s) {
-  PlotSpec spec{fmt::format("Error budget against {}", s.resolved_key),
-                s.resolved_key,
-                "|error| or 1σ (arcsec)",
-                "",
-                false,
-                true,
-                {},
-                {"set key outside right top"}};
-  spec.width = 1100;
   if (s.budgets.empty()) return;
+  const std::string xlabel = key_axis_label(s.resolved_key);
+  PlotSpec spec;
+  spec.title = fmt::format("Azimuth error budget against {}", xlabel.substr(0, xlabel.find(" (")));
+  spec.xlabel = xlabel;
+  spec.ylabel = "|error| or 1σ (arcsec)";
+  spec.logy = true;
+  spec.size = {1100, 650};
+  spec.extra = {"set key at screen 0.69, screen 0.9 left top Left reverse spacing 1.25",
+                "set lmargin at screen 0.08\nset rmargin at screen 0.66"};
   const std::size_t n = s.budgets.front().terms.size();
+  std::vector<std::string> zero, gaps;
   for (std::size_t k = 0; k < n; ++k) {
-    PlotSeries ps{s.budgets.front().terms[k].name + (s.budgets.front().terms[k].random ? " (1σ)" : ""),
-                  {},
-                  {},
-                  {},
-                  {},
-                  "linespoints",
-                  1};
+    const BudgetTerm& term = s.budgets.front().terms[k];
+    PlotSeries ps;
+    ps.title = term_label(term);
+    ps.dash_type = term.random ? 2 : 1;  // random terms (1σ) dashed, deterministic ones solid
     for (std::size_t i = 0; i < s.values.size(); ++i) {
       const double v = std::abs(s.budgets[i].terms[k].value_rad) / u::arcsec;
       if (v > 0) {  // log axis: zero terms are left out
@@ -111,14 +186,35 @@ void write_sweep_plot(const std::string& path, const BudgetSweep& s) {
         ps.y.push_back(v);
       }
     }
-    if (!ps.x.empty()) spec.series.push_back(ps);
+    if (ps.x.empty())
+      zero.push_back(term_label(term));
+    else {
+      if (ps.x.size() < s.values.size()) gaps.push_back(term_label(term));
+      ps.colour = series_colour(spec.series.size() % 6);  // black is the total's
+      spec.series.push_back(ps);
+    }
   }
-  PlotSeries total{"total RSS", {}, {}, {}, {}, "lines", 1};
+  PlotSeries total;
+  total.title = "total RSS";
+  total.style = "lines";
+  total.colour = PlotColour::black;
+  total.line_width = 4;
   for (std::size_t i = 0; i < s.values.size(); ++i) {
     total.x.push_back(s.values[i]);
     total.y.push_back(s.budgets[i].total_rss_rad / u::arcsec);
   }
   spec.series.push_back(total);
+  std::string note;
+  auto list = [](const std::vector<std::string>& v) {
+    std::string o;
+    for (const auto& x : v) o += (o.empty() ? "" : ", ") + x;
+    return o;
+  };
+  if (!zero.empty()) note = "zero over the sweep (not drawn on the log axis): " + list(zero);
+  if (!gaps.empty()) note += (note.empty() ? "" : "; ") + std::string("zero at some values (gaps): ") + list(gaps);
+  if (!note.empty())
+    spec.extra.insert(spec.extra.end(), {"set bmargin 6", "set label 100 " + gp_text(note) +
+                                                              " at screen 0.01, screen 0.03 font ',11'"});
   write_plot(path, spec);
 }
 

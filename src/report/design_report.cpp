@@ -176,31 +176,81 @@ std::string design_table(const Scenario& sc, const DesignResult& r, const Design
 void design_plot(const std::string& path, const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
                  const std::string& estimator) {
   const double target_arcsec = r.target_rad / u::arcsec;
-  PlotSpec spec{fmt::format("Azimuth 1σ against sequence length ({}, latitude {:.1f}°)", estimator,
-                            sc.site.latitude_rad / u::deg),
-                "total time (s)",
-                "azimuth 1σ (arcsec)",
-                "",
-                true,
-                true,
-                {},
-                {"set key top right", fmt::format("set xrange [{}:{}]", opt.min_total_s, opt.max_total_s)}};
+  PlotSpec spec;
+  spec.title = fmt::format("Azimuth 1σ against sequence length ({}, latitude {:.1f}°)", estimator,
+                           sc.site.latitude_rad / u::deg);
+  spec.xlabel = "total time (s)";
+  spec.ylabel = "azimuth 1σ (arcsec)";
+  spec.logx = spec.logy = true;
+  spec.size = {1250, 650};
+  // The key outside the graph, where it covers no curve.
+  spec.extra = {"set key at screen 0.63, screen 0.9 left top Left reverse spacing 1.25",
+                "set lmargin at screen 0.08\nset rmargin at screen 0.6",
+                fmt::format("set xrange [{}:{}]", opt.min_total_s, opt.max_total_s)};
+  // One colour per family, the same in every design plot.
+  auto family_colour = [](ScheduleFamily f) {
+    switch (f) {
+      case ScheduleFamily::two_position:
+        return PlotColour::blue;
+      case ScheduleFamily::four_position:
+        return PlotColour::vermillion;
+      case ScheduleFamily::eight_position:
+        return PlotColour::green;
+      case ScheduleFamily::carousel:
+        break;
+    }
+    return PlotColour::purple;
+  };
   for (const auto& c : r.curves) {
-    PlotSeries s{c.empty() ? "" : to_string(c.front().family), {}, {}, {}, {}, "lines", 1};
+    if (c.empty()) continue;
+    PlotSeries s;
+    s.title = to_string(c.front().family);
+    s.style = "lines";
+    s.colour = family_colour(c.front().family);
     for (const auto& p : c) {
       s.x.push_back(p.total_s);
       s.y.push_back(p.sigma_rad / u::arcsec);
     }
     spec.series.push_back(s);
   }
-  PlotSeries t{fmt::format("target {:g}″", target_arcsec),
-               {opt.min_total_s, opt.max_total_s},
-               {target_arcsec, target_arcsec},
-               {},
-               {},
-               "lines",
-               1};
+  PlotSeries t;
+  t.title = fmt::format("target {:g}″", target_arcsec);
+  t.x = {opt.min_total_s, opt.max_total_s};
+  t.y = {target_arcsec, target_arcsec};
+  t.style = "lines";
+  t.colour = PlotColour::black;
+  t.dash_type = 2;
   spec.series.push_back(t);
+  const ScheduleEvaluation& own = r.scenario_schedule;
+  if (own.total_s >= opt.min_total_s && own.total_s <= opt.max_total_s && own.sigma_rad > 0) {
+    PlotSeries o;
+    o.title = fmt::format("the scenario's own: {}, {:.0f} s, {:.3g}″", own.description, own.total_s,
+                          own.sigma_rad / u::arcsec);
+    o.x = {own.total_s};
+    o.y = {own.sigma_rad / u::arcsec};
+    o.style = "points pt 2 ps 2.5";
+    o.colour = PlotColour::black;
+    spec.series.push_back(o);
+  }
+  if (r.best) {
+    const DesignPoint& b = *r.best;
+    PlotSeries m;
+    m.title = fmt::format("{}: {} — {:.0f} s, {:.3g}″", opt.total_s ? "lowest 1σ at this length" : "chosen",
+                          describe(b, sc.schedule.slew_s), b.total_s, b.sigma_rad / u::arcsec);
+    m.x = {b.total_s};
+    m.y = {b.sigma_rad / u::arcsec};
+    m.style = "points pt 6 ps 3";
+    m.colour = PlotColour::black;
+    m.line_width = 2.5;
+    spec.series.push_back(m);
+    // Below and left of the marker, where the falling curves leave room.
+    spec.extra.push_back(fmt::format("set label 1 {} at {:.9g}, {:.9g} right offset -1.5,-1.5 font ',12'",
+                                     gp_text(fmt::format("chosen: {}, {:.0f} s", to_string(b.family), b.total_s)),
+                                     b.total_s, b.sigma_rad / u::arcsec));
+  } else {
+    spec.extra.push_back("set label 1 " + gp_text("no schedule meets the target") +
+                         " at graph 0.5, graph 0.9 center font ',13'");
+  }
   write_plot(path, spec);
 }
 

@@ -34,6 +34,48 @@ std::string gp_quote(std::string_view text) {
   return o + "'";
 }
 
+std::string gp_text(std::string_view text) { return gp_quote(text) + " noenhanced"; }
+
+namespace {
+// Okabe & Ito (2008), https://jfly.uni-koeln.de/color/ (in PlotColour's order). The house font: a
+// generic family every SVG viewer and fontconfig resolve (DejaVu Sans on Debian: it has τ σ √ ² ″).
+constexpr const char* kPalette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"};
+constexpr std::size_t kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
+constexpr const char* kFont = "sans-serif,12";
+// Point types that stay apart in black and white: filled circle, square, triangle, diamond, ...
+constexpr int kPointType[] = {7, 5, 9, 13, 11, 15, 6};
+
+std::string house_style() {
+  std::string s;
+  for (std::size_t k = 0; k < kPaletteSize; ++k)
+    s += fmt::format("set linetype {} lc rgb '{}' lw 2 pt {} ps 0.8 dt 1\n", k + 1, kPalette[k], kPointType[k]);
+  s += fmt::format("set linetype cycle {}\n", kPaletteSize);
+  s += "set border lw 1 lc rgb '#000000'\nset grid back lc rgb '#d9d9d9' lw 1 dt 1\nunset grid\n";
+  s += "set key noenhanced\nset samples 400\n";
+  return s;
+}
+}  // namespace
+
+std::string gp_colour(PlotColour c) { return fmt::format("rgb '{}'", kPalette[static_cast<std::size_t>(c)]); }
+
+PlotColour series_colour(std::size_t k) { return static_cast<PlotColour>(k % kPaletteSize); }
+
+std::string unit_label(std::string_view unit) {
+  std::string o(unit);
+  auto replace = [&o](std::string_view from, std::string_view to) {
+    for (std::size_t p = o.find(from); p != std::string::npos; p = o.find(from, p + to.size()))
+      o.replace(p, from.size(), to);
+  };
+  replace("sqrt(", "√(");
+  for (const char* t : {"s", "h", "Hz"}) replace(fmt::format("√({})", t), fmt::format("√{}", t));
+  replace("^2", "²");
+  replace("^3", "³");
+  replace("^1.5", "^(3/2)");
+  return o;
+}
+
+std::string aligned_panel_margins() { return "set lmargin at screen 0.11\nset rmargin at screen 0.74\n"; }
+
 namespace {
 
 // A private folder (mode 0700, from mkdtemp) removed with everything in it when the job ends.
@@ -106,7 +148,7 @@ std::string read_all(const fs::path& p) {
 
 }  // namespace
 
-void run_gnuplot(const std::string& out_path, std::string_view terminal_options, std::string_view script,
+void run_gnuplot(const std::string& out_path, PlotSize size, std::string_view script,
                  const std::vector<GnuplotData>& data) {
   const std::string ext = fs::path(out_path).extension().string();
   if (ext != ".svg" && ext != ".png") throw Error(out_path + ": plot file must end in .svg or .png");
@@ -118,9 +160,10 @@ void run_gnuplot(const std::string& out_path, std::string_view terminal_options,
     write_plain(dir.path() / d.name, d.content);
   }
   const std::string out_name = "out" + ext;
-  std::string gp =
-      fmt::format("set terminal {} {}{}\nset output '{}'\nset encoding utf8\n", ext == ".svg" ? "svg" : "pngcairo",
-                  terminal_options, ext == ".svg" ? " dynamic background '#ffffff'" : "", out_name);
+  std::string gp = fmt::format("set terminal {} size {},{} enhanced font '{}'{}\nset output '{}'\nset encoding utf8\n",
+                               ext == ".svg" ? "svg" : "pngcairo", size.width, size.height, kFont,
+                               ext == ".svg" ? " dynamic background '#ffffff'" : "", out_name);
+  gp += house_style();
   gp += script;
   gp += "\nset output\n";
   for (const char* fixed : {"plot.gp", "gnuplot.log", "out.svg", "out.png"}) dir.track(fixed);
@@ -139,14 +182,14 @@ namespace {
 
 std::string panel_script(const PlotSpec& spec, int index, std::vector<GnuplotData>& data) {
   std::string gp;
-  gp += "set title " + gp_quote(spec.title) + "\n";
-  gp += "set xlabel " + gp_quote(spec.xlabel) + "\nset ylabel " + gp_quote(spec.ylabel) + "\n";
+  gp += "set title " + gp_text(spec.title) + "\n";
+  gp += "set xlabel " + gp_text(spec.xlabel) + "\nset ylabel " + gp_text(spec.ylabel) + "\n";
   gp += spec.logx ? "set logscale x\n" : "unset logscale x\n";
   gp += spec.logy ? "set logscale y\n" : "unset logscale y\n";
   gp += "set grid\nset key top left\nunset y2tics\nunset y2label\n";
   bool y2 = false;
   for (const auto& s : spec.series) y2 |= s.axis == 2;
-  if (y2) gp += "set y2tics\nset ytics nomirror\nset y2label " + gp_quote(spec.y2label) + "\n";
+  if (y2) gp += "set y2tics\nset ytics nomirror\nset y2label " + gp_text(spec.y2label) + "\n";
   for (const auto& e : spec.extra) gp += e + "\n";
   std::string plot = "plot ";
   for (std::size_t i = 0; i < spec.series.size(); ++i) {
@@ -162,11 +205,13 @@ std::string panel_script(const PlotSpec& spec, int index, std::vector<GnuplotDat
     data.push_back({name, std::move(d)});
     if (i) plot += ", ";
     const std::string axes = s.axis == 2 ? " axes x1y2" : "";
+    const std::string look =
+        fmt::format(" lc {} lw {:g} dt {}", gp_colour(s.colour.value_or(series_colour(i))), s.line_width, s.dash_type);
     if (bars)
-      plot += fmt::format("'{0}' using 1:2:3:4 with yerrorbars{1} title {2}, '{0}' using 1:2 with lines{1} notitle",
-                          name, axes, gp_quote(s.title));
+      plot += fmt::format("'{0}' using 1:2:3:4 with yerrorbars{1}{3} title {2}, '{0}' using 1:2 with lines{1}{3} notitle",
+                          name, axes, gp_text(s.title), look);
     else
-      plot += fmt::format("'{}' using 1:2 with {}{} title {}", name, s.style, axes, gp_quote(s.title));
+      plot += fmt::format("'{}' using 1:2 with {}{}{} title {}", name, s.style, axes, look, gp_text(s.title));
   }
   return gp + plot + "\n";
 }
@@ -175,16 +220,14 @@ std::string panel_script(const PlotSpec& spec, int index, std::vector<GnuplotDat
 
 void write_plots(const std::string& path, const std::vector<PlotSpec>& panels) {
   if (panels.empty()) throw Error(path + ": nothing to plot");
-  const int width = panels[0].width;
-  int height = panels[0].height;
-  if (panels.size() > 1) height = static_cast<int>(panels[0].height * 0.6 * panels.size());
-  const std::string term = fmt::format("size {},{} noenhanced font 'Helvetica,12'", width, height);
+  PlotSize size = panels[0].size;
+  if (panels.size() > 1) size.height = static_cast<int>(panels[0].size.height * 0.6 * panels.size());
   std::string gp;
   std::vector<GnuplotData> data;
-  if (panels.size() > 1) gp += fmt::format("set multiplot layout {},1\n", panels.size());
+  if (panels.size() > 1) gp += fmt::format("set multiplot layout {},1\n", panels.size()) + aligned_panel_margins();
   for (std::size_t i = 0; i < panels.size(); ++i) gp += panel_script(panels[i], static_cast<int>(i), data);
   if (panels.size() > 1) gp += "unset multiplot\n";
-  run_gnuplot(path, term, gp, data);
+  run_gnuplot(path, size, gp, data);
 }
 
 void write_plot(const std::string& path, const PlotSpec& spec) { write_plots(path, {spec}); }

@@ -24,7 +24,13 @@ std::string num(double v) {
 
 std::vector<PlotSeries> series(const std::vector<ReproCurve>& curves) {
   std::vector<PlotSeries> out;
-  for (const auto& c : curves) out.push_back({c.label, c.x, c.y, {}, {}, "linespoints", 1});
+  for (const auto& c : curves) {
+    PlotSeries s;
+    s.title = c.label;
+    s.x = c.x;
+    s.y = c.y;
+    out.push_back(std::move(s));
+  }
   return out;
 }
 

@@ -279,103 +279,135 @@ std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s) {
   return o;
 }
 
+namespace {
+
+// The multiplot heading: the method, the log and the stated azimuth with its 1 sigma and basis.
+std::string plot_heading(const std::string& what, const AzimuthSolution& s) {
+  return "set multiplot layout 2,1 title " +
+         gp_text(fmt::format("{}: azimuth {:.6f}°, 1σ {:.3g}″ (from the {}{}{})", what, s.azimuth_rad / u::deg,
+                             primary_sigma(s) / u::arcsec, s.sigma_model_rad ? "noise model" : "residuals",
+                             s.sigma_inflation > 1 ? fmt::format(" × {:.3g}", s.sigma_inflation) : "",
+                             s.sigma_bias_rad || s.sigma_calibration_rad ? ", with biases/calibration" : "")) +
+         "\n" + aligned_panel_margins() + "set grid\nset key at graph 1.03, graph 1 left top Left reverse spacing 1.2\n";
+}
+
+// Strapdown inertial|kalman (solve/alignment.hpp): the heading against time with its ±1σ band,
+// unwrapped about the summary azimuth; its 1σ below; the spans the solver flagged (base motion, a
+// rejected model, a stuck channel) shaded in both panels.
+void heading_plot(const std::string& path, const std::string& log_name, const AzimuthSolution& s,
+                  const HeadingHistory& h) {
+  std::string dat, g;
+  for (std::size_t k = 0; k < h.t_s.size(); ++k) {
+    const double deg = (s.azimuth_rad + wrap_pi(h.heading_rad[k] - s.azimuth_rad)) / u::deg;
+    dat += fmt::format("{:.6f} {:.12g} {:.12g} {:.12g}\n", h.t_s[k], deg, h.heading_sigma_rad[k] / u::deg,
+                       h.heading_sigma_rad[k] / u::arcsec);
+  }
+  const std::string flagged = gp_colour(PlotColour::orange);
+  std::string spans;
+  for (std::size_t k = 0; k < s.disturbances.size() && k < 200; ++k)
+    spans += fmt::format("set object {} rect from {:.6f}, graph 0 to {:.6f}, graph 1 behind fc {} "
+                         "fs transparent solid 0.3 noborder\n",
+                         k + 1, s.disturbances[k].t_start_s,
+                         std::max(s.disturbances[k].t_end_s, s.disturbances[k].t_start_s + 1e-3), flagged);
+  const std::string method = s.method.rfind("strapdown-", 0) == 0 ? s.method.substr(10) : s.method;
+  g += plot_heading(fmt::format("strapdown {} {}", method, log_name), s) + "set xlabel 'time (s)'\n" + spans;
+  g += fmt::format("set xrange [{:.6f}:{:.6f}]\n", h.t_s.front(), h.t_s.back());
+  g += "set ylabel 'heading (deg)'\nset format y '%.4f'\n";
+  g += fmt::format(
+      "plot 'heading.dat' u 1:($2-$3):($2+$3) w filledcurves fc {} fs transparent solid 0.35 noborder t '±1σ', "
+      "'' u 1:2 w l lw 2 lc {} t 'heading', {:.12g} w l dt 2 lw 2 lc {} t 'azimuth at epoch'{}\n",
+      gp_colour(PlotColour::sky), gp_colour(PlotColour::blue), s.azimuth_rad / u::deg,
+      gp_colour(PlotColour::vermillion),
+      s.disturbances.empty() ? "" : fmt::format(", keyentry w boxes fc {} fs transparent solid 0.3 t 'flagged'", flagged));
+  g += "set ylabel 'heading 1σ (arcsec)'\nset format y '%g'\nset yrange [0:*]\nset offsets 0, 0, graph 0.15, 0\n";
+  g += fmt::format("plot 'heading.dat' u 1:4 w l lw 2 lc {} t 'heading 1σ'\n", gp_colour(PlotColour::blue));
+  g += "unset multiplot\n";
+  run_gnuplot(path, {1100, 750}, g, {{"heading.dat", std::move(dat)}});
+}
+
+}  // namespace
+
 void solve_plot(const std::string& path, const SolveContext& ctx, const AzimuthSolution& s,
                 const HeadingHistory* heading) {
   namespace fs = std::filesystem;
   const std::string log_name = fs::path(ctx.log).filename().string();
+  if (heading && heading->t_s.size() > 1) return heading_plot(path, log_name, s, *heading);
+  const std::string blue = gp_colour(PlotColour::blue), red = gp_colour(PlotColour::vermillion),
+                    green = gp_colour(PlotColour::green);
   std::string dat, g;
-  if (heading && heading->t_s.size() > 1) {
-    // Strapdown inertial|kalman (solve/alignment.hpp): the heading against time with its ±1σ band,
-    // unwrapped about the summary azimuth; its 1σ below; the spans the solver flagged
-    // (base motion, a rejected model, a stuck channel) shaded in both panels.
-    const HeadingHistory& h = *heading;
-    for (std::size_t k = 0; k < h.t_s.size(); ++k) {
-      const double deg = (s.azimuth_rad + wrap_pi(h.heading_rad[k] - s.azimuth_rad)) / u::deg;
-      dat += fmt::format("{:.6f} {:.12g} {:.12g} {:.12g}\n", h.t_s[k], deg, h.heading_sigma_rad[k] / u::deg,
-                         h.heading_sigma_rad[k] / u::arcsec);
-    }
-    std::string spans;
-    for (std::size_t k = 0; k < s.disturbances.size() && k < 200; ++k)
-      spans += fmt::format(
-          "set object {} rect from {:.6f}, graph 0 to {:.6f}, graph 1 behind fc rgb '#fdd0a2' "
-          "fs solid 0.6 noborder\n",
-          k + 1, s.disturbances[k].t_start_s, std::max(s.disturbances[k].t_end_s, s.disturbances[k].t_start_s + 1e-3));
-    const std::string method = s.method.rfind("strapdown-", 0) == 0 ? s.method.substr(10) : s.method;
-    g += "set multiplot layout 2,1 title " +
-         gp_quote(fmt::format("strapdown {} {}: azimuth {:.6f} deg, 1 sigma {:.3g} arcsec", method, log_name,
-                              s.azimuth_rad / u::deg, primary_sigma(s) / u::arcsec)) +
-         "\n";
-    g += "set grid\nset xlabel 'time (s)'\nset key outside right\nset lmargin 13\nset rmargin 26\n" + spans;
-    const double t0 = h.t_s.front(), t1 = h.t_s.back();
-    g += fmt::format("set xrange [{:.6f}:{:.6f}]\n", t0, t1);
-    g += "set ylabel 'heading (deg)'\nset format y '%.4f'\n";
-    g += fmt::format(
-        "plot 'heading.dat' u 1:($2-$3):($2+$3) w filledcurves fc rgb '#9ecae1' fs solid 0.6 "
-        "t '±1σ', '' u 1:2 w l lw 1.5 lc rgb '#08519c' t 'heading', {:.12g} w l dt 2 lw 2 lc rgb "
-        "'#d62728' t 'azimuth at epoch'{}\n",
-        s.azimuth_rad / u::deg,
-        s.disturbances.empty() ? "" : ", NaN w boxes fc rgb '#fdd0a2' fs solid 0.6 t 'flagged'");
-    g += "set ylabel 'heading 1σ (arcsec)'\nset format y '%g'\nset yrange [0:*]\nset offsets 0, 0, graph 0.15, 0\n";
-    g += "plot 'heading.dat' u 1:4 w l lw 2 lc rgb '#08519c' t 'heading 1σ'\n";
-    g += "unset multiplot\n";
-    run_gnuplot(path, "size 900,700 noenhanced font 'sans,11'", g, {{"heading.dat", std::move(dat)}});
-    return;
-  }
   if (s.method == "strapdown") {
     for (const auto& w : s.windows)
       dat += fmt::format("{:.6f} {:.12g} {:.12g} {:.12g} {:.12g} {}\n", w.t_mid_s, w.rate_frd_rad_s.x() / u::deg_per_h,
                          w.rate_frd_rad_s.y() / u::deg_per_h, w.rate_frd_rad_s.z() / u::deg_per_h,
                          w.heading_perturbation_rad / u::arcsec, w.disturbed ? 1 : 0);
-    g += "set multiplot layout 2,1 title " +
-         gp_quote(fmt::format("strapdown {}: azimuth {:.6f} deg, 1 sigma {:.3g} arcsec", log_name,
-                              s.azimuth_rad / u::deg, primary_sigma(s) / u::arcsec)) +
-         "\n";
-    g += "set grid\nset xlabel 'time (s)'\nset key outside right\nset ylabel 'window-mean rate, FRD (deg/h)'\n";
-    g += "plot 'solve.dat' u 1:2 w lp pt 7 ps 0.4 t 'x forward', '' u 1:3 w lp pt 7 ps 0.4 t 'y right', '' u 1:4 w lp "
-         "pt 7 ps 0.4 t 'z down'\n";
+    g += plot_heading("strapdown " + log_name, s) + "set xlabel 'time (s)'\n";
+    g += "set ylabel 'window-mean rate, FRD (deg/h)'\n";
+    g += "plot 'solve.dat' u 1:2 w lp lt 1 pt 7 ps 0.5 t 'x forward', '' u 1:3 w lp lt 2 pt 5 ps 0.5 t 'y right', "
+         "'' u 1:4 w lp lt 3 pt 9 ps 0.5 t 'z down'\n";
     g += "set ylabel 'heading residual (arcsec)'\n";
-    g += "plot 'solve.dat' u 1:5 w impulses lw 2 t 'window heading - record heading', '' u 1:($6 > 0 ? $5 : 1/0) w p "
-         "pt 6 ps 1.5 lc rgb 'red' t 'disturbed'\n";
+    g += fmt::format(
+        "plot 'solve.dat' u 1:5 w impulses lw 2 lc {} t 'window heading − record heading', '' u 1:($6 > 0 ? $5 : 1/0) "
+        "w p pt 6 ps 1.5 lw 2 lc {} t 'disturbed', 0 w l lc rgb '#000000' lw 1 notitle\n",
+        blue, red);
     g += "unset multiplot\n";
   } else if (s.method == "carousel") {
     for (const auto& w : s.dwells)
       dat +=
           fmt::format("{:.6f} {:.17g} {:.17g} {:.17g}\n", w.table_angle_rad / u::deg, w.mean_rate_rad_s / u::deg_per_h,
-                      w.predicted_rate_rad_s / u::deg_per_h, w.residual_rad_s / u::meru);
-    g += "set multiplot layout 2,1 title " +
-         gp_quote(fmt::format("carousel {}: azimuth {:.6f} deg, 1 sigma {:.3g} arcsec", log_name,
-                              s.azimuth_rad / u::deg, primary_sigma(s) / u::arcsec)) +
-         "\n";
-    g += "set grid\nset xlabel 'table angle (deg)'\nset xrange [0:360]\nset xtics 45\nset key outside right\n";
-    g += "set ylabel 'rate, 5-deg bin mean (deg/h)'\n";
-    g += "plot 'solve.dat' u ($1-2.5):2:(5):(0) w vectors nohead lw 4 lc rgb '#1f77b4' t 'bin mean', '' u 1:3 w l lw 2 "
-         "lc rgb '#d62728' t 'fitted sinusoid'\n";
-    g += "set ylabel 'residual (meru)'\n";
-    g += "plot 'solve.dat' u 1:4 w impulses lw 2 t 'bin-mean residual', 0 w l lt -1 notitle\n";
+                      w.predicted_rate_rad_s / u::deg_per_h, w.residual_rad_s / u::deg_per_h);
+    g += plot_heading("carousel " + log_name, s);
+    g += "set xlabel 'table angle (deg)'\nset xrange [0:360]\nset xtics 45\n";
+    g += "set ylabel 'rate, 5° bin mean (deg/h)'\n";
+    g += fmt::format(
+        "plot 'solve.dat' u ($1-2.5):2:(5):(0) w vectors nohead lw 4 lc {} t 'bin mean', '' u 1:3 w l lw 2 dt 2 "
+        "lc {} t 'fitted sinusoid'\n",
+        blue, red);
+    g += "set ylabel 'residual (deg/h)'\n";
+    g += fmt::format("plot 'solve.dat' u 1:4 w impulses lw 2 lc {} t 'bin-mean residual', 0 w l lc rgb '#000000' "
+                     "lw 1 notitle\n",
+                     green);
     g += "unset multiplot\n";
   } else {
-    for (const auto& w : s.dwells)
+    // The residual bars are the 1σ of each residual under the noise model when there is one (GLS:
+    // the dwell means' covariance, drift and turn-on bias included), else the white-noise 1σ of the
+    // mean from the within-dwell scatter.
+    bool model = !s.dwells.empty();
+    for (const auto& w : s.dwells) model &= w.residual_sigma_model_rad_s.has_value();
+    for (const auto& w : s.dwells) {
+      const double sigma = model ? *w.residual_sigma_model_rad_s
+                                 : w.sample_sigma_rad_s / std::sqrt(double(std::max(1L, w.n)));
       dat += fmt::format("{:.6f} {:.6f} {:.6f} {:.17g} {:.17g} {:.17g} {:.17g} {}\n", 0.5 * (w.t_first_s + w.t_last_s),
                          w.t_first_s, w.t_last_s, w.mean_rate_rad_s / u::deg_per_h,
-                         w.predicted_rate_rad_s / u::deg_per_h, w.residual_rad_s / u::meru,
-                         w.sample_sigma_rad_s / std::sqrt(double(std::max(1L, w.n))) / u::meru, w.index);
-    g += "set multiplot layout 2,1 title " +
-         gp_quote(fmt::format("meridian solve: {}  azimuth {:.6f} deg, 1 sigma {:.3g} arcsec", log_name,
-                              s.azimuth_rad / u::deg, primary_sigma(s) / u::arcsec)) +
-         "\n";
-    g += "set grid\nset xlabel 'time (s)'\nset key outside right\nset offsets 0, 0, graph 0.15, graph 0.15\n";
+                         w.predicted_rate_rad_s / u::deg_per_h, w.residual_rad_s / u::deg_per_h, sigma / u::deg_per_h,
+                         w.index);
+    }
+    g += plot_heading("solve " + log_name, s);
+    g += "set xlabel 'time (s)'\nset offsets 0, 0, graph 0.15, graph 0.15\n";
     const double span = std::max(1e-9, s.t_last_s - s.t_first_s);
     g += fmt::format("set xrange [{:.6f}:{:.6f}]\n", s.t_first_s - 0.03 * span, s.t_last_s + 0.03 * span);
     g += "set ylabel 'rate (deg/h)'\n";
-    g += "plot 'solve.dat' u 2:4:($3-$2):(0) w vectors nohead lw 4 lc rgb '#1f77b4' t 'dwell mean', "
-         "'' u 2:5:($3-$2):(0) w vectors nohead dt 2 lw 2 lc rgb '#d62728' t 'fitted model', "
-         "'' u 1:4:(sprintf('%d', $8)) w labels offset 0,1.2 notitle\n";
-    g += "set ylabel 'residual (meru)'\n";
-    g += "plot 'solve.dat' u 1:6:7 w yerrorbars lw 2 pt 7 lc rgb '#2ca02c' t 'residual ± white 1σ', 0 w l lt -1 "
-         "notitle\n";
+    g += fmt::format(
+        "plot 'solve.dat' u 2:4:($3-$2):(0) w vectors nohead lw 5 lc {} t 'dwell mean', "
+        "'' u 2:5:($3-$2):(0) w vectors nohead dt 2 lw 2 lc {} t 'fitted model', "
+        "'' u 1:4:(sprintf('%d', $8)) w labels offset 0,1.2 notitle\n",
+        blue, red);
+    const bool chi2 = s.dof > 0;
+    const std::string bars =
+        model ? fmt::format("residual ± 1σ (noise model{})",
+                            s.sigma_inflation > 1 ? fmt::format("; azimuth 1σ × {:.3g}", s.sigma_inflation) : "")
+              : "residual ± 1σ (white noise)";
+    g += "set ylabel 'residual (deg/h)'\nset format y '%.2g'\n";
+    if (chi2)
+      g += "set key title " +
+           gp_text(fmt::format("χ² = {:.3g} for {} dof ({})", s.chi2, s.dof,
+                               model ? "noise model" : "white noise")) +
+           "\n";
+    g += fmt::format("plot 'solve.dat' u 1:6:7 w yerrorbars lw 2 pt 7 ps 1.2 lc {} t {}, 0 w l lc rgb '#000000' lw 1 "
+                     "notitle\n",
+                     green, gp_text(bars));
     g += "unset multiplot\n";
   }
-  run_gnuplot(path, "size 900,700 noenhanced font 'sans,11'", g, {{"solve.dat", std::move(dat)}});
+  run_gnuplot(path, {1100, 750}, g, {{"solve.dat", std::move(dat)}});
 }
 
 }  // namespace meridian::inline report

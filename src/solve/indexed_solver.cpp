@@ -292,7 +292,7 @@ DwellMeans dwell_means(const IndexedSolver::State& I, const std::vector<double>&
 // Step 4b, indexed schedule under a noise model: generalised least squares on the dwell means
 // with their exact covariance C; Cov = (J' C^-1 J)^-1, the Cramér–Rao bound for Gaussian means.
 ConstrainedAzimuthFit dwell_gls(const IndexedSolver::State& I, const ConstrainedAzimuthFit& ols, const DwellMeans& dm,
-                                Eigen::MatrixXd& C, AzimuthSolution& sol) {
+                                Eigen::MatrixXd& C, AzimuthSolution& sol, std::vector<double>& residual_sigma) {
   const std::size_t nd = I.dwells.size();
   const int nb = I.nz - 2;
   std::vector<int> pos(nd);
@@ -314,6 +314,9 @@ ConstrainedAzimuthFit dwell_gls(const IndexedSolver::State& I, const Constrained
   const Eigen::MatrixXd J = dm.Z * detail::constraint_jacobian(I.H, gls.beta(0), I.nz, nb);
   const Eigen::VectorXd g = (gls.normal * ldl.solve(J).transpose()).row(0).transpose();
   sol.azimuth_weights_rad_per_rad_s.assign(g.data(), g.data() + g.size());
+  // The residuals r = m - J beta of a GLS fit have Cov r = C - J Cov J' (the hat matrix of C^-1).
+  const Eigen::VectorXd rv = (C - J * gls.normal * J.transpose()).diagonal();
+  for (Eigen::Index k = 0; k < rv.size(); ++k) residual_sigma.push_back(std::sqrt(std::max(0.0, rv(k))));
   return gls;
 }
 
@@ -384,9 +387,10 @@ AzimuthSolution IndexedSolver::finish(long rows_read, long last_line) {
   const detail::OrdinaryFit f = detail::fit_ordinary(I, a, rows_read, last_line, I.dwells.size(), sol);
   const DwellMeans dm = dwell_means(I, a.tilt_corr, f.t_ref);
   std::optional<Eigen::MatrixXd> C;
+  std::vector<double> residual_sigma;
   if (I.has_model()) {
     C.emplace();
-    const ConstrainedAzimuthFit gls = dwell_gls(I, f.ols, dm, *C, sol);
+    const ConstrainedAzimuthFit gls = dwell_gls(I, f.ols, dm, *C, sol, residual_sigma);
     sol.parameters = gls.beta;
     sol.covariance = gls.normal;
   }
@@ -394,6 +398,8 @@ AzimuthSolution IndexedSolver::finish(long rows_read, long last_line) {
   sol.reductions.azimuth_astronomic_instantaneous_rad = sol.azimuth_rad;
   const Eigen::VectorXd c = detail::model_vector(I.H, sol.parameters, I.nz);
   summarise_dwells(I, dm, a.tilt_corr, c, f.t_ref, sol);
+  for (std::size_t k = 0; k < residual_sigma.size() && k < sol.dwells.size(); ++k)
+    sol.dwells[k].residual_sigma_model_rad_s = residual_sigma[k];
   report_difference(I, dm, C, sol);
   std::vector<double> sd;
   for (std::size_t k = 0; k < sol.dwells.size(); ++k)
