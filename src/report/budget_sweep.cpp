@@ -173,6 +173,11 @@ void write_sweep_plot(const std::string& path, const BudgetSweep& s) {
   spec.extra = {"set key at screen 0.69, screen 0.9 left top Left reverse spacing 1.25",
                 "set lmargin at screen 0.08\nset rmargin at screen 0.66"};
   const std::size_t n = s.budgets.front().terms.size();
+  // Below 1e-9 of the largest total a term is rounding (the noise-free error of an exact
+  // estimator, ~1e-12″): counted as zero, so that it does not stretch the log axis by 10 decades.
+  double biggest = 0;
+  for (const auto& b : s.budgets) biggest = std::max(biggest, b.total_rss_rad / u::arcsec);
+  const double floor = 1e-9 * biggest;
   std::vector<std::string> zero, gaps;
   for (std::size_t k = 0; k < n; ++k) {
     const BudgetTerm& term = s.budgets.front().terms[k];
@@ -181,7 +186,7 @@ void write_sweep_plot(const std::string& path, const BudgetSweep& s) {
     ps.dash_type = term.random ? 2 : 1;  // random terms (1σ) dashed, deterministic ones solid
     for (std::size_t i = 0; i < s.values.size(); ++i) {
       const double v = std::abs(s.budgets[i].terms[k].value_rad) / u::arcsec;
-      if (v > 0) {  // log axis: zero terms are left out
+      if (v > floor) {  // log axis: zero terms are left out
         ps.x.push_back(s.values[i]);
         ps.y.push_back(v);
       }
@@ -203,7 +208,8 @@ void write_sweep_plot(const std::string& path, const BudgetSweep& s) {
     total.x.push_back(s.values[i]);
     total.y.push_back(s.budgets[i].total_rss_rad / u::arcsec);
   }
-  spec.series.push_back(total);
+  // The total first: drawn under the terms, so a term that makes up the whole of it still shows.
+  spec.series.insert(spec.series.begin(), total);
   std::string note;
   auto list = [](const std::vector<std::string>& v) {
     std::string o;
@@ -212,6 +218,7 @@ void write_sweep_plot(const std::string& path, const BudgetSweep& s) {
   };
   if (!zero.empty()) note = "zero over the sweep (not drawn on the log axis): " + list(zero);
   if (!gaps.empty()) note += (note.empty() ? "" : "; ") + std::string("zero at some values (gaps): ") + list(gaps);
+  if (!note.empty()) note += " (zero: below 1e-9 of the largest total)";
   if (!note.empty())
     spec.extra.insert(spec.extra.end(), {"set bmargin 6", "set label 100 " + gp_text(note) +
                                                               " at screen 0.01, screen 0.03 font ',11'"});

@@ -186,7 +186,8 @@ void design_plot(const std::string& path, const Scenario& sc, const DesignResult
   // The key outside the graph, where it covers no curve.
   spec.extra = {"set key at screen 0.63, screen 0.9 left top Left reverse spacing 1.25",
                 "set lmargin at screen 0.08\nset rmargin at screen 0.6",
-                fmt::format("set xrange [{}:{}]", opt.min_total_s, opt.max_total_s)};
+                // a little room at both ends, so that a chosen point at an end is not clipped
+                fmt::format("set xrange [{:.9g}:{:.9g}]", opt.min_total_s / 1.15, opt.max_total_s * 1.15)};
   // One colour per family, the same in every design plot.
   auto family_colour = [](ScheduleFamily f) {
     switch (f) {
@@ -224,7 +225,7 @@ void design_plot(const std::string& path, const Scenario& sc, const DesignResult
   const ScheduleEvaluation& own = r.scenario_schedule;
   if (own.total_s >= opt.min_total_s && own.total_s <= opt.max_total_s && own.sigma_rad > 0) {
     PlotSeries o;
-    o.title = fmt::format("the scenario's own: {}, {:.0f} s, {:.3g}″", own.description, own.total_s,
+    o.title = fmt::format("the scenario's own: {}, {:.0f} s, 1σ {:.3g}″", own.description, own.total_s,
                           own.sigma_rad / u::arcsec);
     o.x = {own.total_s};
     o.y = {own.sigma_rad / u::arcsec};
@@ -235,18 +236,19 @@ void design_plot(const std::string& path, const Scenario& sc, const DesignResult
   if (r.best) {
     const DesignPoint& b = *r.best;
     PlotSeries m;
-    m.title = fmt::format("{}: {} — {:.0f} s, {:.3g}″", opt.total_s ? "lowest 1σ at this length" : "chosen",
-                          describe(b, sc.schedule.slew_s), b.total_s, b.sigma_rad / u::arcsec);
+    m.title = fmt::format("{}: {}, {:.0f} s, 1σ {:.3g}″", opt.total_s ? "lowest 1σ at this length" : "chosen",
+                          to_string(b.family), b.total_s, b.sigma_rad / u::arcsec);
     m.x = {b.total_s};
     m.y = {b.sigma_rad / u::arcsec};
     m.style = "points pt 6 ps 3";
     m.colour = PlotColour::black;
     m.line_width = 2.5;
     spec.series.push_back(m);
-    // Below and left of the marker, where the falling curves leave room.
-    spec.extra.push_back(fmt::format("set label 1 {} at {:.9g}, {:.9g} right offset -1.5,-1.5 font ',12'",
-                                     gp_text(fmt::format("chosen: {}, {:.0f} s", to_string(b.family), b.total_s)),
-                                     b.total_s, b.sigma_rad / u::arcsec));
+    // Below the marker, towards the middle of the graph (its name would leave it at an end).
+    const bool left_half = std::log(b.total_s / opt.min_total_s) < 0.5 * std::log(opt.max_total_s / opt.min_total_s);
+    spec.extra.push_back(fmt::format("set label 1 {} at {:.9g}, {:.9g} {} offset {},-1.6 font ',12'",
+                                     gp_text(describe(b, sc.schedule.slew_s)), b.total_s, b.sigma_rad / u::arcsec,
+                                     left_half ? "left" : "right", left_half ? 1.5 : -1.5));
   } else {
     spec.extra.push_back("set label 1 " + gp_text("no schedule meets the target") +
                          " at graph 0.5, graph 0.9 center font ',13'");

@@ -184,8 +184,9 @@ std::string panel_script(const PlotSpec& spec, int index, std::vector<GnuplotDat
   std::string gp;
   gp += "set title " + gp_text(spec.title) + "\n";
   gp += "set xlabel " + gp_text(spec.xlabel) + "\nset ylabel " + gp_text(spec.ylabel) + "\n";
-  gp += spec.logx ? "set logscale x\n" : "unset logscale x\n";
-  gp += spec.logy ? "set logscale y\n" : "unset logscale y\n";
+  // Log axes labelled 0.01, 0.1, 1, 10 (gnuplot's default mixes 0.0001 and 1×10^-6).
+  gp += spec.logx ? "set logscale x\nset format x '%g'\n" : "unset logscale x\nset format x '% h'\n";
+  gp += spec.logy ? "set logscale y\nset format y '%g'\n" : "unset logscale y\nset format y '% h'\n";
   gp += "set grid\nset key top left\nunset y2tics\nunset y2label\n";
   bool y2 = false;
   for (const auto& s : spec.series) y2 |= s.axis == 2;

@@ -281,11 +281,14 @@ std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s) {
 
 namespace {
 
+// Three significant digits without an exponent: 0.641, 54.8, 1380.
+std::string arcsec_text(double v) { return std::abs(v) >= 100 ? fmt::format("{:.0f}", v) : fmt::format("{:.3g}", v); }
+
 // The multiplot heading: the method, the log and the stated azimuth with its 1 sigma and basis.
 std::string plot_heading(const std::string& what, const AzimuthSolution& s) {
   return "set multiplot layout 2,1 title " +
-         gp_text(fmt::format("{}: azimuth {:.6f}°, 1σ {:.3g}″ (from the {}{}{})", what, s.azimuth_rad / u::deg,
-                             primary_sigma(s) / u::arcsec, s.sigma_model_rad ? "noise model" : "residuals",
+         gp_text(fmt::format("{}: azimuth {:.6f}°, 1σ {}″ (from the {}{}{})", what, s.azimuth_rad / u::deg,
+                             arcsec_text(primary_sigma(s) / u::arcsec), s.sigma_model_rad ? "noise model" : "residuals",
                              s.sigma_inflation > 1 ? fmt::format(" × {:.3g}", s.sigma_inflation) : "",
                              s.sigma_bias_rad || s.sigma_calibration_rad ? ", with biases/calibration" : "")) +
          "\n" + aligned_panel_margins() + "set grid\nset key at graph 1.03, graph 1 left top Left reverse spacing 1.2\n";

@@ -1,0 +1,235 @@
+#!/usr/bin/env python3
+"""Every plot Meridian draws, read the way a person reads it: each command's --plot is run and the
+SVG's text is checked for the axis labels with their units, the legend names, the fitted values
+(against the noise put into the log), and for none of the broken strings of earlier versions
+(gnuplot's "{/Symbol t}", "averaging timet", a raw key such as "site.latitude_deg", "e1" alone as
+a legend title, a file name whose underscores became subscripts). Every colour drawn is one of the
+palette's (report/plot.hpp: Okabe & Ito) or a grey, and every text is in the one font.
+Exit 77 (CTest: skipped) when gnuplot is not installed.
+  usage: MERIDIAN=path/to/meridian check_plots.py SOURCE_DIR"""
+import json
+import math
+import os
+import random
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+if shutil.which("gnuplot") is None:
+    print("SKIP: gnuplot is not installed (Debian: gnuplot-nox)")
+    sys.exit(77)
+
+MERIDIAN = os.path.abspath(os.environ["MERIDIAN"])
+SRC = os.path.abspath(sys.argv[1])
+DATA = os.path.join(SRC, "tests", "cli", "data")
+EXAMPLES = os.path.join(SRC, "examples")
+PALETTE = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"}
+BROKEN = ["{/Symbol", "averaging timet", "site.latitude_deg", "\ufffd"]
+failures = []
+checked = 0
+
+
+def fail(what):
+    failures.append(what)
+    print("FAIL:", what)
+
+
+def run(args, cwd, expect=0):
+    p = subprocess.run([MERIDIAN] + args, cwd=cwd, capture_output=True, text=True)
+    if p.returncode != expect:
+        fail(f"meridian {' '.join(args)}: exit {p.returncode}, expected {expect}: {p.stderr[-400:]}")
+    return p
+
+
+def svg_texts(path):
+    """Every <text> element's text (tspans joined), in document order."""
+    root = ET.parse(path).getroot()
+    return ["".join(t.itertext()).strip() for t in root.iter() if t.tag.endswith("}text") or t.tag == "text"]
+
+
+def svg_colours_and_fonts(path):
+    with open(path, encoding="utf-8") as f:
+        svg = f.read()
+    colours = set()
+    for r, g, b in re.findall(r"rgb\(\s*(\d+),\s*(\d+),\s*(\d+)\)", svg):
+        colours.add("#%02X%02X%02X" % (int(r), int(g), int(b)))
+    colours |= {c.upper() for c in re.findall(r"#[0-9a-fA-F]{6}\b", svg)}
+    return colours, set(re.findall(r'font-family="([^"]*)"', svg))
+
+
+def check_svg(name, path, want=(), forbid=(), exact_forbid=()):
+    """The picture's text holds every string of `want`, none of `forbid` and of BROKEN, and no text
+    element is exactly one of `exact_forbid`; its colours are the palette's or greys, its font one."""
+    global checked
+    checked += 1
+    if not os.path.isfile(path) or os.path.getsize(path) == 0:
+        fail(f"{name}: {path} was not written")
+        return []
+    texts = svg_texts(path)
+    joined = "\n".join(texts)
+    for w in want:
+        if w not in joined:
+            fail(f"{name}: '{w}' not in the plot's text: {texts}")
+    for b in list(forbid) + BROKEN:
+        if b in joined:
+            fail(f"{name}: '{b}' in the plot's text: {[t for t in texts if b in t]}")
+    for t in texts:
+        if t in exact_forbid:
+            fail(f"{name}: a text element is just '{t}'")
+    colours, fonts = svg_colours_and_fonts(path)
+    for c in colours:
+        r, g, b = int(c[1:3], 16), int(c[3:5], 16), int(c[5:7], 16)
+        if c not in PALETTE and not (r == g == b):
+            fail(f"{name}: colour {c} is not in the palette")
+    if fonts != {"sans-serif"}:
+        fail(f"{name}: fonts {fonts}, expected the one font sans-serif")
+    return texts
+
+
+def value_after(texts, prefix):
+    """The number after 'prefix = ' in the plot's text (None when absent)."""
+    for t in texts:
+        m = re.search(re.escape(prefix) + r" = ([-+0-9.eE]+)", t)
+        if m:
+            return float(m.group(1))
+    return None
+
+
+tmp = tempfile.mkdtemp(prefix="meridian-check-plots-")
+try:
+    # --- allan: a 100 Hz gyro log in rad/s, white rate noise of N = 0.005 deg/sqrt(h), 1e6 samples.
+    # N (rad/sqrt(s)) = sigma sqrt(tau0) for white samples of std sigma (IEEE Std 952 Annex C); the
+    # fitted N carries the relative error of OADEV at short tau, ~1/sqrt(edf) with edf ~ 1e6, so 3 %
+    # is far beyond chance (and beyond the 3 significant digits the key shows).
+    n_dpsh = 0.005
+    n_si = n_dpsh * math.pi / 180 / 60
+    tau0 = 0.01
+    sigma = n_si / math.sqrt(tau0)
+    rng = random.Random(1972)
+    log = os.path.join(tmp, "imu_rad_s.txt")
+    with open(log, "w") as f:
+        f.write("t_s,rate_rad_s\n")
+        f.writelines("%.2f,%.9e\n" % (k * tau0, rng.gauss(0.0, sigma)) for k in range(1_000_000))
+    base = ["allan", log, "--column", "rate_rad_s", "--rate-hz", "100"]
+
+    run(base + ["--plot", "a.svg"], tmp)
+    t = check_svg("allan", os.path.join(tmp, "a.svg"),
+                  want=["averaging time τ (s)", "Allan deviation (rad/s)", "imu_rad_s.txt", "angle random walk N = ",
+                        "rad/√s", "IEEE 952 fit", "oadev"],
+                  forbid=["imu rads", "imu rad s"])
+    n = value_after(t, "angle random walk N")
+    if n is None or abs(n - n_si) > 0.03 * n_si:
+        fail(f"allan: the key's N = {n} rad/√s, the log's is {n_si:.4g}")
+
+    run(base + ["--plot", "a_dph.svg", "--plot-unit", "deg/h"], tmp)
+    t = check_svg("allan --plot-unit deg/h", os.path.join(tmp, "a_dph.svg"),
+                  want=["Allan deviation (deg/h)", "deg/√h", "imu_rad_s.txt"], forbid=["(rad/s)", "imu rads"])
+    n = value_after(t, "angle random walk N")
+    if n is None or abs(n - n_dpsh) > 0.03 * n_dpsh:
+        fail(f"allan --plot-unit deg/h: the key's N = {n} deg/√h, the log's is {n_dpsh}")
+    p = run(base + ["--plot", "never.svg", "--plot-unit", "furlong/s"], tmp, expect=1)
+    if "--plot-unit 'furlong/s'" not in p.stderr or os.path.exists(os.path.join(tmp, "never.svg")):
+        fail(f"allan --plot-unit furlong/s: {p.stderr.strip()}")
+
+    # --taus all: 500 000 tau; at most 200 per decade drawn, a band for the intervals, <= 1 MB.
+    run(base + ["--taus", "all", "--plot", "all.svg"], tmp)
+    t = check_svg("allan --taus all", os.path.join(tmp, "all.svg"),
+                  want=["τ drawn: ", "of 500 000 (at most 200 per decade, log-spaced)", "68.3 % interval",
+                        "Allan deviation (rad/s)"])
+    size = os.path.getsize(os.path.join(tmp, "all.svg"))
+    if size > 1_000_000:
+        fail(f"allan --taus all: the SVG is {size} bytes, more than 1 MB")
+    drawn = [int(m.group(1).replace(" ", "")) for x in t for m in [re.search(r"τ drawn: ([\d ]+) of", x)] if m]
+    # 200 per decade over log10(5000 s / 0.01 s) = 5.7 decades, fewer at short tau where m steps by 1.
+    if not drawn or not 200 <= drawn[0] <= 200 * 5.7 + 2:
+        fail(f"allan --taus all: {drawn} tau drawn, expected at most 200 per decade")
+
+    # --- solve, single axis under a noise model (the report's production gyro): one unit, the
+    # model's residual sigma, the chi-square it is tested by.
+    prod = os.path.join(EXAMPLES, "rhoades-production-45.toml")
+    run(["simulate", prod, "--log", "prod_run.csv", "--seed", "7"], tmp)
+    solve = ["solve", "prod_run.csv", "--scenario", prod, "--fit-drift"]
+    run(solve + ["--plot", "s.svg"], tmp)
+    t = check_svg("solve (noise model)", os.path.join(tmp, "s.svg"),
+                  want=["rate (deg/h)", "residual (deg/h)", "residual ± 1σ (noise model)", "χ² = ", "prod_run.csv",
+                        "dwell mean", "fitted model"],
+                  forbid=["meru", "white 1σ", "prod run.csv"])
+    js = json.loads(run(solve + ["--json"], tmp).stdout)
+    chi2 = next((float(m.group(1)) for x in t for m in [re.search(r"χ² = ([-+0-9.eE]+) for (\d+) dof", x)] if m), None)
+    if chi2 is None or abs(chi2 - js["chi2"]) > 5e-3 * max(js["chi2"], 1e-3):
+        fail(f"solve: the plot's χ² {chi2} is not the solution's {js['chi2']}")
+    run(["solve", os.path.join(DATA, "four.csv"), "--schedule", "four-position", "--latitude-deg", "45", "--plot",
+         "w.svg"], tmp)
+    check_svg("solve (white noise)", os.path.join(tmp, "w.svg"), want=["residual ± 1σ (white noise)", "four.csv"],
+              forbid=["meru"])
+    run(["solve", os.path.join(DATA, "carousel.csv"), "--carousel", "--latitude-deg", "45", "--plot", "c.svg"], tmp)
+    check_svg("solve --carousel", os.path.join(tmp, "c.svg"),
+              want=["table angle (deg)", "rate, 5° bin mean (deg/h)", "residual (deg/h)", "fitted sinusoid"],
+              forbid=["meru"])
+
+    # --- solve --strapdown: static windows, and the heading with its ±1σ band (kalman, inertial).
+    run(["solve", os.path.join(DATA, "imu_static.csv"), "--strapdown", "--latitude-deg", "34.2", "--from", "600",
+         "--to", "1800", "--plot", "sd.svg"], tmp)
+    check_svg("solve --strapdown", os.path.join(tmp, "sd.svg"),
+              want=["window-mean rate, FRD (deg/h)", "x forward", "y right", "z down", "heading residual (arcsec)",
+                    "imu_static.csv"])
+    run(["simulate-imu", "sway.csv", "--latitude-deg", "34", "--heading-deg", "200", "--duration-s", "120",
+         "--sample-rate-hz", "50", "--arw-dpsh", "0.002", "--vrw-m-s-sqrt-h", "0.01", "--sway-amplitude-deg", "0.5",
+         "0.5", "0", "--sway-period-s", "5", "6", "7", "--seed", "3"], tmp)
+    for method in ("kalman", "inertial"):
+        run(["solve", "sway.csv", "--strapdown", "--latitude-deg", "34", "--method", method, "--arw-dpsh", "0.002",
+             "--vrw-m-s-sqrt-h", "0.01", "--plot", f"{method}.svg"], tmp)
+        check_svg(f"solve --method {method}", os.path.join(tmp, f"{method}.svg"),
+                  want=["heading (deg)", "heading 1σ (arcsec)", "±1σ", "azimuth at epoch", f"strapdown {method}",
+                        "time (s)"])
+
+    # --- budget --sweep: the terms by name, the key's axis label, the total, the zero term named.
+    run(["budget", prod, "--sweep", "latitude_deg=0:80:20", "--plot", "sweep.svg"], tmp)
+    check_svg("budget --sweep", os.path.join(tmp, "sweep.svg"),
+              want=["latitude (deg)", "e1 East tilt rate", "e3 North tilt", "e4 polar motion",
+                    "Gauss–Markov drift (1σ)", "total RSS", "zero over the sweep", "e5 latitude used",
+                    "|error| or 1σ (arcsec)"],
+              forbid=["gauss_markov", "latitude_deg"], exact_forbid=["e1", "e3", "e4", "e5"])
+    run(["budget", os.path.join(DATA, "eight_noise.toml"), "--sweep", "schedule.dwell_s=30:600:90", "--plot",
+         "dwell.svg"], tmp)
+    check_svg("budget --sweep schedule.dwell_s", os.path.join(tmp, "dwell.svg"),
+              want=["dwell (s)", "white noise (ARW) (1σ)", "total RSS"], forbid=["schedule.dwell_s", "dwell_s"])
+
+    # --- design: the families, the target, the chosen schedule marked and named.
+    run(["design", os.path.join(DATA, "noisy.toml"), "--target-arcsec", "300", "--plot", "design.svg"], tmp)
+    check_svg("design", os.path.join(tmp, "design.svg"),
+              want=["total time (s)", "azimuth 1σ (arcsec)", "target 300″", "two-position", "four-position",
+                    "eight-position", "carousel", "chosen: two-position", "the scenario's own"])
+
+    # --- reproduce: a named default folder, said where; --format png writes and links PNGs.
+    rp = os.path.join(tmp, "rp")
+    os.makedirs(rp)
+    p = run(["reproduce", "--format", "png"], rp)
+    out = os.path.join(rp, "meridian-reproduction")
+    if out not in p.stdout:
+        fail(f"reproduce: stdout does not name {out}: {p.stdout.strip()}")
+    names = ["error_vs_latitude", "tilt_rate_sensitivity", "drift_vs_length", "drift_vs_correlation"]
+    with open(os.path.join(out, "reproduction.md"), encoding="utf-8") as f:
+        md = f.read()
+    for n in names:
+        png = os.path.join(out, "reproduction", n + ".png")
+        with open(png, "rb") if os.path.isfile(png) else open(os.devnull, "rb") as f:
+            if f.read(8) != b"\x89PNG\r\n\x1a\n":
+                fail(f"reproduce --format png: {png} is not a PNG")
+        if f"(reproduction/{n}.png)" not in md:
+            fail(f"reproduce --format png: the Markdown does not link reproduction/{n}.png")
+    if ".svg" in md:
+        fail("reproduce --format png: the Markdown still links an SVG")
+    run(["reproduce", "--output", "svg"], rp)
+    check_svg("reproduce", os.path.join(rp, "svg", "reproduction", "error_vs_latitude.svg"),
+              want=["latitude (deg)", "|error| (arcsec)", "Four-position errors against latitude"])
+    check_svg("reproduce", os.path.join(rp, "svg", "reproduction", "drift_vs_correlation.svg"),
+              want=["correlation time k (h)", "e2 1σ (arcsec)"])
+finally:
+    shutil.rmtree(tmp, ignore_errors=True)
+
+print(f"{checked} plots checked, {len(failures)} failure(s)")
+sys.exit(1 if failures else 0)
