@@ -174,7 +174,8 @@ TEST_F(AllanPlotChannels, RefusesMixedUnitsAndTooManyChannels) {
   const Channel c = white_channel(1e-4, 31);
   allan::AllanUnits rad{"rad/s", 1.0, "rad", 1.0}, ms2{"m/s^2", 1.0, "m/s", 1.0};
   const fs::path out = dir_ / "never.svg";
-  EXPECT_THROW(allan_plot_channels(out.string(), {{"gyro x", c.analysis, rad, nullptr}, {"accel x", c.analysis, ms2, nullptr}}, "t"),
+  EXPECT_THROW(allan_plot_channels(out.string(),
+                                   {{"gyro x", c.analysis, rad, nullptr}, {"accel x", c.analysis, ms2, nullptr}}, "t"),
                Error);
   std::vector<AllanPlotChannel> seven;
   for (int k = 0; k < 7; ++k) seven.push_back({"c", c.analysis, rad, nullptr});

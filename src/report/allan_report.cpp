@@ -163,12 +163,18 @@ RateUnitParts rate_unit_parts(const std::string& rate_name) {
     const char *name, *canonical, *angle, *time;
     double time_s;
     bool accel;
-  } known[] = {{"rad/s", "rad/s", "rad", "s", 1, false},        {"rad_s", "rad/s", "rad", "s", 1, false},
-               {"deg/h", "deg/h", "deg", "h", 3600, false},     {"deg_h", "deg/h", "deg", "h", 3600, false},
-               {"dph", "deg/h", "deg", "h", 3600, false},       {"deg/s", "deg/s", "deg", "s", 1, false},
-               {"arcsec/s", "arcsec/s", "arcsec", "s", 1, false}, {"arcsec/h", "arcsec/h", "arcsec", "h", 3600, false},
-               {"m/s^2", "m/s^2", "m/s", "s", 1, true},         {"m_s2", "m/s^2", "m/s", "s", 1, true},
-               {"mps2", "m/s^2", "m/s", "s", 1, true},          {"m/s²", "m/s^2", "m/s", "s", 1, true}};
+  } known[] = {{"rad/s", "rad/s", "rad", "s", 1, false},
+               {"rad_s", "rad/s", "rad", "s", 1, false},
+               {"deg/h", "deg/h", "deg", "h", 3600, false},
+               {"deg_h", "deg/h", "deg", "h", 3600, false},
+               {"dph", "deg/h", "deg", "h", 3600, false},
+               {"deg/s", "deg/s", "deg", "s", 1, false},
+               {"arcsec/s", "arcsec/s", "arcsec", "s", 1, false},
+               {"arcsec/h", "arcsec/h", "arcsec", "h", 3600, false},
+               {"m/s^2", "m/s^2", "m/s", "s", 1, true},
+               {"m_s2", "m/s^2", "m/s", "s", 1, true},
+               {"mps2", "m/s^2", "m/s", "s", 1, true},
+               {"m/s²", "m/s^2", "m/s", "s", 1, true}};
   for (const auto& k : known)
     if (rate_name == k.name) return {k.canonical, k.angle, k.time, k.time_s, k.accel};
   const auto slash = rate_name.rfind('/');
@@ -190,10 +196,13 @@ std::string per_time(const RateUnitParts& p) {
 
 std::string value3(double v) { return fmt::format("{:#.3g}", v); }
 
-// One fitted IEEE Std 952 term: its Allan variance (SI) and its key label with value and unit.
+// One fitted IEEE Std 952 term: its key label with value and unit, its Allan variance (SI), and
+// its own colour and dash type (the same term looks the same in every plot).
 struct FitTerm {
   std::string label;
   std::function<double(double)> avar;
+  PlotColour colour;
+  const char* dash;  ///< gnuplot dashtype
 };
 
 std::vector<FitTerm> fit_terms(const allan::GyroNoiseFit& f, const AllanUnits& u) {
@@ -207,37 +216,38 @@ std::vector<FitTerm> fit_terms(const allan::GyroNoiseFit& f, const AllanUnits& u
     const std::string value = gyro && un::unit_factor(un::UnitKind::angle, p.angle)
                                   ? value3(q / un::arcsec) + " arcsec"
                                   : value3(q / (r * t)) + " " + unit_label(p.angle);
-    out.push_back({"quantisation Q = " + value, [q](double tau) { return 3 * q * q / (tau * tau); }});
+    out.push_back(
+        {"quantisation Q = " + value, [q](double tau) { return 3 * q * q / (tau * tau); }, PlotColour::sky, "3"});
   }
   if (f.arw_rad_sqrt_s > 0) {
     const double n = f.arw_rad_sqrt_s;
     out.push_back({fmt::format("{} random walk N = {} {}/√{}", gyro ? "angle" : "velocity", value3(n / (r * sqrt_t)),
                                unit_label(p.angle), p.time),
-                   [n](double tau) { return n * n / tau; }});
+                   [n](double tau) { return n * n / tau; }, PlotColour::vermillion, "2"});
   }
   if (f.bias_instability_rad_s > 0) {
     const double b = f.bias_instability_rad_s;
     out.push_back({fmt::format("bias instability B = {} {}", value3(b / r), unit_label(p.rate)),
-                   [b](double) { return 2 * std::numbers::ln2 / std::numbers::pi * b * b; }});
+                   [b](double) { return 2 * std::numbers::ln2 / std::numbers::pi * b * b; }, PlotColour::green, "4"});
   }
   if (f.rrw_rad_s32 > 0) {
     const double k = f.rrw_rad_s32;
     out.push_back({fmt::format("{} random walk K = {} {}/√{}", gyro ? "rate" : "acceleration", value3(k / r * sqrt_t),
                                unit_label(p.rate), p.time),
-                   [k](double tau) { return k * k * tau / 3; }});
+                   [k](double tau) { return k * k * tau / 3; }, PlotColour::purple, "5"});
   }
   if (f.rate_ramp_rad_s2 > 0) {
     const double rr = f.rate_ramp_rad_s2;
-    out.push_back({fmt::format("{} ramp R = {} {}", gyro ? "rate" : "acceleration", value3(rr / r * t),
-                               unit_label(per_time(p))),
-                   [rr](double tau) { return rr * rr * tau * tau / 2; }});
+    out.push_back(
+        {fmt::format("{} ramp R = {} {}", gyro ? "rate" : "acceleration", value3(rr / r * t), unit_label(per_time(p))),
+         [rr](double tau) { return rr * rr * tau * tau / 2; }, PlotColour::orange, "(14,6)"});
   }
   for (const auto& g : f.gauss_markov) {
     const double q = g.psd_rad2_s3, k = g.correlation_time_s;
     // Stationary sigma of a first-order Gauss-Markov process driven by white noise of PSD q: sqrt(q k / 2).
     out.push_back({fmt::format("Gauss–Markov σ = {} {}, correlation time {} s", value3(std::sqrt(q * k / 2) / r),
                                unit_label(p.rate), value3(k)),
-                   [q, k](double tau) { return allan::gauss_markov_avar(tau, q, k); }});
+                   [q, k](double tau) { return allan::gauss_markov_avar(tau, q, k); }, PlotColour::sky, "3"});
   }
   return out;
 }
@@ -289,7 +299,10 @@ std::string deviation_name(const std::vector<AllanPlotChannel>& channels) {
       modified &= c.estimator == E::mdev;
       hadamard &= c.estimator == E::hdev || c.estimator == E::ohdev;
     }
-  return allan ? "Allan deviation" : modified ? "modified Allan deviation" : hadamard ? "Hadamard deviation" : "deviation";
+  return allan      ? "Allan deviation"
+         : modified ? "modified Allan deviation"
+         : hadamard ? "Hadamard deviation"
+                    : "deviation";
 }
 
 std::string thousands(std::size_t n) {
@@ -311,7 +324,7 @@ void allan_plot_channels(const std::string& path, const std::vector<AllanPlotCha
       throw Error(fmt::format("{}: channels in {} and {} cannot share an axis", path, unit, ch.units.rate_name));
   const bool multi = channels.size() > 1;
   // A triad: x, y, z in three colours, point types and dash types.
-  static constexpr int kChannelDash[] = {1, 2, 4, 5, 3, 6};
+  static constexpr const char* kChannelDash[] = {"1", "2", "4", "5", "3", "(14,6)"};
   static constexpr int kChannelPoint[] = {7, 5, 9, 13, 11, 15};
   std::string s, plots, notes;
   double ymin = 1e300, ymax = 0, xmin = 1e300, xmax = 0;
@@ -319,13 +332,24 @@ void allan_plot_channels(const std::string& path, const std::vector<AllanPlotCha
   int block = 0;
   bool band_shown = false;  // a shared key entry for the bands of several channels
   auto add = [&plots](const std::string& p) { plots += (plots.empty() ? "" : ", ") + p; };
+  // One channel: its estimators in the colours its drawn fit terms leave free (black is the sum).
+  std::vector<PlotColour> estimator_colour;
+  for (PlotColour c : {PlotColour::blue, PlotColour::sky, PlotColour::orange, PlotColour::purple, PlotColour::green,
+                       PlotColour::vermillion}) {
+    bool taken = false;
+    if (!multi && channels.front().fit && options.fit_lines == FitLines::terms)
+      for (const FitTerm& t : fit_terms(*channels.front().fit, channels.front().units))
+        taken |= t.colour == c && significant(t, *channels.front().fit);
+    if (!taken) estimator_colour.push_back(c);
+  }
   for (std::size_t ci = 0; ci < channels.size(); ++ci) {
     const AllanPlotChannel& ch = channels[ci];
     std::size_t ei = 0, n_rate = 0;
     for (const auto& c : ch.analysis.curves) n_rate += !allan::is_angle_statistic(c.estimator);
     if (n_rate == 0)
-      throw Error(fmt::format("--plot: nothing to plot{} (TDEV, TTOT, MTIE and TIE rms are angles; add a rate estimator)",
-                              ch.label.empty() ? "" : " for " + ch.label));
+      throw Error(
+          fmt::format("--plot: nothing to plot{} (TDEV, TTOT, MTIE and TIE rms are angles; add a rate estimator)",
+                      ch.label.empty() ? "" : " for " + ch.label));
     for (const auto& c : ch.analysis.curves) {
       if (allan::is_angle_statistic(c.estimator)) continue;  // an angle, not on the rate axis
       std::size_t n_all = 0;
@@ -344,8 +368,8 @@ void allan_plot_channels(const std::string& path, const std::vector<AllanPlotCha
       s += "EOD\n";
       const std::string name(allan::estimator_name(c.estimator));
       const std::string key = multi ? ch.label + (n_rate > 1 ? " " + name : "") : name;
-      const std::string colour = gp_colour(series_colour(multi ? ci : ei));
-      const int dash = multi ? kChannelDash[ci] : 1;
+      const std::string colour = gp_colour(multi ? series_colour(ci) : estimator_colour[ei % estimator_colour.size()]);
+      const char* dash = multi ? kChannelDash[ci] : "1";
       const int point = multi ? kChannelPoint[ci] : kChannelPoint[ei % 6];
       const bool band = pts.size() > 40 || multi;
       const std::string interval = fmt::format("{:.3g} % interval", 100 * ch.analysis.confidence);
@@ -359,7 +383,8 @@ void allan_plot_channels(const std::string& path, const std::vector<AllanPlotCha
           add(fmt::format("$d{} using 1:2 with lines lw 2 lc {} title {}", block, colour, gp_text(key)));
         band_shown = multi;
       } else {
-        add(fmt::format("$d{0} using 1:2:3:4 with yerrorbars lw 1.5 lc {1} pt {2} ps 0.8 title {3}, $d{0} using 1:2 "
+        add(
+            fmt::format("$d{0} using 1:2:3:4 with yerrorbars lw 1.5 lc {1} pt {2} ps 0.8 title {3}, $d{0} using 1:2 "
                         "with lines lw 2 lc {1} dt {4} notitle",
                         block, colour, point, gp_text(key + " (" + interval + ")"), dash));
       }
@@ -369,8 +394,9 @@ void allan_plot_channels(const std::string& path, const std::vector<AllanPlotCha
   }
   if (plots.empty()) throw Error("--plot: nothing to plot (no deviation has a value)");
   if (band_shown)
-    add(fmt::format("keyentry with filledcurves fc rgb '#999999' fs transparent solid 0.35 noborder title {}",
-                    gp_text(fmt::format("shaded: {:.3g} % confidence interval", 100 * channels.front().analysis.confidence))));
+    add(fmt::format(
+        "keyentry with filledcurves fc rgb '#999999' fs transparent solid 0.35 noborder title {}",
+        gp_text(fmt::format("shaded: {:.3g} % confidence interval", 100 * channels.front().analysis.confidence))));
   // Fit lines, sampled 50 per decade over the plotted tau (they do not set the y range).
   const double lx0 = std::log10(xmin / 1.5), lx1 = std::log10(xmax * 1.5);
   const int n_fit = std::max(2, static_cast<int>(std::ceil((lx1 - lx0) * 50)));
@@ -384,27 +410,21 @@ void allan_plot_channels(const std::string& path, const std::vector<AllanPlotCha
     return fmt::format("$f{}", block++);
   };
   std::vector<std::string> hidden;
-  static constexpr PlotColour kTermColour[] = {PlotColour::vermillion, PlotColour::green, PlotColour::purple,
-                                               PlotColour::sky, PlotColour::orange};
-  static constexpr int kTermDash[] = {2, 4, 5, 3, 6};
   for (std::size_t ci = 0; ci < channels.size() && options.fit_lines != FitLines::none; ++ci) {
     const AllanPlotChannel& ch = channels[ci];
     if (!ch.fit) continue;
     const allan::GyroNoiseFit& f = *ch.fit;
     const std::string prefix = multi ? ch.label + " " : "";
-    if (options.fit_lines == FitLines::terms) {
-      int k = 0;
+    if (options.fit_lines == FitLines::terms)
       for (const FitTerm& t : fit_terms(f, ch.units)) {
         if (!significant(t, f)) {
           hidden.push_back(prefix + t.label);
           continue;
         }
-        const std::string colour = gp_colour(multi ? series_colour(ci) : kTermColour[k % 5]);
+        const std::string colour = gp_colour(multi ? series_colour(ci) : t.colour);
         add(fmt::format("{} using 1:2 with lines lw 2 lc {} dt {} title {}", fit_block(t.avar, ch.units.rate), colour,
-                        kTermDash[k % 5], gp_text(prefix + t.label)));
-        ++k;
+                        t.dash, gp_text(prefix + t.label)));
       }
-    }
     const std::string model = fit_block([&f](double tau) { return f.avar(tau); }, ch.units.rate);
     const std::string fit_key = fmt::format("{}IEEE 952 fit{} (τ {:.4g} s – {:.4g} s)", prefix,
                                             multi ? "" : ": sum of the terms", f.tau_min_s, f.tau_max_s);
@@ -433,7 +453,8 @@ void allan_plot_channels(const std::string& path, const std::vector<AllanPlotCha
   s += "set title " + gp_text(title) + "\n";
   s += fmt::format("set xrange [{:.6g}:{:.6g}]\n", xmin / 1.5, xmax * 1.5);
   if (ymax > 0) s += fmt::format("set yrange [{:.6g}:{:.6g}]\n", ymin / 3, ymax * 3);
-  if (!notes.empty()) s += "set bmargin 5\nset label 100 " + gp_text(notes) + " at screen 0.01, screen 0.03 font ',10'\n";
+  if (!notes.empty())
+    s += "set bmargin 5\nset label 100 " + gp_text(notes) + " at screen 0.01, screen 0.03 font ',10'\n";
   s += "plot " + plots + "\n";
   run_gnuplot(path, {1250, 720}, s);
 }

@@ -220,8 +220,8 @@ void write_sweep_plot(const std::string& path, const BudgetSweep& s) {
   if (!gaps.empty()) note += (note.empty() ? "" : "; ") + std::string("zero at some values (gaps): ") + list(gaps);
   if (!note.empty()) note += " (zero: below 1e-9 of the largest total)";
   if (!note.empty())
-    spec.extra.insert(spec.extra.end(), {"set bmargin 6", "set label 100 " + gp_text(note) +
-                                                              " at screen 0.01, screen 0.03 font ',11'"});
+    spec.extra.insert(spec.extra.end(),
+                      {"set bmargin 6", "set label 100 " + gp_text(note) + " at screen 0.01, screen 0.03 font ',11'"});
   write_plot(path, spec);
 }
 

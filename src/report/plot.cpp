@@ -209,8 +209,9 @@ std::string panel_script(const PlotSpec& spec, int index, std::vector<GnuplotDat
     const std::string look =
         fmt::format(" lc {} lw {:g} dt {}", gp_colour(s.colour.value_or(series_colour(i))), s.line_width, s.dash_type);
     if (bars)
-      plot += fmt::format("'{0}' using 1:2:3:4 with yerrorbars{1}{3} title {2}, '{0}' using 1:2 with lines{1}{3} notitle",
-                          name, axes, gp_text(s.title), look);
+      plot +=
+          fmt::format("'{0}' using 1:2:3:4 with yerrorbars{1}{3} title {2}, '{0}' using 1:2 with lines{1}{3} notitle",
+                      name, axes, gp_text(s.title), look);
     else
       plot += fmt::format("'{}' using 1:2 with {}{}{} title {}", name, s.style, axes, look, gp_text(s.title));
   }

@@ -291,7 +291,8 @@ std::string plot_heading(const std::string& what, const AzimuthSolution& s) {
                              arcsec_text(primary_sigma(s) / u::arcsec), s.sigma_model_rad ? "noise model" : "residuals",
                              s.sigma_inflation > 1 ? fmt::format(" × {:.3g}", s.sigma_inflation) : "",
                              s.sigma_bias_rad || s.sigma_calibration_rad ? ", with biases/calibration" : "")) +
-         "\n" + aligned_panel_margins() + "set grid\nset key at graph 1.03, graph 1 left top Left reverse spacing 1.2\n";
+         "\n" + aligned_panel_margins() +
+         "set grid\nset key at graph 1.03, graph 1 left top Left reverse spacing 1.2\n";
 }
 
 // Strapdown inertial|kalman (solve/alignment.hpp): the heading against time with its ±1σ band,
@@ -308,10 +309,11 @@ void heading_plot(const std::string& path, const std::string& log_name, const Az
   const std::string flagged = gp_colour(PlotColour::orange);
   std::string spans;
   for (std::size_t k = 0; k < s.disturbances.size() && k < 200; ++k)
-    spans += fmt::format("set object {} rect from {:.6f}, graph 0 to {:.6f}, graph 1 behind fc {} "
-                         "fs transparent solid 0.3 noborder\n",
-                         k + 1, s.disturbances[k].t_start_s,
-                         std::max(s.disturbances[k].t_end_s, s.disturbances[k].t_start_s + 1e-3), flagged);
+    spans += fmt::format(
+        "set object {} rect from {:.6f}, graph 0 to {:.6f}, graph 1 behind fc {} "
+        "fs transparent solid 0.3 noborder\n",
+        k + 1, s.disturbances[k].t_start_s, std::max(s.disturbances[k].t_end_s, s.disturbances[k].t_start_s + 1e-3),
+        flagged);
   const std::string method = s.method.rfind("strapdown-", 0) == 0 ? s.method.substr(10) : s.method;
   g += plot_heading(fmt::format("strapdown {} {}", method, log_name), s) + "set xlabel 'time (s)'\n" + spans;
   g += fmt::format("set xrange [{:.6f}:{:.6f}]\n", h.t_s.front(), h.t_s.back());
@@ -321,7 +323,8 @@ void heading_plot(const std::string& path, const std::string& log_name, const Az
       "'' u 1:2 w l lw 2 lc {} t 'heading', {:.12g} w l dt 2 lw 2 lc {} t 'azimuth at epoch'{}\n",
       gp_colour(PlotColour::sky), gp_colour(PlotColour::blue), s.azimuth_rad / u::deg,
       gp_colour(PlotColour::vermillion),
-      s.disturbances.empty() ? "" : fmt::format(", keyentry w boxes fc {} fs transparent solid 0.3 t 'flagged'", flagged));
+      s.disturbances.empty() ? ""
+                             : fmt::format(", keyentry w boxes fc {} fs transparent solid 0.3 t 'flagged'", flagged));
   g += "set ylabel 'heading 1σ (arcsec)'\nset format y '%g'\nset yrange [0:*]\nset offsets 0, 0, graph 0.15, 0\n";
   g += fmt::format("plot 'heading.dat' u 1:4 w l lw 2 lc {} t 'heading 1σ'\n", gp_colour(PlotColour::blue));
   g += "unset multiplot\n";
@@ -366,9 +369,10 @@ void solve_plot(const std::string& path, const SolveContext& ctx, const AzimuthS
         "lc {} t 'fitted sinusoid'\n",
         blue, red);
     g += "set ylabel 'residual (deg/h)'\n";
-    g += fmt::format("plot 'solve.dat' u 1:4 w impulses lw 2 lc {} t 'bin-mean residual', 0 w l lc rgb '#000000' "
-                     "lw 1 notitle\n",
-                     green);
+    g += fmt::format(
+        "plot 'solve.dat' u 1:4 w impulses lw 2 lc {} t 'bin-mean residual', 0 w l lc rgb '#000000' "
+        "lw 1 notitle\n",
+        green);
     g += "unset multiplot\n";
   } else {
     // The residual bars are the 1σ of each residual under the noise model when there is one (GLS:
@@ -377,12 +381,12 @@ void solve_plot(const std::string& path, const SolveContext& ctx, const AzimuthS
     bool model = !s.dwells.empty();
     for (const auto& w : s.dwells) model &= w.residual_sigma_model_rad_s.has_value();
     for (const auto& w : s.dwells) {
-      const double sigma = model ? *w.residual_sigma_model_rad_s
-                                 : w.sample_sigma_rad_s / std::sqrt(double(std::max(1L, w.n)));
-      dat += fmt::format("{:.6f} {:.6f} {:.6f} {:.17g} {:.17g} {:.17g} {:.17g} {}\n", 0.5 * (w.t_first_s + w.t_last_s),
-                         w.t_first_s, w.t_last_s, w.mean_rate_rad_s / u::deg_per_h,
-                         w.predicted_rate_rad_s / u::deg_per_h, w.residual_rad_s / u::deg_per_h, sigma / u::deg_per_h,
-                         w.index);
+      const double sigma =
+          model ? *w.residual_sigma_model_rad_s : w.sample_sigma_rad_s / std::sqrt(double(std::max(1L, w.n)));
+      dat +=
+          fmt::format("{:.6f} {:.6f} {:.6f} {:.17g} {:.17g} {:.17g} {:.17g} {}\n", 0.5 * (w.t_first_s + w.t_last_s),
+                      w.t_first_s, w.t_last_s, w.mean_rate_rad_s / u::deg_per_h, w.predicted_rate_rad_s / u::deg_per_h,
+                      w.residual_rad_s / u::deg_per_h, sigma / u::deg_per_h, w.index);
     }
     g += plot_heading("solve " + log_name, s);
     g += "set xlabel 'time (s)'\nset offsets 0, 0, graph 0.15, graph 0.15\n";
@@ -402,12 +406,12 @@ void solve_plot(const std::string& path, const SolveContext& ctx, const AzimuthS
     g += "set ylabel 'residual (deg/h)'\nset format y '%.2g'\n";
     if (chi2)
       g += "set key title " +
-           gp_text(fmt::format("χ² = {:.3g} for {} dof ({})", s.chi2, s.dof,
-                               model ? "noise model" : "white noise")) +
+           gp_text(fmt::format("χ² = {:.3g} for {} dof ({})", s.chi2, s.dof, model ? "noise model" : "white noise")) +
            "\n";
-    g += fmt::format("plot 'solve.dat' u 1:6:7 w yerrorbars lw 2 pt 7 ps 1.2 lc {} t {}, 0 w l lc rgb '#000000' lw 1 "
-                     "notitle\n",
-                     green, gp_text(bars));
+    g += fmt::format(
+        "plot 'solve.dat' u 1:6:7 w yerrorbars lw 2 pt 7 ps 1.2 lc {} t {}, 0 w l lc rgb '#000000' lw 1 "
+        "notitle\n",
+        green, gp_text(bars));
     g += "unset multiplot\n";
   }
   run_gnuplot(path, {1100, 750}, g, {{"solve.dat", std::move(dat)}});

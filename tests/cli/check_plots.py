@@ -212,13 +212,13 @@ try:
     if out not in p.stdout:
         fail(f"reproduce: stdout does not name {out}: {p.stdout.strip()}")
     names = ["error_vs_latitude", "tilt_rate_sensitivity", "drift_vs_length", "drift_vs_correlation"]
-    with open(os.path.join(out, "reproduction.md"), encoding="utf-8") as f:
-        md = f.read()
+    md_path = os.path.join(out, "reproduction.md")
+    md = open(md_path, encoding="utf-8").read() if os.path.isfile(md_path) else ""
     for n in names:
         png = os.path.join(out, "reproduction", n + ".png")
-        with open(png, "rb") if os.path.isfile(png) else open(os.devnull, "rb") as f:
-            if f.read(8) != b"\x89PNG\r\n\x1a\n":
-                fail(f"reproduce --format png: {png} is not a PNG")
+        head = open(png, "rb").read(8) if os.path.isfile(png) else b""
+        if head != b"\x89PNG\r\n\x1a\n":
+            fail(f"reproduce --format png: {png} is missing or not a PNG")
         if f"(reproduction/{n}.png)" not in md:
             fail(f"reproduce --format png: the Markdown does not link reproduction/{n}.png")
     if ".svg" in md:

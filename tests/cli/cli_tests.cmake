@@ -259,3 +259,8 @@ set_tests_properties(cli.completion_bash PROPERTIES ENVIRONMENT "MERIDIAN=${MERI
 # The README's command table lists every subcommand of `meridian --help`.
 add_test(NAME cli.readme_command_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_readme_commands.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.readme_command_table PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}")
+# Every plot read as a person reads it (tests/cli/check_plots.py): axis labels with units, legend
+# names, fitted values against the noise put in, none of the broken strings, the one palette and
+# font, --taus all under 1 MB, reproduce's PNGs and default folder. Skipped without gnuplot.
+add_test(NAME cli.plots_readable COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_plots.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.plots_readable PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -102,10 +102,10 @@ struct DwellSummary {
   long n = 0;  ///< samples used
   double t_first_s = 0, t_last_s = 0, t_mean_s = 0;
   long line_first = 0, line_last = 0;
-  double mean_rate_rad_s = 0;        ///< after tiltmeter corrections
-  double predicted_rate_rad_s = 0;   ///< the fitted model at t_mean
-  double residual_rad_s = 0;         ///< mean - predicted
-  double sample_sigma_rad_s = 0;     ///< within-dwell sample std
+  double mean_rate_rad_s = 0;       ///< after tiltmeter corrections
+  double predicted_rate_rad_s = 0;  ///< the fitted model at t_mean
+  double residual_rad_s = 0;        ///< mean - predicted
+  double sample_sigma_rad_s = 0;    ///< within-dwell sample std
   /// 1 sigma of residual_rad_s under the noise model (GLS only): sqrt of the diagonal of
   /// C - J (J' C^-1 J)^-1 J', C the dwell means' covariance, J the linearised design.
   std::optional<double> residual_sigma_model_rad_s;
