@@ -330,6 +330,7 @@ void allan_plot_channels(const std::string& path, const std::vector<AllanPlotCha
   double ymin = 1e300, ymax = 0, xmin = 1e300, xmax = 0;
   std::size_t drawn = 0, total = 0;
   int block = 0;
+  std::vector<std::string> on_top;
   bool band_shown = false;  // a shared key entry for the bands of several channels
   auto add = [&plots](const std::string& p) { plots += (plots.empty() ? "" : ", ") + p; };
   // One channel: its estimators in the colours its drawn fit terms leave free (black is the sum).
@@ -381,6 +382,7 @@ void allan_plot_channels(const std::string& path, const std::vector<AllanPlotCha
                           dash, point, std::max<std::size_t>(1, pts.size() / 12), gp_text(key)));
         else
           add(fmt::format("$d{} using 1:2 with lines lw 2 lc {} title {}", block, colour, gp_text(key)));
+        on_top.push_back(fmt::format("$d{} using 1:2 with lines lw 2 lc {} dt {} notitle", block, colour, dash));
         band_shown = multi;
       } else {
         add(
@@ -435,6 +437,7 @@ void allan_plot_channels(const std::string& path, const std::vector<AllanPlotCha
       add(fmt::format("{} using 1:2 with lines lw 2.5 lc {} title {}", model, gp_colour(PlotColour::black),
                       gp_text(fit_key)));
   }
+  for (const auto& p : on_top) add(p);  // the data again, over the fit lines that hide it where they agree
   if (drawn < total)
     notes += fmt::format("τ drawn: {} of {} (at most {} per decade, log-spaced); the table and --json hold every τ",
                          thousands(drawn), thousands(total), options.tau_per_decade);
