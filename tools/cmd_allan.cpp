@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <iostream>
+#include <optional>
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
@@ -12,6 +13,7 @@
 #include "log_flags.hpp"
 #include "meridian/allan/allan_request.hpp"
 #include "meridian/core/error.hpp"
+#include "meridian/core/units.hpp"
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/report/allan_channels.hpp"
 #include "meridian/report/allan_report.hpp"
@@ -22,7 +24,7 @@ namespace {
 
 struct AllanOpts {
   allan::AllanRequest req;
-  std::string plot, noise_block, yaml;
+  std::string plot, noise_block, yaml, plot_unit;
   bool json = false;
   FieldFlags flags;
 };
@@ -55,17 +57,22 @@ std::string triad_plot_path(const std::string& path, const std::string& sensor, 
   return dot == std::string::npos ? path + "-accel" : path.substr(0, dot) + "-accel" + path.substr(dot);
 }
 
-void write_plots(const AllanOpts& o, const allan::AllanResult& r) {
+void write_plots(const AllanOpts& o, const allan::AllanResult& r, const std::optional<allan::AllanUnits>& gyro_units) {
   bool gyro = false, accel = false;
   for (const auto& c : r.channels) (c.sensor == "accel" ? accel : gyro) = true;
   for (const char* sensor : {"gyro", "accel"}) {
-    for (const auto& c : r.channels) {
-      if (c.sensor != sensor) continue;
-      // One channel per plot until the multi-channel plot lands; the first of each triad.
-      allan_plot(triad_plot_path(o.plot, sensor, gyro && accel), c.analysis, c.units, c.fit ? &*c.fit : nullptr,
-                 fmt::format("{} {}  ({})", o.req.file, c.column, o.req.estimators));
-      break;
-    }
+    std::vector<AllanPlotChannel> channels;
+    for (const auto& c : r.channels)
+      if (c.sensor == sensor)
+        channels.push_back({r.channels.size() > 1 ? c.column : "", c.analysis,
+                            sensor == std::string("gyro") && gyro_units ? *gyro_units : c.units,
+                            c.fit ? &*c.fit : nullptr});
+    if (channels.empty()) continue;
+    AllanPlotOptions po;
+    po.fit_lines = channels.size() == 1 ? AllanPlotOptions::FitLines::terms : AllanPlotOptions::FitLines::total;
+    const std::string what = channels.size() == 1 ? r.channels.size() > 1 ? channels[0].label : "" : sensor;
+    allan_plot_channels(triad_plot_path(o.plot, sensor, gyro && accel), channels,
+                        fmt::format("{}{}{}  ({})", o.req.file, what.empty() ? "" : "  ", what, o.req.estimators), po);
   }
 }
 
@@ -73,6 +80,12 @@ int run_allan(const AllanOpts& o) {
   allan::AllanRequest q = o.req;
   allan::AllanResult r;
   std::string block, yaml;
+  std::optional<allan::AllanUnits> plot_units;  // --plot-unit: checked before the analysis runs
+  if (!o.plot_unit.empty()) {
+    if (!units::unit_factor(units::UnitKind::rate, o.plot_unit))
+      throw Error(fmt::format("--plot-unit '{}': expected {}", o.plot_unit, units::unit_names(units::UnitKind::rate)));
+    plot_units = allan::allan_units("rate", o.plot_unit);
+  }
   try {
     Progress read_progress("reading"), analysis_progress("allan");
     q.read_progress = [&](double f) { read_progress.fraction(f); };
@@ -85,7 +98,7 @@ int run_allan(const AllanOpts& o) {
   }
   if (!o.noise_block.empty()) write_file_atomic(o.noise_block, block);
   if (!o.yaml.empty()) write_file_atomic(o.yaml, yaml);
-  if (!o.plot.empty()) write_plots(o, r);
+  if (!o.plot.empty()) write_plots(o, r, plot_units);
   if (o.json)
     std::cout << allan_result_json(r, q.file) << "\n";
   else
@@ -121,6 +134,9 @@ Runner register_allan(CLI::App& app) {
   cmd->add_option("--plot", o->plot,
                   "write a log-log plot per sensor triad with gnuplot (SVG, or PNG if FILE ends .png; "
                   "accelerometers in FILE-accel.svg)");
+  cmd->add_option(
+      "--plot-unit", o->plot_unit,
+      "unit of the plotted deviations: rad/s, deg/h, deg/s, arcsec/s or arcsec/h (default: the data's unit, --unit)");
   cmd->add_option(f("--noise-block", "noise_block"), o->noise_block,
                   "write the fitted [gyro.noise] (and [accel.noise]) blocks (TOML) to this file");
   cmd->add_option("--yaml", o->yaml, "write the Kalibr / imu_utils IMU noise YAML to this file");
