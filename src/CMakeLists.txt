@@ -30,7 +30,7 @@ meridian_module(core SOURCES core/units.cpp core/error.cpp core/frames.cpp core/
 target_link_libraries(meridian_core PRIVATE fmt::fmt)
 # io: atomic files, text tables, the log reader, the strict TOML reader (detail).
 meridian_module(io DEPENDS core
-  SOURCES io/atomic_file.cpp io/input_file.cpp io/text_table.cpp io/log.cpp io/text_list.cpp io/toml_reader.cpp io/text_width.cpp)
+  SOURCES io/atomic_file.cpp io/input_file.cpp io/text_table.cpp io/log.cpp io/text_list.cpp io/toml_reader.cpp io/text_width.cpp io/number_text.cpp)
 target_link_libraries(meridian_io PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 # geodesy: UTC epochs, IERS EOP, polar motion, deflection (Laplace), grid, reduction, calibration.
 meridian_module(geodesy DEPENDS core io
@@ -45,11 +45,12 @@ file(COPY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${PROJECT_BINARY_DIR}/share/me
 # model: Earth, gyro (Eq. 1), schedules and presets, the noise model, scenarios.
 meridian_module(model DEPENDS core io geodesy
   SOURCES model/earth.cpp model/gyro.cpp model/schedule.cpp model/noise_model.cpp
-          model/scenario.cpp model/disturbance.cpp model/detail/noise_config.cpp model/detail/disturbance_config.cpp)
+          model/scenario.cpp model/disturbance.cpp model/detail/noise_config.cpp model/detail/disturbance_config.cpp
+          model/imu_errors.cpp)
 target_link_libraries(meridian_model PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 # sim: exact simulation of a schedule or a carousel; the stochastic noise generator; the IMU simulators.
 meridian_module(sim DEPENDS core io model
-  SOURCES sim/simulate.cpp sim/disturbance_motion.cpp sim/carousel.cpp sim/stochastic_noise.cpp sim/imu_sim.cpp
+  SOURCES sim/simulate.cpp sim/disturbance_motion.cpp sim/carousel.cpp sim/stochastic_noise.cpp sim/imu_sim.cpp sim/imu_sensor.cpp sim/sample_log.cpp
           sim/imu_motion.cpp)
 target_link_libraries(meridian_sim PRIVATE fmt::fmt)
 # estimate: the report's estimator and the exact variance of a linear estimator.

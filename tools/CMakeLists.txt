@@ -1,6 +1,6 @@
 # The thin CLI: one subcommand per job, each in its own cmd_*.cpp, registered in meridian.cpp.
 add_executable(meridian_cli
-  meridian.cpp cli_checks.cpp
+  meridian.cpp cli_checks.cpp progress.cpp
   cmd_demo.cpp
   cmd_simulate.cpp
   cmd_reproduce.cpp

@@ -88,4 +88,31 @@ CLI::Validator positive(double hi) {
       hi < std::numeric_limits<double>::max() ? fmt::format("(0, {:g}]", hi) : std::string("> 0"));
 }
 
+std::vector<double> parse_number_list(const std::string& text) {
+  std::vector<double> v;
+  std::size_t p = 0;
+  while (p <= text.size()) {
+    const std::size_t e = std::min(text.find(',', p), text.size());
+    double x = 0;
+    if (!parse_double(text.substr(p, e - p), x) || !std::isfinite(x)) return {};
+    v.push_back(x);
+    p = e + 1;
+  }
+  return v;
+}
+
+CLI::Validator number_list(double lo, double hi, std::vector<std::size_t> counts, std::string form) {
+  return CLI::Validator(
+      [lo, hi, counts, form](std::string& s) -> std::string {
+        const std::vector<double> v = parse_number_list(s);
+        bool count_ok = false;
+        for (std::size_t c : counts) count_ok = count_ok || v.size() == c;
+        bool range_ok = count_ok;
+        for (double x : v) range_ok = range_ok && x >= lo && x <= hi;
+        if (!range_ok) return fmt::format("{} is not {} (numbers in [{:g}, {:g}])", shown(s), form, lo, hi);
+        return {};
+      },
+      form);
+}
+
 }  // namespace meridian::cli

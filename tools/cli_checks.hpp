@@ -5,6 +5,8 @@
 // add the plausible range of one option in one line (->check(cli::in_range(0, 360))).
 #include <CLI/CLI.hpp>
 #include <limits>
+#include <string>
+#include <vector>
 
 namespace meridian::cli {
 
@@ -16,5 +18,11 @@ void make_numbers_strict(CLI::App& app);
 CLI::Validator in_range(double lo, double hi);
 /// A number in (0, hi].
 CLI::Validator positive(double hi = std::numeric_limits<double>::max());
+
+/// A comma-separated list of numbers in [lo, hi] with one of the given counts ("0.005" or
+/// "0.005,0.006,0.004"); the message states the form.
+CLI::Validator number_list(double lo, double hi, std::vector<std::size_t> counts, std::string form);
+/// The numbers of a list that number_list accepted.
+std::vector<double> parse_number_list(const std::string& text);
 
 }  // namespace meridian::cli

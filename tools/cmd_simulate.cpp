@@ -1,11 +1,12 @@
 // meridian simulate: exact simulation of a scenario file, the report's estimator and the budget.
 // With a [gyro.noise] model the run draws one noise realisation from --seed.
-#include <fmt/format.h>
 
 #include <iostream>
 
 #include "commands.hpp"
+#include "meridian/sim/sample_log.hpp"
 #include "meridian/sim/stochastic_noise.hpp"
+#include "progress.hpp"
 #include "meridian/model/noise_model.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/report/output.hpp"
@@ -24,7 +25,7 @@ Runner register_simulate(CLI::App& app) {
   auto o = std::make_shared<Opts>();
   cmd->add_option("scenario", o->file, "scenario file (TOML; see README, 'Scenario file')")->required();
   cmd->add_flag("--json", o->json, "print one JSON object instead of a table");
-  cmd->add_option("--log", o->log, "also write the sample stream to this CSV file (written atomically; docs/noise.md)");
+  cmd->add_option("--log", o->log, "also write the sample stream to this CSV file (streamed, written atomically; docs/noise.md)");
   cmd->add_option("--seed", o->seed, "64-bit seed of the noise realisation (default 1; same seed, same samples)");
   cmd->add_flag("--no-noise", o->no_noise, "ignore [gyro.noise] (noise-free run)");
   return [o]() {
@@ -33,15 +34,6 @@ Runner register_simulate(CLI::App& app) {
       std::cerr << "meridian: warning: " << sc.earth_orientation.eop_file << ": predicted (P) polar motion used at "
                 << sc.earth_orientation.epoch_utc << "\n";
     SimulationOptions opt;
-    opt.keep_samples = !o->log.empty();
-    // --log keeps every sample in memory (~40 B each) before writing ~100 B of text per sample.
-    constexpr double kMaxLogSamples = 1e7;
-    double samples = 0;
-    for (std::size_t k = 0; k < sc.schedule.size(); ++k) samples += static_cast<double>(sc.schedule.samples_in(k));
-    if (opt.keep_samples && samples > kMaxLogSamples)
-      throw Error(fmt::format(
-          "{}: --log: schedule.dwell_s x schedule.sample_rate_hz gives {:g} samples; a log holds at most {:g}", o->file,
-          samples, kMaxLogSamples));
     std::unique_ptr<GyroNoise> noise;
     std::optional<std::uint64_t> seed;
     if (!sc.noise.empty() && !o->no_noise) {
@@ -49,8 +41,18 @@ Runner register_simulate(CLI::App& app) {
       opt.noise = noise.get();
       seed = o->seed;
     }
+    // --log streams the samples as they are simulated (sim/sample_log.hpp): memory does not grow
+    // with the sequence, and the log appears only when complete.
+    std::unique_ptr<SampleLogWriter> log;
+    TerminalProgress progress("simulate");
+    if (!o->log.empty()) {
+      log = std::make_unique<SampleLogWriter>(o->log, sc, seed);
+      opt.sink = log.get();
+      opt.progress = progress.callback();
+    }
     const GyrocompassRun run = run_gyrocompass(sc, opt);
-    if (!o->log.empty()) write_sample_log(o->log, sc, run.sim, seed);
+    progress.clear();
+    if (log) log->commit();
     std::cerr << warning_lines(run.warnings);
     if (o->json)
       std::cout << run_json(sc, run, seed) << "\n";

@@ -1,10 +1,12 @@
 #include "meridian/io/atomic_file.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "meridian/core/error.hpp"
@@ -92,6 +94,61 @@ void AtomicFile::commit() {
   out_.flush();
   if (!out_) throw Error(path_ + ": write failed");
   out_.close();
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
+    throw Error(path_ + ": cannot rename the finished file into place (" + std::strerror(errno) + ")");
+  committed_ = true;
+  unregister_temporary(slot_);
+  slot_ = -1;
+}
+
+AtomicFileStream::AtomicFileStream(std::string path) : path_(std::move(path)), buffer_(std::size_t{1} << 20) {
+  tmp_ = path_ + ".tmp." + std::to_string(::getpid());
+  slot_ = register_temporary(tmp_);
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd_ < 0) {
+    const int err = errno;
+    unregister_temporary(slot_);
+    throw Error(path_ + ": cannot open for writing (" + std::strerror(err) + ")");
+  }
+}
+
+AtomicFileStream::~AtomicFileStream() {
+  if (!committed_) {
+    if (fd_ >= 0) ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+  unregister_temporary(slot_);
+}
+
+void AtomicFileStream::flush_buffer() {
+  const char* p = buffer_.data();
+  std::size_t left = used_;
+  while (left > 0) {
+    const ssize_t n = ::write(fd_, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw Error(path_ + ": write failed (" + std::strerror(n < 0 ? errno : EIO) + ")");
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  flushed_ += used_;
+  used_ = 0;
+}
+
+void AtomicFileStream::write(std::string_view text) {
+  while (!text.empty()) {
+    if (used_ == buffer_.size()) flush_buffer();
+    const std::size_t n = std::min(text.size(), buffer_.size() - used_);
+    std::memcpy(buffer_.data() + used_, text.data(), n);
+    used_ += n;
+    text.remove_prefix(n);
+  }
+}
+
+void AtomicFileStream::commit() {
+  flush_buffer();
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) throw Error(path_ + ": write failed (" + std::strerror(errno) + ")");
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
     throw Error(path_ + ": cannot rename the finished file into place (" + std::strerror(errno) + ")");
   committed_ = true;

@@ -9,6 +9,9 @@
 #include "meridian/core/error.hpp"
 #include "meridian/core/gaussian.hpp"
 #include "meridian/io/atomic_file.hpp"
+#include "meridian/io/number_text.hpp"
+#include "meridian/sim/imu_sensor.hpp"
+#include "sim/detail/imu_writer.hpp"
 #include "meridian/core/units.hpp"
 
 namespace meridian::inline sim {
@@ -157,135 +160,199 @@ double BaseMotion::heading_rad(double t) const {
 
 void BaseMotion::sense(double t, Vec3& w_ib_b, Vec3& f_b) const { kinematics(t, direct_values(*this, t), w_ib_b, f_b); }
 
-ImuRecord simulate_imu_motion(const ImuMotionConfig& c) {
-  const BaseMotion m(c);
-  const ImuSimConfig& s = c.sensor;
-  const double dt = 1.0 / s.sample_rate_hz;
-  const long n = std::lround(s.duration_s * s.sample_rate_hz);
-  ImuRecord rec;
-  rec.dt_s = dt;
-  rec.axes = s.axes;
-  rec.increments.resize(static_cast<std::size_t>(n));
-  const Mat3 body_R_frd = frd_R_body(s.axes).transpose();
+namespace {
 
-  // Phasors (cos, sin) of every component at the three quadrature nodes of the current sample,
-  // advanced by one sample per step and refreshed exactly every kRefresh samples.
+// The true mean rate and specific force of consecutive samples on the written axes: three-point
+// Gauss–Legendre over each sample interval (split at a bump onset), the sinusoids advanced by
+// phasor rotation and refreshed exactly every kRefresh samples.
+class MotionSampler {
+ public:
+  explicit MotionSampler(const ImuMotionConfig& c)
+      : m_(c), dt_(1.0 / c.sensor.sample_rate_hz), body_R_frd_(frd_R_body(c.sensor.axes).transpose()) {
+    for (int ch = 0; ch < 6; ++ch)
+      for (const auto& k : m_.channels[ch])
+        ph_[ch].push_back({{}, {}, std::cos(k.w * dt_), std::sin(k.w * dt_), k.a, k.w});
+  }
+  const BaseMotion& motion() const { return m_; }
+
+  /// Samples first .. first + block size - 1; blocks must follow each other.
+  void fill(std::uint64_t first, detail::ImuBlock& b) {
+    const std::size_t n = b.w[0].size();
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::uint64_t i = first + q;
+      if (i % kRefresh == 0) refresh(i);
+      const double ta = static_cast<double>(i) * dt_, tb = static_cast<double>(i + 1) * dt_;
+      Vec3 wm = Vec3::Zero(), fm = Vec3::Zero(), w, f;
+      double split = -1;
+      for (const Bump& bump : m_.bumps)
+        if (bump.t_s > ta && bump.t_s < tb) split = bump.t_s;
+      if (split < 0) {
+        for (int j = 0; j < 3; ++j) {
+          ChannelValues v{};
+          for (int ch = 0; ch < 6; ++ch) {
+            double s0 = 0, s1 = 0, s2 = 0;
+            for (const Phasor& p : ph_[ch]) {
+              s0 += p.a * p.s[j];
+              s1 += p.a * p.w * p.c[j];
+              s2 -= p.a * p.w * p.w * p.s[j];
+            }
+            v[ch] = {s0, s1, s2};
+          }
+          m_.kinematics((static_cast<double>(i) + kGlX[j]) * dt_, v, w, f);
+          wm += kGlW[j] * w;
+          fm += kGlW[j] * f;
+        }
+      } else {  // a bump starts inside: integrate each side (the angular acceleration jumps there)
+        const double edges[3] = {ta, split, tb};
+        for (int part = 0; part < 2; ++part) {
+          const double h = (edges[part + 1] - edges[part]) / dt_;
+          for (int j = 0; j < 3; ++j) {
+            const double t = edges[part] + kGlX[j] * h * dt_;
+            m_.kinematics(t, direct_values(m_, t), w, f);
+            wm += kGlW[j] * h * w;
+            fm += kGlW[j] * h * f;
+          }
+        }
+      }
+      for (int ch = 0; ch < 6; ++ch)
+        for (Phasor& p : ph_[ch])
+          for (int j = 0; j < 3; ++j) {
+            const double c0 = p.c[j], s0 = p.s[j];
+            p.c[j] = c0 * p.cs - s0 * p.sn;
+            p.s[j] = s0 * p.cs + c0 * p.sn;
+          }
+      const Vec3 ws = body_R_frd_ * wm, fs = body_R_frd_ * fm;
+      for (int k = 0; k < 3; ++k) {
+        b.w[k][q] = ws(k);
+        b.f[k][q] = fs(k);
+      }
+    }
+  }
+
+ private:
   struct Phasor {
     double c[3], s[3];
     double cs, sn;  // rotation by w dt
     double a, w;
   };
-  std::array<std::vector<Phasor>, 6> ph;
-  for (int ch = 0; ch < 6; ++ch)
-    for (const auto& k : m.channels[ch]) ph[ch].push_back({{}, {}, std::cos(k.w * dt), std::sin(k.w * dt), k.a, k.w});
-  constexpr long kRefresh = 512;
-  auto refresh = [&](long i) {
+  static constexpr std::uint64_t kRefresh = 512;
+  void refresh(std::uint64_t i) {
     for (int ch = 0; ch < 6; ++ch)
-      for (std::size_t q = 0; q < ph[ch].size(); ++q) {
-        const auto& k = m.channels[ch][q];
+      for (std::size_t q = 0; q < ph_[ch].size(); ++q) {
+        const auto& k = m_.channels[ch][q];
         for (int j = 0; j < 3; ++j) {
-          const double arg = k.w * ((i + kGlX[j]) * dt) + k.phi;
-          ph[ch][q].c[j] = std::cos(arg);
-          ph[ch][q].s[j] = std::sin(arg);
+          const double arg = k.w * ((static_cast<double>(i) + kGlX[j]) * dt_) + k.phi;
+          ph_[ch][q].c[j] = std::cos(arg);
+          ph_[ch][q].s[j] = std::sin(arg);
         }
       }
-  };
-  // Sensor noise: blocks of normals from the project's generator.
-  Rng rng(s.seed);
-  const bool gm_on = s.gm_sigma_rad_s > 0;
-  std::array<double, 3> gm{0, 0, 0};
-  if (gm_on)
-    for (auto& x : gm) x = s.gm_sigma_rad_s * rng.normal();  // stationary start
-  const double phi_gm = gm_on && s.gm_tau_s > 0 ? std::exp(-dt / s.gm_tau_s) : 0.0;
-  const double gm_step = s.gm_sigma_rad_s * std::sqrt(std::max(0.0, 1 - phi_gm * phi_gm));
-  constexpr long kBlock = 1024;
-  std::vector<double> z(static_cast<std::size_t>(9 * kBlock));
-  const double sq = std::sqrt(dt);
+  }
+  BaseMotion m_;
+  double dt_;
+  Mat3 body_R_frd_;
+  std::array<std::vector<Phasor>, 6> ph_;
+};
 
-  for (long i = 0; i < n; ++i) {
-    if (i % kRefresh == 0) refresh(i);
-    if (i % kBlock == 0) rng.fill_normal(z.data(), z.size());
-    const double ta = i * dt, tb = (i + 1) * dt;
-    Vec3 dth = Vec3::Zero(), dv = Vec3::Zero(), w, f;
-    double split = -1;
-    for (const Bump& b : m.bumps)
-      if (b.t_s > ta && b.t_s < tb) split = b.t_s;
-    if (split < 0) {
-      for (int j = 0; j < 3; ++j) {
-        ChannelValues v{};
-        for (int ch = 0; ch < 6; ++ch) {
-          double s0 = 0, s1 = 0, s2 = 0;
-          for (const Phasor& p : ph[ch]) {
-            s0 += p.a * p.s[j];
-            s1 += p.a * p.w * p.c[j];
-            s2 -= p.a * p.w * p.w * p.s[j];
-          }
-          v[ch] = {s0, s1, s2};
-        }
-        m.kinematics((i + kGlX[j]) * dt, v, w, f);
-        dth += kGlW[j] * dt * w;
-        dv += kGlW[j] * dt * f;
+std::uint64_t sample_count(const ImuSimConfig& s) {
+  return static_cast<std::uint64_t>(std::lround(s.duration_s * s.sample_rate_hz));
+}
+
+std::string list(const std::array<double, 3>& v, double unit) {
+  return fmt::format("[{:.15g}, {:.15g}, {:.15g}]", v[0] / unit, v[1] / unit, v[2] / unit);
+}
+
+// The base motion as header keys (imu_truth_header's extra).
+std::string motion_keys(const ImuMotionConfig& c, const std::string& truth_path) {
+  std::string o;
+  const std::size_t slash = truth_path.find_last_of('/');
+  o += fmt::format("motion.truth_file = \"{}\"\n",
+                   slash == std::string::npos ? truth_path : truth_path.substr(slash + 1));
+  o += fmt::format("motion.sway_amplitude_deg = {}\n", list(c.sway.amplitude_rad, units::deg));
+  o += fmt::format("motion.sway_period_s = {}\n", list(c.sway.period_s, 1.0));
+  o += fmt::format("motion.vibration_rate_psd_rad2_s2_hz = {:.15g}\n", c.angular_vibration.psd);
+  o += fmt::format("motion.vibration_accel_psd_g2_hz = {:.15g}\n",
+                   c.linear_vibration.psd / (units::g0 * units::g0));
+  o += fmt::format("motion.vibration_band_hz = [{:.15g}, {:.15g}]\n", c.angular_vibration.f_lo_hz,
+                   c.angular_vibration.f_hi_hz);
+  std::vector<std::string> at;
+  for (const Bump& b : c.bumps) at.push_back(fmt::format("{:.15g}", b.t_s));
+  o += fmt::format("motion.bump_at_s = [{}]\n", fmt::join(at, ", "));
+  o += fmt::format("motion.lever_arm_m = {}\n", list(c.lever_arm_m, 1.0));
+  o += fmt::format("motion.seismic = {}\n", c.seismic.enabled);
+  o += fmt::format("motion.seismic_db_above_nlnm = {:.15g}\n", c.seismic.db_above_nlnm);
+  return o;
+}
+
+}  // namespace
+
+ImuRecord simulate_imu_motion(const ImuMotionConfig& c) {
+  const ImuSimConfig& s = c.sensor;
+  MotionSampler sampler(c);
+  const double dt = 1.0 / s.sample_rate_hz;
+  const std::uint64_t n = sample_count(s);
+  ImuRecord rec;
+  rec.dt_s = dt;
+  rec.axes = s.axes;
+  rec.increments.resize(static_cast<std::size_t>(n));
+  ImuSensor sensor(effective_errors(s), dt, s.seed);
+  detail::ImuBlock block;
+  for (std::uint64_t i0 = 0; i0 < n; i0 += detail::kImuBlock) {
+    const std::size_t m = static_cast<std::size_t>(std::min<std::uint64_t>(detail::kImuBlock, n - i0));
+    block.resize(m);
+    sampler.fill(i0, block);
+    sensor.measure(i0, block.w, block.f);
+    for (std::size_t q = 0; q < m; ++q) {
+      auto& row = rec.increments[static_cast<std::size_t>(i0 + q)];
+      for (int k = 0; k < 3; ++k) {
+        row[k] = block.w[k][q] * dt + sensor.gyro_bias_increment(k);
+        row[3 + k] = block.f[k][q] * dt + sensor.accel_bias_increment(k);
       }
-    } else {  // a bump starts inside: integrate each side (the angular acceleration jumps there)
-      const double edges[3] = {ta, split, tb};
-      for (int part = 0; part < 2; ++part) {
-        const double h = edges[part + 1] - edges[part];
-        for (int j = 0; j < 3; ++j) {
-          const double t = edges[part] + kGlX[j] * h;
-          m.kinematics(t, direct_values(m, t), w, f);
-          dth += kGlW[j] * h * w;
-          dv += kGlW[j] * h * f;
-        }
-      }
-    }
-    for (int ch = 0; ch < 6; ++ch)
-      for (Phasor& p : ph[ch])
-        for (int j = 0; j < 3; ++j) {
-          const double c0 = p.c[j], s0 = p.s[j];
-          p.c[j] = c0 * p.cs - s0 * p.sn;
-          p.s[j] = s0 * p.cs + c0 * p.sn;
-        }
-    const double* zi = &z[static_cast<std::size_t>(9 * (i % kBlock))];
-    for (int k = 0; k < 3; ++k) {
-      dth(k) += s.arw_rad_sqrt_s * sq * zi[k];
-      dv(k) += s.vrw_m_s_sqrt_s * sq * zi[3 + k];
-      if (gm_on) {
-        dth(k) += gm[k] * dt;
-        gm[k] = phi_gm * gm[k] + gm_step * zi[6 + k];
-      }
-    }
-    const Vec3 db = body_R_frd * dth, vb = body_R_frd * dv;
-    auto& row = rec.increments[static_cast<std::size_t>(i)];
-    for (int k = 0; k < 3; ++k) {
-      row[k] = db(k) + s.gyro_bias_rad_s[k] * dt;
-      row[3 + k] = vb(k) + s.accel_bias_m_s2[k] * dt;
     }
   }
   return rec;
 }
 
-void write_imu_motion(const ImuMotionConfig& c, const std::string& path, const std::string& truth_path) {
-  const ImuRecord rec = simulate_imu_motion(c);
-  const BaseMotion m(c);
-  AtomicFile file(path);
-  AtomicFile truth(truth_path);
-  auto& out = file.stream();
-  auto& tr = truth.stream();
-  out << "time_s,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dv_x_m_s,dv_y_m_s,dv_z_m_s\n";
-  tr << "time_s,q_w,q_x,q_y,q_z,heading_deg,pitch_deg,roll_deg\n";
-  for (std::size_t i = 0; i < rec.increments.size(); ++i) {
-    const auto& r = rec.increments[i];
-    const double t = (i + 1) * rec.dt_s;
-    out << fmt::format("{:.6f},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", t, r[0], r[1], r[2], r[3], r[4],
-                       r[5]);
-    const Mat3 C = m.n_R_b(t);
-    const Eigen::Quaterniond q(C);
-    const double heading = std::atan2(C(1, 0), C(0, 0)), pitch = std::asin(std::clamp(-C(2, 0), -1.0, 1.0));
-    const double roll = std::atan2(C(2, 1), C(2, 2));
-    tr << fmt::format("{:.6f},{:.17g},{:.17g},{:.17g},{:.17g},{:.12f},{:.12f},{:.12f}\n", t, q.w(), q.x(), q.y(), q.z(),
-                      heading / units::deg, pitch / units::deg, roll / units::deg);
+void write_imu_motion(const ImuMotionConfig& c, const std::string& path, const std::string& truth_path,
+                      const SampleProgress& progress) {
+  const ImuSimConfig& s = c.sensor;
+  MotionSampler sampler(c);
+  const BaseMotion& m = sampler.motion();
+  const double dt = 1.0 / s.sample_rate_hz;
+  const std::uint64_t n = sample_count(s);
+  const int decimals = time_decimals(s.sample_rate_hz);
+  ImuSensor sensor(effective_errors(s), dt, s.seed);
+  detail::ImuRowWriter out(s, path, imu_truth_header(s, "base_motion", motion_keys(c, truth_path)));
+  AtomicFileStream truth(truth_path);
+  truth.write("time_s,q_w,q_x,q_y,q_z,heading_deg,pitch_deg,roll_deg\n");
+  detail::ImuBlock block;
+  for (std::uint64_t i0 = 0; i0 < n; i0 += detail::kImuBlock) {
+    const std::size_t mm = static_cast<std::size_t>(std::min<std::uint64_t>(detail::kImuBlock, n - i0));
+    block.resize(mm);
+    sampler.fill(i0, block);
+    sensor.measure(i0, block.w, block.f);
+    out.write(i0, block, sensor);
+    for (std::size_t q = 0; q < mm; ++q) {
+      const double t = static_cast<double>(i0 + q + 1) * dt;
+      const Mat3 C = m.n_R_b(t);
+      const Eigen::Quaterniond qb(C);
+      const double heading = std::atan2(C(1, 0), C(0, 0)), pitch = std::asin(std::clamp(-C(2, 0), -1.0, 1.0));
+      const double roll = std::atan2(C(2, 1), C(2, 2));
+      char* p = truth.reserve(8 * (kNumberChars + 1));
+      p = write_fixed(p, t, decimals);
+      for (double v : {qb.w(), qb.x(), qb.y(), qb.z()}) {
+        *p++ = ',';
+        p = write_shortest(p, v);
+      }
+      for (double v : {heading, pitch, roll}) {
+        *p++ = ',';
+        p = write_fixed(p, v / units::deg, 12);
+      }
+      *p++ = '\n';
+      truth.advance(p);
+    }
+    if (progress) progress(i0 + mm, n);
   }
-  file.commit();
+  out.commit();
   truth.commit();
 }
 

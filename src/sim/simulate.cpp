@@ -118,58 +118,84 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
   out.midpoint_s = sched.midpoint_s();
   if (options.noise) options.noise->begin_sequence(sched.size());
 
+  // Dwells are simulated in blocks of kBlock samples, so that memory does not grow with the dwell.
+  // A multiple of the noise generator's 512-sample chunk: the realisation is the same as in one
+  // call per dwell (stochastic_noise.cpp draws chunk by chunk), and the compensated sums run over
+  // the same samples in the same order.
+  constexpr long kBlock = 65536;
+  std::uint64_t total = 0, done = 0;
+  for (std::size_t k = 0; k < sched.size(); ++k) total += static_cast<std::uint64_t>(sched.samples_in(k));
   std::vector<double> t, truth, input, rate;
   for (std::size_t k = 0; k < sched.size(); ++k) {
     const long n = sched.samples_in(k);
     const double t0 = sched.start_s(k);
-    t.resize(n);
-    truth.resize(n);
-    input.resize(n);
-    for (long j = 0; j < n; ++j) t[j] = t0 + (static_cast<double>(j) + 0.5) * dt;
+    double static_rate = 0, static_input = 0;
     if (is_static) {
       // A platform at rest has the same deterministic output at every sample: evaluate once.
-      double in = 0;
-      const double r = rate_at(sc, v, sched.positions[k], t[0], &in);
-      std::fill(truth.begin(), truth.end(), r);
-      std::fill(input.begin(), input.end(), in);
-    } else if (dm) {
-      // Each sample the exact interval mean; the tiltmeter reads the true tilt at the stamp.
-      tilt_n.resize(n);
-      tilt_e.resize(n);
-      for (long j = 0; j < n; ++j) {
-        truth[j] =
-            disturbed_interval_mean(sc, v, *dm, sched.positions[k], t[j] - 0.5 * dt, t[j] + 0.5 * dt, input[j], cuts);
-        Attitude321 a;
-        disturbed_rate_at(sc, v, *dm, sched.positions[k], t[j], nullptr, &a);
-        tilt_n[j] = a.eps_N;
-        tilt_e[j] = a.eps_E;
-      }
-    } else {
-      for (long j = 0; j < n; ++j) truth[j] = rate_at(sc, v, sched.positions[k], t[j], &input[j]);
+      static_rate = rate_at(sc, v, sched.positions[k], t0 + 0.5 * dt, &static_input);
     }
-    rate = truth;
-    if (options.noise) options.noise->add(k, t, dt, rate);
-
     CompensatedSum s_rate, s_truth;
-    for (long j = 0; j < n; ++j) {
-      s_rate.add(rate[j]);
-      s_truth.add(truth[j]);
+    for (long j0 = 0; j0 < n; j0 += kBlock) {
+      const long m = std::min(kBlock, n - j0);
+      t.resize(m);
+      truth.resize(m);
+      input.resize(m);
+      for (long j = 0; j < m; ++j) t[j] = t0 + (static_cast<double>(j0 + j) + 0.5) * dt;
+      if (is_static) {
+        std::fill(truth.begin(), truth.end(), static_rate);
+        std::fill(input.begin(), input.end(), static_input);
+      } else if (dm) {
+        // Each sample the exact interval mean; the tiltmeter reads the true tilt at the stamp.
+        tilt_n.resize(m);
+        tilt_e.resize(m);
+        for (long j = 0; j < m; ++j) {
+          truth[j] = disturbed_interval_mean(sc, v, *dm, sched.positions[k], t[j] - 0.5 * dt, t[j] + 0.5 * dt,
+                                             input[j], cuts);
+          Attitude321 a;
+          disturbed_rate_at(sc, v, *dm, sched.positions[k], t[j], nullptr, &a);
+          tilt_n[j] = a.eps_N;
+          tilt_e[j] = a.eps_E;
+        }
+      } else {
+        for (long j = 0; j < m; ++j) truth[j] = rate_at(sc, v, sched.positions[k], t[j], &input[j]);
+      }
+      rate = truth;
+      if (options.noise) options.noise->add(k, t, dt, rate);
+
+      for (long j = 0; j < m; ++j) {
+        s_rate.add(rate[j]);
+        s_truth.add(truth[j]);
+      }
+      if (options.sink) {
+        SampleBlock b;
+        b.position = k;
+        b.t_s = t;
+        b.rate_rad_s = rate;
+        b.truth_rate_rad_s = truth;
+        b.input_rate_rad_s = input;
+        if (dm) {
+          b.tilt_north_rad = tilt_n;
+          b.tilt_east_rad = tilt_e;
+        }
+        options.sink->write(b);
+      }
+      if (options.keep_samples) {
+        auto& s = out.samples;
+        s.t_s.insert(s.t_s.end(), t.begin(), t.end());
+        s.position.insert(s.position.end(), m, static_cast<int>(k + 1));
+        s.rate_rad_s.insert(s.rate_rad_s.end(), rate.begin(), rate.end());
+        s.truth_rate_rad_s.insert(s.truth_rate_rad_s.end(), truth.begin(), truth.end());
+        s.input_rate_rad_s.insert(s.input_rate_rad_s.end(), input.begin(), input.end());
+        if (dm) {
+          s.tilt_north_rad.insert(s.tilt_north_rad.end(), tilt_n.begin(), tilt_n.end());
+          s.tilt_east_rad.insert(s.tilt_east_rad.end(), tilt_e.begin(), tilt_e.end());
+        }
+      }
+      done += static_cast<std::uint64_t>(m);
+      if (options.progress) options.progress(done, total);
     }
     out.position_rates_rad_s.push_back(s_rate.value() / static_cast<double>(n));
     out.position_truth_rates_rad_s.push_back(s_truth.value() / static_cast<double>(n));
-
-    if (options.keep_samples) {
-      auto& s = out.samples;
-      s.t_s.insert(s.t_s.end(), t.begin(), t.end());
-      s.position.insert(s.position.end(), n, static_cast<int>(k + 1));
-      s.rate_rad_s.insert(s.rate_rad_s.end(), rate.begin(), rate.end());
-      s.truth_rate_rad_s.insert(s.truth_rate_rad_s.end(), truth.begin(), truth.end());
-      s.input_rate_rad_s.insert(s.input_rate_rad_s.end(), input.begin(), input.end());
-      if (dm) {
-        s.tilt_north_rad.insert(s.tilt_north_rad.end(), tilt_n.begin(), tilt_n.end());
-        s.tilt_east_rad.insert(s.tilt_east_rad.end(), tilt_e.begin(), tilt_e.end());
-      }
-    }
   }
   return out;
 }

@@ -6,9 +6,11 @@
 /// registered in a fixed-size table that an async-signal-safe handler unlinks before re-raising
 /// the signal with its default action.
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace meridian::inline io {
 
@@ -39,6 +41,46 @@ class AtomicFile {
 /// folder: the handler unlinks every registered file, then removes every registered empty folder.
 int register_temporary(const std::string& path);
 void unregister_temporary(int slot);
+
+/// A streaming atomic writer for large outputs (sample logs, IMU records): bytes go through a
+/// 1 MiB buffer straight to write(2) on "<path>.tmp.<pid>" (no iostream), which is renamed over
+/// the target by commit(). Memory is the buffer alone, whatever the length of the record; an
+/// exception, a destructor without commit() or SIGINT/SIGTERM/SIGHUP (register_temporary) removes
+/// the temporary, so an interrupted run leaves no half file.
+class AtomicFileStream {
+ public:
+  /// Opens "<path>.tmp.<pid>" for writing; throws meridian::Error naming path if it cannot.
+  explicit AtomicFileStream(std::string path);
+  AtomicFileStream(const AtomicFileStream&) = delete;
+  AtomicFileStream& operator=(const AtomicFileStream&) = delete;
+  /// Removes the temporary file unless commit() succeeded.
+  ~AtomicFileStream();
+
+  void write(std::string_view text);
+  /// At least n writable bytes at the returned pointer (n <= 1 MiB); hand back the end of what
+  /// was written with advance(). For formatting numbers in place (io/number_text.hpp).
+  char* reserve(std::size_t n) {
+    if (buffer_.size() - used_ < n) flush_buffer();
+    return buffer_.data() + used_;
+  }
+  void advance(const char* end) { used_ = static_cast<std::size_t>(end - buffer_.data()); }
+  /// Writes what is buffered, closes and renames onto the target; throws meridian::Error naming
+  /// the path on any I/O failure (the temporary is then removed).
+  void commit();
+  /// Bytes handed to the stream so far.
+  std::uint64_t bytes() const { return flushed_ + used_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  void flush_buffer();
+  std::string path_, tmp_;
+  std::vector<char> buffer_;
+  std::size_t used_ = 0;
+  std::uint64_t flushed_ = 0;
+  int fd_ = -1;
+  bool committed_ = false;
+  int slot_ = -1;
+};
 
 /// Writes a whole file atomically.
 void write_file_atomic(const std::string& path, std::string_view content);

@@ -20,8 +20,8 @@
 /// [i dt, (i+1) dt], by three-point Gauss–Legendre quadrature of the analytic integrands (split at a
 /// bump onset): relative error ~ (w dt)^6 / 2e6 for a component of angular frequency w (2e-6 at 20 Hz
 /// and 100 Hz sampling), i.e. the increments are those of the stated motion, coning and sculling
-/// included. Sensor errors (ImuSimConfig): white gyro noise (ARW), Gauss–Markov drift, constant
-/// biases, white accelerometer noise (VRW), drawn with meridian::Rng (gaussian.hpp).
+/// included. Sensor errors (ImuSimConfig, per written axis): the sensor stage of sim/imu_sensor.hpp
+/// applied to each sample's mean rate and specific force, as in the static simulator.
 /// Seismic ground motion: each NED axis an acceleration with PSD = NLNM(f) + offset dB, Peterson
 /// (1993, USGS OFR 93-322) New Low Noise Model, A + B log10(T) dB re 1 (m/s^2)^2/Hz (nlnm_db,
 /// model/disturbance.hpp).
@@ -115,9 +115,11 @@ class BaseMotion {
 
 /// Simulates the record in memory (0.7 microsecond per sample with sway and 16 vibration components).
 ImuRecord simulate_imu_motion(const ImuMotionConfig& config);
-/// Writes the record (header as simulate_imu_log) and the true attitude history beside it
-/// (time_s, q_w, q_x, q_y, q_z of n_q_b, FRD body, heading_deg, pitch_deg, roll_deg at every sample
-/// end), both atomically.
-void write_imu_motion(const ImuMotionConfig& config, const std::string& path, const std::string& truth_path);
+/// Streams the record (format as simulate_imu_log, the truth header adding the base motion as
+/// motion.* keys) and the true attitude history beside it (time_s, q_w, q_x, q_y, q_z of n_q_b,
+/// FRD body, heading_deg, pitch_deg, roll_deg at every sample end), both atomically; memory does
+/// not grow with the record.
+void write_imu_motion(const ImuMotionConfig& config, const std::string& path, const std::string& truth_path,
+                      const SampleProgress& progress = {});
 
 }  // namespace meridian::inline sim

@@ -7,37 +7,59 @@
 /// n_R_b = Rz(heading) Ry(pitch) Rx(roll)) with constant pitch and roll rates about the record's
 /// middle; the gyro senses w_ib_b = b_R_n w_ie_n + w_nb_b (exact Z-Y-X kinematics) and the
 /// accelerometers f_b = b_R_n (0, 0, -g) (physical specific force, up), each evaluated at the
-/// sample's middle and multiplied by dt. Sensor errors: white gyro noise (ARW), Gauss–Markov gyro
-/// drift (exact AR(1) step), constant gyro and accelerometer biases (per written axis), white
-/// accelerometer noise (VRW), drawn with meridian::Rng (core/gaussian.hpp): the same seed gives the
-/// same bytes on every platform. Body axes as core/frames.hpp frd_R_body.
+/// sample's middle, turned to the written axes (core/frames.hpp frd_R_body). Sensor errors per
+/// written axis (model/imu_errors.hpp, sim/imu_sensor.hpp): measured = b + M true + n, n from the
+/// project's noise generator (white, Gauss–Markov, random walk, bias instability, quantisation,
+/// turn-on bias, random scale factor); the same seed gives the same bytes on every platform.
+///
+/// Output (docs/noise.md "simulate-imu"): `# key = value` lines stating the truth (TOML once the
+/// leading "# " is removed: site, attitude, sample rate, seed, version and every injected error in
+/// the noise file's units), then time_s,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dv_x_m_s,dv_y_m_s,dv_z_m_s:
+/// time at the end of each sample interval (fixed, io::time_decimals decimals: 6 up to 1 kHz),
+/// increments over the interval as shortest round-trip decimals (std::to_chars: they read back as
+/// the very same doubles). Streamed: memory does not grow with the record (one block of 4096
+/// samples), written to a temporary file renamed at the end (io::AtomicFileStream).
 
 #include <array>
+#include <cstdint>
 #include <string>
 
 #include "meridian/core/frames.hpp"
 #include "meridian/core/units.hpp"
+#include "meridian/model/imu_errors.hpp"
+#include "meridian/sim/progress.hpp"
 
 namespace meridian::inline sim {
 
 /// A static IMU at a site with heading, pitch and roll (Z-Y-X, of the FRD body) and constant
-/// pitch/roll rates, with white gyro noise (ARW), Gauss–Markov gyro drift, constant gyro and
-/// accelerometer biases (per written axis) and white accelerometer noise (VRW). Writes increments
-/// per sample with the header time_s,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dv_x_m_s,dv_y_m_s,dv_z_m_s
-/// in the declared axes.
+/// pitch/roll rates, with the sensor errors of `errors` (per written axis) and the shorthands below.
 struct ImuSimConfig {
   double latitude_rad = 0, longitude_rad = 0, gravity_m_s2 = units::g0, earth_rate_rad_s = units::earth_rate;
   double heading_rad = 0, pitch_rad = 0, roll_rad = 0;  ///< at the middle of the record
   double pitch_rate_rad_s = 0, roll_rate_rad_s = 0;
   std::string axes = "RFU";
   double duration_s = 1800, sample_rate_hz = 100;
+  ImuErrorModel errors;  ///< per-axis sensor errors (model/imu_errors.hpp)
+  /// Shorthands for all three axes, applied on top of `errors` (effective_errors): arw and vrw set
+  /// the white term of every gyro / accelerometer axis, gm_sigma (> 0, with gm_tau > 0) adds one
+  /// stationary Gauss–Markov term to every gyro axis, the biases add to errors' biases.
   double arw_rad_sqrt_s = 0, gm_sigma_rad_s = 0, gm_tau_s = 0;
   std::array<double, 3> gyro_bias_rad_s{0, 0, 0};  ///< constant, on the written x, y, z axes
   std::array<double, 3> accel_bias_m_s2{0, 0, 0};  ///< constant, on the written x, y, z axes
   double vrw_m_s_sqrt_s = 0;
   unsigned long long seed = 1;
 };
-/// Writes the CSV atomically.
-void simulate_imu_log(const ImuSimConfig& config, const std::string& path);
+
+/// The errors a record gets: config.errors with the shorthands applied (see ImuSimConfig). Throws
+/// meridian::Error for gm_sigma > 0 without gm_tau > 0.
+ImuErrorModel effective_errors(const ImuSimConfig& config);
+
+/// The truth header: "# key = value" lines (site, attitude, record, seed, meridian version, then
+/// imu_error_model_toml of the effective errors), each line ending in a newline; extra: further
+/// "key = value" lines (the base motion) put before the errors.
+std::string imu_truth_header(const ImuSimConfig& config, const std::string& kind, const std::string& extra = {});
+
+/// Writes the CSV (streamed, atomically).
+void simulate_imu_log(const ImuSimConfig& config, const std::string& path, const SampleProgress& progress = {});
 
 }  // namespace meridian::inline sim

@@ -17,16 +17,39 @@
 /// ira . (d(t_end) - d(t_start)) / T to first order. The samples also carry the true tilt
 /// (eps_N, eps_E with the disturbance) at their stamps, for a simulated tiltmeter.
 
+#include <span>
 #include <vector>
 
 #include "meridian/model/noise.hpp"
 #include "meridian/model/scenario.hpp"
+#include "meridian/sim/progress.hpp"
 
 namespace meridian::inline sim {
 
+/// Consecutive samples of one dwell (a block of at most 65536), as simulate() produces them.
+struct SampleBlock {
+  std::size_t position = 0;                  ///< 0-based position index
+  std::span<const double> t_s;               ///< mid-interval time from the start of the sequence, s
+  std::span<const double> rate_rad_s;        ///< gyro output, rad/s (with noise)
+  std::span<const double> truth_rate_rad_s;  ///< deterministic part of Eq. (1), rad/s
+  std::span<const double> input_rate_rad_s;  ///< IRA component of the case's inertial rate, rad/s
+  /// With [platform.disturbance] only (else empty): true tilt about North and East at t_s, rad.
+  std::span<const double> tilt_north_rad, tilt_east_rad;
+};
+
+/// Receives every sample block in time order (a streaming sample log, sim/sample_log.hpp), so that
+/// a long sequence needs no memory proportional to its length.
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  virtual void write(const SampleBlock& block) = 0;
+};
+
 struct SimulationOptions {
-  bool keep_samples = false;   ///< also return every sample
-  GyroNoise* noise = nullptr;  ///< random term; nullptr = none
+  bool keep_samples = false;    ///< also return every sample
+  GyroNoise* noise = nullptr;   ///< random term; nullptr = none
+  SampleSink* sink = nullptr;   ///< also hand every block here
+  SampleProgress progress = {};  ///< called after each block with the samples done and the total
 };
 
 /// The sample stream of one simulated sequence (only dwell samples; slews are not sampled).

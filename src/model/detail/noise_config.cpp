@@ -27,36 +27,52 @@ double non_negative(io::TableReader& r, const char* key, double v, const char* w
   return v;
 }
 
-GaussMarkovTerm parse_gauss_markov(io::TableReader& r) {
-  r.allow({"preset", "psd_arcmin2_per_h3", "correlation_time_h", "correlation_time_s", "start"});
+GaussMarkovTerm parse_gauss_markov(io::TableReader& r, const NoiseKeys& k) {
+  // Two forms: the driving PSD N (the report's parameter; gyro only) or the stationary 1-sigma
+  // sigma = sqrt(N k / 2) (a data sheet's), so N = 2 sigma^2 / k (Rhoades 1972 p. 8).
+  if (k.gm_psd)
+    r.allow({"preset", "psd_arcmin2_per_h3", k.gm_sigma_key, "correlation_time_h", "correlation_time_s", "start"});
+  else
+    r.allow({k.gm_sigma_key, "correlation_time_h", "correlation_time_s", "start"});
   r.finish();  // a misspelled key is reported as such, before any "missing key"
   GaussMarkovTerm t;
-  const auto preset = r.string("preset");
-  const bool has_psd = r.has("psd_arcmin2_per_h3");
+  const auto preset = k.gm_psd ? r.string("preset") : std::nullopt;
+  const bool has_psd = k.gm_psd && r.has("psd_arcmin2_per_h3");
+  const bool has_sigma = r.has(k.gm_sigma_key);
   const bool has_k = r.has("correlation_time_h") || r.has("correlation_time_s");
   if (preset) {
-    if (has_psd || has_k)
-      r.fail(
-          has_psd ? "psd_arcmin2_per_h3" : (r.has("correlation_time_h") ? "correlation_time_h" : "correlation_time_s"),
-          "give either preset or psd_arcmin2_per_h3 with correlation_time_h|_s, not both");
+    if (has_psd || has_k || has_sigma)
+      r.fail(has_psd     ? "psd_arcmin2_per_h3"
+             : has_sigma ? k.gm_sigma_key
+                         : (r.has("correlation_time_h") ? "correlation_time_h" : "correlation_time_s"),
+             "give either preset or psd_arcmin2_per_h3 with correlation_time_h|_s, not both");
     try {
       t = gauss_markov_preset(*preset);
     } catch (const Error& e) {
       r.fail("preset", e.what());
     }
   } else {
-    const auto psd = r.number("psd_arcmin2_per_h3");
-    if (!psd)
-      throw_input_error(
-          r.where_table(),
-          "missing required key: psd_arcmin2_per_h3 (or preset = \"production\"|\"state_of_the_art\"|\"future\")");
-    t.psd_rad2_s3 = non_negative(r, "psd_arcmin2_per_h3", *psd, "a PSD in arcmin^2/h^3") * u::arcmin2_per_h3;
-    const auto k = r.quantity({{"correlation_time_h", u::hour}, {"correlation_time_s", u::s}});
-    if (!k) throw_input_error(r.where_table(), "missing required key: correlation_time_h or correlation_time_s");
-    if (!(*k >= 1e-6 && *k <= 1e10))
+    if (has_psd && has_sigma)
+      r.fail(k.gm_sigma_key, fmt::format("give either psd_arcmin2_per_h3 or {}, not both", k.gm_sigma_key));
+    if (!has_psd && !has_sigma)
+      throw_input_error(r.where_table(),
+                        k.gm_psd ? fmt::format("missing required key: psd_arcmin2_per_h3 (or {}, or preset = "
+                                               "\"production\"|\"state_of_the_art\"|\"future\")",
+                                               k.gm_sigma_key)
+                                 : fmt::format("missing required key: {}", k.gm_sigma_key));
+    const auto kk = r.quantity({{"correlation_time_h", u::hour}, {"correlation_time_s", u::s}});
+    if (!kk) throw_input_error(r.where_table(), "missing required key: correlation_time_h or correlation_time_s");
+    if (!(*kk >= 1e-6 && *kk <= 1e10))
       r.fail(r.has("correlation_time_h") ? "correlation_time_h" : "correlation_time_s",
-             fmt::format("expected a correlation time > 0, in [1e-6, 1e10] s, got {} s", *k));
-    t.correlation_time_s = *k;
+             fmt::format("expected a correlation time > 0, in [1e-6, 1e10] s, got {} s", *kk));
+    t.correlation_time_s = *kk;
+    if (has_psd) {
+      const auto psd = r.number("psd_arcmin2_per_h3");
+      t.psd_rad2_s3 = non_negative(r, "psd_arcmin2_per_h3", *psd, "a PSD in arcmin^2/h^3") * u::arcmin2_per_h3;
+    } else {
+      const double sigma = non_negative(r, k.gm_sigma_key, *r.number(k.gm_sigma_key), k.gm_sigma_what) * k.gm_sigma_si;
+      t.psd_rad2_s3 = 2.0 * sigma * sigma / t.correlation_time_s;
+    }
   }
   if (const auto start = r.string("start")) {
     if (*start == "stationary")
@@ -72,22 +88,67 @@ GaussMarkovTerm parse_gauss_markov(io::TableReader& r) {
 
 }  // namespace
 
-NoiseModel parse_gyro_noise(io::TableReader& gyro) {
+const NoiseKeys& gyro_noise_keys() {
+  static const NoiseKeys k{"arw_dpsh",
+                           u::deg_per_sqrt_h,
+                           "an angle random walk in deg/sqrt(h)",
+                           "rate_random_walk",
+                           "rrw_dph_per_sqrt_h",
+                           u::deg_per_h_sqrt_h,
+                           "a rate random walk in deg/h/sqrt(h)",
+                           "bias_instability_dph",
+                           u::deg_per_h,
+                           "a bias instability B in deg/h",
+                           "quantum_arcsec",
+                           u::arcsec,
+                           "an angle quantum in arcsec",
+                           "sigma_dph",
+                           u::deg_per_h,
+                           "a 1-sigma turn-on bias in deg/h",
+                           "sigma_dph",
+                           u::deg_per_h,
+                           "a Gauss-Markov 1-sigma in deg/h",
+                           true};
+  return k;
+}
+
+const NoiseKeys& accel_noise_keys() {
+  // Accelerometer analogues (SI inside: m/s/sqrt(s), m/s^2, m/s^2/sqrt(s), m/s): 1 ug = 1e-6 g0;
+  // 1 m/s/sqrt(h) = 1/60 m/s/sqrt(s); 1 ug/sqrt(h) = 1e-6 g0 / 60 m/s^2/sqrt(s).
+  static const NoiseKeys k{"vrw_m_s_sqrt_h",
+                           1.0 / 60.0,
+                           "a velocity random walk in m/s/sqrt(h)",
+                           "acceleration_random_walk",
+                           "random_walk_ug_per_sqrt_h",
+                           u::micro_g / 60.0,
+                           "an acceleration random walk in ug/sqrt(h)",
+                           "bias_instability_ug",
+                           u::micro_g,
+                           "a bias instability B in ug",
+                           "quantum_m_s",
+                           1.0,
+                           "a velocity quantum in m/s",
+                           "sigma_ug",
+                           u::micro_g,
+                           "a 1-sigma turn-on bias in ug",
+                           "sigma_ug",
+                           u::micro_g,
+                           "a Gauss-Markov 1-sigma in ug",
+                           false};
+  return k;
+}
+
+NoiseModel parse_noise_table(io::TableReader& r, const NoiseKeys& k, std::initializer_list<const char*> extra_tables) {
   NoiseModel m;
-  const toml::table* noise = gyro.table("noise");
-  if (!noise) return m;
-  io::TableReader r(*noise, gyro.file(), gyro.child_prefix("noise"));
-  r.allow({"white", "gauss_markov", "rate_random_walk", "bias_instability", "quantization", "turn_on_bias",
-           "scale_factor"});
+  r.allow({"white", "gauss_markov", k.rw_table, "bias_instability", "quantization", "turn_on_bias", "scale_factor"});
+  r.allow(extra_tables);
   r.finish();
 
   if (const toml::table* t = r.table("white")) {
     io::TableReader w(*t, r.file(), r.child_prefix("white"));
-    w.allow({"arw_dpsh"});
+    w.allow({k.white_key});
     w.finish();
-    m.arw_rad_sqrt_s =
-        non_negative(w, "arw_dpsh", w.required_number("arw_dpsh"), "an angle random walk in deg/sqrt(h)") *
-        u::deg_per_sqrt_h;
+    m.arw_rad_sqrt_s = non_negative(w, k.white_key, w.required_number(k.white_key), k.white_what) * k.white_si;
     w.finish();
   }
 
@@ -95,7 +156,7 @@ NoiseModel parse_gyro_noise(io::TableReader& gyro) {
     const std::string prefix = r.child_prefix("gauss_markov");
     if (const toml::table* t = gm->as_table()) {
       io::TableReader g(*t, r.file(), prefix);
-      m.gauss_markov.push_back(parse_gauss_markov(g));
+      m.gauss_markov.push_back(parse_gauss_markov(g, k));
       m.gauss_markov.back().label = "gauss_markov";
     } else if (const toml::array* a = gm->as_array()) {
       int i = 0;
@@ -106,7 +167,7 @@ NoiseModel parse_gyro_noise(io::TableReader& gyro) {
           throw_input_error({r.file(), static_cast<int>(e.source().begin.line), p},
                             "expected a table [[" + prefix + "]]");
         io::TableReader g(*t, r.file(), p);
-        m.gauss_markov.push_back(parse_gauss_markov(g));
+        m.gauss_markov.push_back(parse_gauss_markov(g, k));
         m.gauss_markov.back().label = a->size() == 1 ? "gauss_markov" : fmt::format("gauss_markov[{}]", i);
         ++i;
       }
@@ -116,23 +177,20 @@ NoiseModel parse_gyro_noise(io::TableReader& gyro) {
     }
   }
 
-  if (const toml::table* t = r.table("rate_random_walk")) {
-    io::TableReader w(*t, r.file(), r.child_prefix("rate_random_walk"));
-    w.allow({"rrw_dph_per_sqrt_h"});
+  if (const toml::table* t = r.table(k.rw_table)) {
+    io::TableReader w(*t, r.file(), r.child_prefix(k.rw_table));
+    w.allow({k.rw_key});
     w.finish();
-    m.rrw_rad_s32 = non_negative(w, "rrw_dph_per_sqrt_h", w.required_number("rrw_dph_per_sqrt_h"),
-                                 "a rate random walk in deg/h/sqrt(h)") *
-                    u::deg_per_h_sqrt_h;
+    m.rrw_rad_s32 = non_negative(w, k.rw_key, w.required_number(k.rw_key), k.rw_what) * k.rw_si;
     w.finish();
   }
 
   if (const toml::table* t = r.table("bias_instability")) {
     io::TableReader w(*t, r.file(), r.child_prefix("bias_instability"));
-    w.allow({"bias_instability_dph", "tau_min_s", "tau_min_h", "tau_max_s", "tau_max_h", "terms_per_decade"});
+    w.allow({k.bi_key, "tau_min_s", "tau_min_h", "tau_max_s", "tau_max_h", "terms_per_decade"});
     w.finish();
     BiasInstability b;
-    b.b_rad_s = positive(w, "bias_instability_dph", w.number("bias_instability_dph"), "a bias instability B in deg/h") *
-                u::deg_per_h;
+    b.b_rad_s = positive(w, k.bi_key, w.number(k.bi_key), k.bi_what) * k.bi_si;
     const auto lo = w.quantity({{"tau_min_s", u::s}, {"tau_min_h", u::hour}});
     const auto hi = w.quantity({{"tau_max_s", u::s}, {"tau_max_h", u::hour}});
     if (!lo || !hi)
@@ -164,18 +222,17 @@ NoiseModel parse_gyro_noise(io::TableReader& gyro) {
 
   if (const toml::table* t = r.table("quantization")) {
     io::TableReader w(*t, r.file(), r.child_prefix("quantization"));
-    w.allow({"quantum_arcsec"});
+    w.allow({k.quantum_key});
     w.finish();
-    m.quantization_rad =
-        positive(w, "quantum_arcsec", w.number("quantum_arcsec"), "an angle quantum in arcsec") * u::arcsec;
+    m.quantization_rad = positive(w, k.quantum_key, w.number(k.quantum_key), k.quantum_what) * k.quantum_si;
     w.finish();
   }
   if (const toml::table* t = r.table("turn_on_bias")) {
     io::TableReader w(*t, r.file(), r.child_prefix("turn_on_bias"));
-    w.allow({"sigma_dph"});
+    w.allow({k.turn_on_key});
     w.finish();
     m.turn_on_bias_rad_s =
-        non_negative(w, "sigma_dph", w.required_number("sigma_dph"), "a 1-sigma turn-on bias in deg/h") * u::deg_per_h;
+        non_negative(w, k.turn_on_key, w.required_number(k.turn_on_key), k.turn_on_what) * k.turn_on_si;
     w.finish();
   }
   if (const toml::table* t = r.table("scale_factor")) {
@@ -188,6 +245,13 @@ NoiseModel parse_gyro_noise(io::TableReader& gyro) {
   }
   r.finish();
   return m;
+}
+
+NoiseModel parse_gyro_noise(io::TableReader& gyro) {
+  const toml::table* noise = gyro.table("noise");
+  if (!noise) return {};
+  io::TableReader r(*noise, gyro.file(), gyro.child_prefix("noise"));
+  return parse_noise_table(r, gyro_noise_keys(), {});
 }
 
 }  // namespace meridian::inline model::detail

@@ -1,0 +1,49 @@
+#include "progress.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <unistd.h>
+
+namespace meridian::cli {
+
+namespace {
+std::string count(std::uint64_t n) { return n < 100000 ? fmt::format("{}", n) : fmt::format("{:.2g}", double(n)); }
+}  // namespace
+
+TerminalProgress::TerminalProgress(std::string label)
+    : label_(std::move(label)), active_(::isatty(2) == 1), start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+TerminalProgress::~TerminalProgress() { clear(); }
+
+SampleProgress TerminalProgress::callback() {
+  if (!active_) return {};
+  return [this](std::uint64_t done, std::uint64_t total) { update(done, total); };
+}
+
+void TerminalProgress::update(std::uint64_t done, std::uint64_t total) {
+  using namespace std::chrono;
+  const auto now = steady_clock::now();
+  const double elapsed = duration<double>(now - start_).count();
+  // Quiet for a short run; then at most 4 redraws a second.
+  if (!active_ || total == 0 || elapsed < 1.0 || (shown_ && now - last_ < milliseconds(250)) || done >= total) return;
+  last_ = now;
+  const double f = static_cast<double>(done) / static_cast<double>(total);
+  const double eta = f > 0 ? elapsed * (1.0 - f) / f : 0.0;
+  const std::string eta_text =
+      eta < 120 ? fmt::format("{:.0f} s", eta) : fmt::format("{:.0f} min {:02.0f} s", std::floor(eta / 60), std::fmod(eta, 60));
+  const std::string line = fmt::format("\r{}: {:.0f} % ({} of {} samples), ETA {}\033[K", label_, 100.0 * f,
+                                       count(done), count(total), eta_text);
+  std::fputs(line.c_str(), stderr);
+  std::fflush(stderr);
+  shown_ = true;
+}
+
+void TerminalProgress::clear() {
+  if (!shown_) return;
+  std::fputs("\r\033[K", stderr);
+  std::fflush(stderr);
+  shown_ = false;
+}
+
+}  // namespace meridian::cli
