@@ -5,7 +5,9 @@
 // leaves behind.
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +22,7 @@
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
 #include "meridian/io/atomic_file.hpp"
+#include "meridian/io/number_text.hpp"
 #include "meridian/model/imu_errors.hpp"
 #include "meridian/model/scenario.hpp"
 #include "meridian/sim/imu_sensor.hpp"
@@ -452,4 +455,32 @@ TEST(StreamingWriters, SampleLogRoundTripsTheDoubles) {
   }
   EXPECT_EQ(i, sim.samples.t_s.size());
   fs::remove(path);
+}
+
+// write_fixed's fast path gives the text of std::to_chars fixed (correct rounding) for time stamps
+// of every rate, halfway cases included, and write_shortest reads back as the same double.
+TEST(StreamingWriters, NumberTextMatchesToChars) {
+  char a[64], b[64];
+  std::uint64_t state = 12345;
+  auto next = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (int d : {0, 3, 6, 7, 9, 12}) {
+    for (int i = 0; i < 200000; ++i) {
+      const double rate = std::pow(10.0, 6 * next());  // 1 Hz .. 1 MHz
+      const double v = i % 3 == 0   ? (i + 0.5) / rate
+                       : i % 3 == 1 ? (i + 0.5) * std::pow(10.0, -d)  // exactly on a half in decimal
+                                    : 1e6 * next();
+      const std::string fast(a, write_fixed(a, v, d));
+      const std::string ref(b, std::to_chars(b, b + 64, v, std::chars_format::fixed, d).ptr);
+      ASSERT_EQ(fast, ref) << v << " " << d;
+    }
+  }
+  for (int i = 0; i < 100000; ++i) {
+    const double v = (next() - 0.5) * std::pow(10.0, 40 * next() - 20);
+    const char* e = write_shortest(a, v);
+    *const_cast<char*>(e) = '\0';
+    ASSERT_EQ(std::strtod(a, nullptr), v);
+  }
 }

@@ -8,7 +8,14 @@
 namespace meridian::cli {
 
 namespace {
-std::string count(std::uint64_t n) { return n < 100000 ? fmt::format("{}", n) : fmt::format("{:.2g}", double(n)); }
+// 98304, then 1.3e5, 4.2e6, 1e7 (two significant digits, exponent without sign or zeros).
+std::string count(std::uint64_t n) {
+  if (n < 100000) return fmt::format("{}", n);
+  std::string s = fmt::format("{:.2g}", static_cast<double>(n));
+  const std::size_t e = s.find("e+");
+  if (e != std::string::npos) s = s.substr(0, e + 1) + std::to_string(std::stoi(s.substr(e + 2)));
+  return s;
+}
 }  // namespace
 
 TerminalProgress::TerminalProgress(std::string label)

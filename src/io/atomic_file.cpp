@@ -101,7 +101,23 @@ void AtomicFile::commit() {
   slot_ = -1;
 }
 
-AtomicFileStream::AtomicFileStream(std::string path) : path_(std::move(path)), buffer_(std::size_t{1} << 20) {
+namespace {
+constexpr std::size_t kStreamBuffer = std::size_t{4} << 20;
+
+// Writes all n bytes (retrying short writes and EINTR); returns 0 or errno.
+int write_all(int fd, const char* p, std::size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return w < 0 ? errno : EIO;
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return 0;
+}
+}  // namespace
+
+AtomicFileStream::AtomicFileStream(std::string path) : path_(std::move(path)), buffer_(kStreamBuffer) {
   tmp_ = path_ + ".tmp." + std::to_string(::getpid());
   slot_ = register_temporary(tmp_);
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
@@ -113,6 +129,7 @@ AtomicFileStream::AtomicFileStream(std::string path) : path_(std::move(path)), b
 }
 
 AtomicFileStream::~AtomicFileStream() {
+  if (writing_.valid()) writing_.wait();  // the helper must not write after the unlink
   if (!committed_) {
     if (fd_ >= 0) ::close(fd_);
     ::unlink(tmp_.c_str());
@@ -120,18 +137,21 @@ AtomicFileStream::~AtomicFileStream() {
   unregister_temporary(slot_);
 }
 
+void AtomicFileStream::wait_for_writer() {
+  if (!writing_.valid()) return;
+  const int err = writing_.get();
+  if (err != 0) throw Error(path_ + ": write failed (" + std::strerror(err) + ")");
+}
+
 void AtomicFileStream::flush_buffer() {
-  const char* p = buffer_.data();
-  std::size_t left = used_;
-  while (left > 0) {
-    const ssize_t n = ::write(fd_, p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw Error(path_ + ": write failed (" + std::strerror(n < 0 ? errno : EIO) + ")");
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
+  wait_for_writer();
+  if (used_ == 0) return;
+  if (spare_.size() != buffer_.size()) spare_.resize(buffer_.size());
+  std::swap(buffer_, spare_);
+  const std::size_t n = used_;
   flushed_ += used_;
   used_ = 0;
+  writing_ = std::async(std::launch::async, [fd = fd_, p = spare_.data(), n] { return write_all(fd, p, n); });
 }
 
 void AtomicFileStream::write(std::string_view text) {
@@ -146,6 +166,7 @@ void AtomicFileStream::write(std::string_view text) {
 
 void AtomicFileStream::commit() {
   flush_buffer();
+  wait_for_writer();
   const int fd = fd_;
   fd_ = -1;
   if (::close(fd) != 0) throw Error(path_ + ": write failed (" + std::strerror(errno) + ")");

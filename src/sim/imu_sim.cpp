@@ -91,11 +91,11 @@ void ImuRowWriter::write(std::uint64_t first, const ImuBlock& b, const ImuSensor
     p = write_fixed(p, static_cast<double>(first + i + 1) * dt_, decimals_);
     for (int k = 0; k < 3; ++k) {
       *p++ = ',';
-      p = write_shortest(p, b.w[k][i] * dt_ + gb[k]);
+      p = column_[k].write(p, b.w[k][i] * dt_ + gb[k]);
     }
     for (int k = 0; k < 3; ++k) {
       *p++ = ',';
-      p = write_shortest(p, b.f[k][i] * dt_ + ab[k]);
+      p = column_[3 + k].write(p, b.f[k][i] * dt_ + ab[k]);
     }
     *p++ = '\n';
     file_.advance(p);

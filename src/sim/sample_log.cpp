@@ -35,11 +35,14 @@ void SampleLogWriter::write(const SampleBlock& b) {
     p = write_fixed(p, b.t_s[i], decimals_);
     *p++ = ',';
     p = write_integer(p, position);
-    for (double v : {b.rate_rad_s[i], b.truth_rate_rad_s[i], b.input_rate_rad_s[i],
-                     b.rate_rad_s[i] - b.truth_rate_rad_s[i]}) {
-      *p++ = ',';
-      p = write_shortest(p, v);
-    }
+    *p++ = ',';
+    p = write_shortest(p, b.rate_rad_s[i]);
+    *p++ = ',';
+    p = truth_.write(p, b.truth_rate_rad_s[i]);
+    *p++ = ',';
+    p = input_.write(p, b.input_rate_rad_s[i]);
+    *p++ = ',';
+    p = write_shortest(p, b.rate_rad_s[i] - b.truth_rate_rad_s[i]);
     if (tilt) {
       *p++ = ',';
       p = write_shortest(p, b.tilt_north_rad[i] / units::arcsec);

@@ -259,3 +259,7 @@ set_tests_properties(cli.completion_bash PROPERTIES ENVIRONMENT "MERIDIAN=${MERI
 # The README's command table lists every subcommand of `meridian --help`.
 add_test(NAME cli.readme_command_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_readme_commands.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.readme_command_table PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}")
+# simulate-imu: per-axis sensor errors and the --noise file in the truth header, solve reading the
+# record, the progress line on a terminal only, and no file left by a killed or refused run.
+add_test(NAME cli.simulate_imu_errors_and_streaming COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_simulate_imu.sh)
+set_tests_properties(cli.simulate_imu_errors_and_streaming PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <fstream>
+#include <future>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,11 +43,13 @@ class AtomicFile {
 int register_temporary(const std::string& path);
 void unregister_temporary(int slot);
 
-/// A streaming atomic writer for large outputs (sample logs, IMU records): bytes go through a
-/// 1 MiB buffer straight to write(2) on "<path>.tmp.<pid>" (no iostream), which is renamed over
-/// the target by commit(). Memory is the buffer alone, whatever the length of the record; an
-/// exception, a destructor without commit() or SIGINT/SIGTERM/SIGHUP (register_temporary) removes
-/// the temporary, so an interrupted run leaves no half file.
+/// A streaming atomic writer for large outputs (sample logs, IMU records): bytes go through two
+/// 4 MiB buffers straight to write(2) on "<path>.tmp.<pid>" (no iostream), which is renamed over
+/// the target by commit(). A full buffer is written by a helper thread while the caller fills the
+/// other (double buffering: the kernel's copy, ~40 % of the time of a log, overlaps the
+/// formatting). Memory is the two buffers, whatever the length of the record; an exception, a
+/// destructor without commit() or SIGINT/SIGTERM/SIGHUP (register_temporary) removes the
+/// temporary, so an interrupted run leaves no half file.
 class AtomicFileStream {
  public:
   /// Opens "<path>.tmp.<pid>" for writing; throws meridian::Error naming path if it cannot.
@@ -57,7 +60,7 @@ class AtomicFileStream {
   ~AtomicFileStream();
 
   void write(std::string_view text);
-  /// At least n writable bytes at the returned pointer (n <= 1 MiB); hand back the end of what
+  /// At least n writable bytes at the returned pointer (n <= 4 MiB); hand back the end of what
   /// was written with advance(). For formatting numbers in place (io/number_text.hpp).
   char* reserve(std::size_t n) {
     if (buffer_.size() - used_ < n) flush_buffer();
@@ -73,8 +76,10 @@ class AtomicFileStream {
 
  private:
   void flush_buffer();
+  void wait_for_writer();
   std::string path_, tmp_;
-  std::vector<char> buffer_;
+  std::vector<char> buffer_, spare_;  // filling, being written
+  std::future<int> writing_;          // errno of the spare's write (0: written)
   std::size_t used_ = 0;
   std::uint64_t flushed_ = 0;
   int fd_ = -1;

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "meridian/io/atomic_file.hpp"
+#include "meridian/io/number_text.hpp"
 #include "meridian/model/scenario.hpp"
 #include "meridian/sim/simulate.hpp"
 
@@ -33,6 +34,7 @@ class SampleLogWriter final : public SampleSink {
 
  private:
   AtomicFileStream file_;
+  ShortestColumn truth_, input_;  // constant over a dwell at rest: formatted once
   bool tilt_;
   int decimals_;
 };

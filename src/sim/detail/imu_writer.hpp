@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "meridian/io/atomic_file.hpp"
+#include "meridian/io/number_text.hpp"
 #include "meridian/sim/imu_sensor.hpp"
 #include "meridian/sim/imu_sim.hpp"
 
@@ -34,6 +35,7 @@ class ImuRowWriter {
 
  private:
   AtomicFileStream file_;
+  ShortestColumn column_[6];  // an axis without noise repeats its increment at rest
   double dt_;
   int decimals_;
 };
