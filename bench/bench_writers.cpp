@@ -132,8 +132,7 @@ static void BM_ImuMotionWriter(benchmark::State& state) {
   const std::string path = out_path("imu_motion"), truth = path + ".truth.csv";
   const double rss0 = peak_rss_mb();
   for (auto _ : state) write_imu_motion(m, path, truth);
-  const double bytes =
-      static_cast<double>(std::filesystem::file_size(path) + std::filesystem::file_size(truth));
+  const double bytes = static_cast<double>(std::filesystem::file_size(path) + std::filesystem::file_size(truth));
   report(state, bytes, static_cast<double>(n), rss0);
   std::filesystem::remove(path);
   std::filesystem::remove(truth);

@@ -38,7 +38,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string tmp(const std::string& name) { return (fs::temp_directory_path() / ("meridian_test_imu_" + name)).string(); }
+std::string tmp(const std::string& name) {
+  return (fs::temp_directory_path() / ("meridian_test_imu_" + name)).string();
+}
 
 bool leftovers(const std::string& path) {
   const fs::path p(path);
@@ -304,7 +306,8 @@ misalignment_arcsec = [-1, -2, -3, -4, -5, -6]
       EXPECT_NEAR(x.quantization_rad, y.quantization_rad, 1e-14 * y.quantization_rad);
       ASSERT_EQ(x.gauss_markov.size(), y.gauss_markov.size());
       for (std::size_t j = 0; j < x.gauss_markov.size(); ++j) {
-        EXPECT_NEAR(x.gauss_markov[j].psd_rad2_s3, y.gauss_markov[j].psd_rad2_s3, 1e-13 * y.gauss_markov[j].psd_rad2_s3);
+        EXPECT_NEAR(x.gauss_markov[j].psd_rad2_s3, y.gauss_markov[j].psd_rad2_s3,
+                    1e-13 * y.gauss_markov[j].psd_rad2_s3);
         EXPECT_NEAR(x.gauss_markov[j].correlation_time_s, y.gauss_markov[j].correlation_time_s,
                     1e-13 * y.gauss_markov[j].correlation_time_s);
       }
@@ -407,7 +410,7 @@ TEST(StreamingWriters, InterruptedWriteLeavesNoFile) {
     AtomicFileStream f(path);
     for (int i = 0; i < 100000; ++i) f.write("0.000000,1,2,3\n");  // past the 1 MiB buffer
     EXPECT_TRUE(leftovers(path));                                  // the temporary exists meanwhile
-  }  // no commit
+  }                                                                // no commit
   EXPECT_FALSE(leftovers(path));
   ImuSimConfig c = site_config();
   c.duration_s = 600;

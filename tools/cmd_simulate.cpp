@@ -25,7 +25,8 @@ Runner register_simulate(CLI::App& app) {
   auto o = std::make_shared<Opts>();
   cmd->add_option("scenario", o->file, "scenario file (TOML; see README, 'Scenario file')")->required();
   cmd->add_flag("--json", o->json, "print one JSON object instead of a table");
-  cmd->add_option("--log", o->log, "also write the sample stream to this CSV file (streamed, written atomically; docs/noise.md)");
+  cmd->add_option("--log", o->log,
+                  "also write the sample stream to this CSV file (streamed, written atomically; docs/noise.md)");
   cmd->add_option("--seed", o->seed, "64-bit seed of the noise realisation (default 1; same seed, same samples)");
   cmd->add_flag("--no-noise", o->no_noise, "ignore [gyro.noise] (noise-free run)");
   return [o]() {

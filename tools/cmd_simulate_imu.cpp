@@ -58,9 +58,10 @@ void set_bias_instability(SensorTriadErrors& t, const std::array<double, 3>& b_s
     hi = v[1];
   }
   if (!(hi > lo) || hi / lo > 1e12)
-    throw Error(fmt::format("simulate-imu: {}: the band of correlation times needs 0 < MIN < MAX <= 1e12 MIN, got "
-                            "{:g} to {:g} s",
-                            flag, lo, hi));
+    throw Error(
+        fmt::format("simulate-imu: {}: the band of correlation times needs 0 < MIN < MAX <= 1e12 MIN, got "
+                    "{:g} to {:g} s",
+                    flag, lo, hi));
   for (std::size_t k = 0; k < 3; ++k) {
     NoiseModel& n = t.noise[k];
     std::erase_if(n.gauss_markov, is_bias_instability);
@@ -194,8 +195,8 @@ Runner register_simulate_imu(CLI::App& app) {
   per_axis("--accel-bias-instability-ug", o->a_bi, "accelerometer bias instability B (micro-g)", 0, 1e7);
   band("--accel-bias-instability-tau-s", o->a_bi_tau,
        "band of correlation times of the accelerometer bias instability (s; default 1/rate to the duration)");
-  per_axis("--accel-random-walk-ug-per-sqrt-h", o->a_rw, "accelerometer acceleration random walk (micro-g/sqrt(h))",
-           0, 1e7);
+  per_axis("--accel-random-walk-ug-per-sqrt-h", o->a_rw, "accelerometer acceleration random walk (micro-g/sqrt(h))", 0,
+           1e7);
   per_axis("--velocity-quantum-m-s", o->v_quantum, "accelerometer velocity quantisation (m/s)", 0, 1e3);
   cmd->add_option("--accel-bias-ug", o->accel_bias_ug,
                   "constant accelerometer bias on the written axes (micro-g): V, X,Y,Z or X Y Z")

@@ -37,8 +37,9 @@ void TerminalProgress::update(std::uint64_t done, std::uint64_t total) {
   last_ = now;
   const double f = static_cast<double>(done) / static_cast<double>(total);
   const double eta = f > 0 ? elapsed * (1.0 - f) / f : 0.0;
-  const std::string eta_text =
-      eta < 120 ? fmt::format("{:.0f} s", eta) : fmt::format("{:.0f} min {:02.0f} s", std::floor(eta / 60), std::fmod(eta, 60));
+  const std::string eta_text = eta < 120
+                                   ? fmt::format("{:.0f} s", eta)
+                                   : fmt::format("{:.0f} min {:02.0f} s", std::floor(eta / 60), std::fmod(eta, 60));
   const std::string line = fmt::format("\r{}: {:.0f} % ({} of {} samples), ETA {}\033[K", label_, 100.0 * f,
                                        count(done), count(total), eta_text);
   std::fputs(line.c_str(), stderr);

@@ -74,7 +74,8 @@ std::array<double, 3> triple(io::TableReader& r, const char* key, double to_si, 
     return x * to_si;
   };
   if (const toml::array* a = n->as_array()) {
-    if (a->size() != 3) r.fail(key, fmt::format("expected one number (all axes) or three [x, y, z], got {}", a->size()));
+    if (a->size() != 3)
+      r.fail(key, fmt::format("expected one number (all axes) or three [x, y, z], got {}", a->size()));
     for (std::size_t i = 0; i < 3; ++i) v[i] = check(io::node_number(*a->get(i), r.where(key)));
   } else {
     v.fill(check(io::node_number(*n, r.where(key))));
@@ -138,7 +139,8 @@ void describe_noise(std::string& o, const std::string& p, const NoiseModel& n, c
     o += fmt::format("{}.quantization.{} = {}\n", p, k.quantum_key, num(n.quantization_rad / k.quantum_si));
   if (n.turn_on_bias_rad_s > 0)
     o += fmt::format("{}.turn_on_bias.{} = {}\n", p, k.turn_on_key, num(n.turn_on_bias_rad_s / k.turn_on_si));
-  if (n.scale_factor_sigma > 0) o += fmt::format("{}.scale_factor.sigma_ppm = {}\n", p, num(n.scale_factor_sigma / u::ppm));
+  if (n.scale_factor_sigma > 0)
+    o += fmt::format("{}.scale_factor.sigma_ppm = {}\n", p, num(n.scale_factor_sigma / u::ppm));
 }
 
 void describe_triad(std::string& o, const char* name, const SensorTriadErrors& e, const detail::NoiseKeys& k,

@@ -270,8 +270,7 @@ std::string motion_keys(const ImuMotionConfig& c, const std::string& truth_path)
   o += fmt::format("motion.sway_amplitude_deg = {}\n", list(c.sway.amplitude_rad, units::deg));
   o += fmt::format("motion.sway_period_s = {}\n", list(c.sway.period_s, 1.0));
   o += fmt::format("motion.vibration_rate_psd_rad2_s2_hz = {:.15g}\n", c.angular_vibration.psd);
-  o += fmt::format("motion.vibration_accel_psd_g2_hz = {:.15g}\n",
-                   c.linear_vibration.psd / (units::g0 * units::g0));
+  o += fmt::format("motion.vibration_accel_psd_g2_hz = {:.15g}\n", c.linear_vibration.psd / (units::g0 * units::g0));
   o += fmt::format("motion.vibration_band_hz = [{:.15g}, {:.15g}]\n", c.angular_vibration.f_lo_hz,
                    c.angular_vibration.f_hi_hz);
   std::vector<std::string> at;

@@ -84,8 +84,7 @@ ImuRowWriter::ImuRowWriter(const ImuSimConfig& c, const std::string& path, const
 void ImuRowWriter::write(std::uint64_t first, const ImuBlock& b, const ImuSensor& sensor) {
   const std::size_t n = b.w[0].size();
   const double gb[3] = {sensor.gyro_bias_increment(0), sensor.gyro_bias_increment(1), sensor.gyro_bias_increment(2)};
-  const double ab[3] = {sensor.accel_bias_increment(0), sensor.accel_bias_increment(1),
-                        sensor.accel_bias_increment(2)};
+  const double ab[3] = {sensor.accel_bias_increment(0), sensor.accel_bias_increment(1), sensor.accel_bias_increment(2)};
   for (std::size_t i = 0; i < n; ++i) {
     char* p = file_.reserve(7 * (kNumberChars + 1));
     p = write_fixed(p, static_cast<double>(first + i + 1) * dt_, decimals_);

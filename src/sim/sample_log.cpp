@@ -7,9 +7,7 @@
 namespace meridian::inline sim {
 
 SampleLogWriter::SampleLogWriter(const std::string& path, const Scenario& sc, std::optional<std::uint64_t> seed)
-    : file_(path),
-      tilt_(sc.platform.disturbance.has_value()),
-      decimals_(time_decimals(sc.schedule.sample_rate_hz)) {
+    : file_(path), tilt_(sc.platform.disturbance.has_value()), decimals_(time_decimals(sc.schedule.sample_rate_hz)) {
   std::string h = "# meridian sample log; scenario: " + sc.source + "\n";
   h += seed ? "# noise: [gyro.noise] of the scenario, seed " + std::to_string(*seed) + "\n" : "# noise: none\n";
   h += "# columns: t_s = mid-interval time from sequence start (s); position = 1-based index;\n";

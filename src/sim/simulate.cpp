@@ -149,8 +149,8 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
         tilt_n.resize(m);
         tilt_e.resize(m);
         for (long j = 0; j < m; ++j) {
-          truth[j] = disturbed_interval_mean(sc, v, *dm, sched.positions[k], t[j] - 0.5 * dt, t[j] + 0.5 * dt,
-                                             input[j], cuts);
+          truth[j] =
+              disturbed_interval_mean(sc, v, *dm, sched.positions[k], t[j] - 0.5 * dt, t[j] + 0.5 * dt, input[j], cuts);
           Attitude321 a;
           disturbed_rate_at(sc, v, *dm, sched.positions[k], t[j], nullptr, &a);
           tilt_n[j] = a.eps_N;

@@ -33,9 +33,9 @@ namespace meridian::inline model {
 
 /// Errors of three sensors of one kind on the written axes x, y, z.
 struct SensorTriadErrors {
-  std::array<NoiseModel, 3> noise;                  ///< random part per axis (SI)
-  std::array<double, 3> bias{0, 0, 0};              ///< constant bias b, rad/s or m/s^2
-  std::array<double, 3> scale_factor{0, 0, 0};      ///< s_x, s_y, s_z (1e-6 = 1 ppm)
+  std::array<NoiseModel, 3> noise;                           ///< random part per axis (SI)
+  std::array<double, 3> bias{0, 0, 0};                       ///< constant bias b, rad/s or m/s^2
+  std::array<double, 3> scale_factor{0, 0, 0};               ///< s_x, s_y, s_z (1e-6 = 1 ppm)
   std::array<double, 6> misalignment_rad{0, 0, 0, 0, 0, 0};  ///< m_xy, m_xz, m_yx, m_yz, m_zx, m_zy
 
   /// M = I + S + misalignments (file comment).

@@ -46,9 +46,9 @@ class SampleSink {
 };
 
 struct SimulationOptions {
-  bool keep_samples = false;    ///< also return every sample
-  GyroNoise* noise = nullptr;   ///< random term; nullptr = none
-  SampleSink* sink = nullptr;   ///< also hand every block here
+  bool keep_samples = false;     ///< also return every sample
+  GyroNoise* noise = nullptr;    ///< random term; nullptr = none
+  SampleSink* sink = nullptr;    ///< also hand every block here
   SampleProgress progress = {};  ///< called after each block with the samples done and the total
 };
 

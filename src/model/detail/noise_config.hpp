@@ -42,7 +42,8 @@ const NoiseKeys& accel_noise_keys();
 
 /// Reads one noise table r (its component sub-tables); extra_tables are further sub-table names
 /// that r may hold and the caller reads (the per-axis x, y, z of an IMU noise file).
-NoiseModel parse_noise_table(io::TableReader& r, const NoiseKeys& keys, std::initializer_list<const char*> extra_tables);
+NoiseModel parse_noise_table(io::TableReader& r, const NoiseKeys& keys,
+                             std::initializer_list<const char*> extra_tables);
 
 /// Reads the optional sub-table "noise" of the [gyro] table r (declares the key); an absent table
 /// gives an empty model.
