@@ -3,7 +3,9 @@
 // noise, std::to_chars formatting, write(2) to a temporary file renamed at the end). Memory does
 // not grow with the record: the counter peak_rss_growth_MB is the growth of the process's peak
 // RSS (VmHWM) over the run, which stays at the block buffers (a few MB) for 1e6 and 1e7 samples
-// alike; docs/performance.md has the CLI's peak RSS from /usr/bin/time -v.
+// alike; docs/performance.md has the CLI's peak RSS from /usr/bin/time -v. Rates are per wall-clock
+// second (UseRealTime): the write(2) half runs on a helper thread, so CPU time of the caller alone
+// would flatter them; on a shared machine they fall with its load.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -75,7 +77,7 @@ static void BM_SampleLogWriter(benchmark::State& state) {
   report(state, bytes, static_cast<double>(n), rss0);
   std::filesystem::remove(path);
 }
-BENCHMARK(BM_SampleLogWriter)->Arg(1000000)->Arg(10000000)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_SampleLogWriter)->Arg(1000000)->Arg(10000000)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 // simulate-imu, static: arg 0 noise-free; 1 ARW and VRW on every axis; 2 the full model per axis
 // (ARW, bias instability over 1 s..1e4 s, RRW, quantisation, biases, scale factors, misalignments).
@@ -113,7 +115,8 @@ BENCHMARK(BM_ImuLogWriter)
     ->Args({1000000, 2})
     ->Args({10000000, 1})
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
+    ->Iterations(1)
+    ->UseRealTime();
 
 // simulate-imu on a swaying base (3 sinusoids, 16 vibration components per axis) with its truth
 // file: both files' bytes count.
@@ -137,5 +140,5 @@ static void BM_ImuMotionWriter(benchmark::State& state) {
   std::filesystem::remove(path);
   std::filesystem::remove(truth);
 }
-BENCHMARK(BM_ImuMotionWriter)->Arg(1000000)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ImuMotionWriter)->Arg(1000000)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 BENCHMARK_MAIN();

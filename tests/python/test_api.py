@@ -153,7 +153,9 @@ def test_solve_strapdown_matches_cli(cli, tmp_path):
     assert r["pitch_deg"] == pytest.approx(j["pitch_deg"], abs=1e-9)
     assert abs(r["azimuth_deg"] - 30.0) < 0.5
     # arrays: the increments divided by dt are the mean rates / forces
-    d = np.genfromtxt(log, delimiter=",", names=True, comments="#")
+    # the record opens with "# key = value" truth lines: the column names follow them
+    truth_lines = sum(1 for line in open(log) if line.startswith("#"))
+    d = np.genfromtxt(log, delimiter=",", names=True, skip_header=truth_lines)
     t = d["time_s"]
     dt = np.diff(np.concatenate(([0.0], t)))
     g = np.column_stack([d[f"dtheta_{c}_rad"] for c in "xyz"]) / dt[:, None]
