@@ -12,7 +12,7 @@ for sig in INT TERM HUP; do
   dir=$root/$sig; mkdir -p "$dir"
   (cd "$dir" && exec "$MERIDIAN" simulate "$root/long.toml" --log log.csv >/dev/null 2>&1) &
   pid=$!
-  # Wait until the temporary exists (the samples are simulated first), then interrupt.
+  # Wait until the temporary exists (the log is streamed: it appears at the start), then interrupt.
   for _ in $(seq 1 200); do compgen -G "$dir/log.csv.tmp.*" >/dev/null && break; sleep 0.05; done
   compgen -G "$dir/log.csv.tmp.*" >/dev/null || { echo "FAIL [$sig]: no temporary appeared"; fails=$((fails + 1)); kill "$pid"; wait "$pid"; continue; }
   kill -s "$sig" "$pid"
