@@ -269,3 +269,7 @@ set_tests_properties(cli.readme_walkthrough PROPERTIES ENVIRONMENT "MERIDIAN=${M
 # font, --taus all under 1 MB, reproduce's PNGs and default folder. Skipped without gnuplot.
 add_test(NAME cli.plots_readable COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_plots.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.plots_readable PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300 SKIP_RETURN_CODE 77)
+# simulate-imu: per-axis sensor errors and the --noise file in the truth header, solve reading the
+# record, the progress line on a terminal only, and no file left by a killed or refused run.
+add_test(NAME cli.simulate_imu_errors_and_streaming COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_simulate_imu.sh)
+set_tests_properties(cli.simulate_imu_errors_and_streaming PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
