@@ -299,7 +299,8 @@ TEST(AllanChannels, IncrementsAndRatesAgreeAndTheWhiteNoiseIsRecovered) {
 TEST(AllanChannels, PureWhiteNoiseFitsNoBiasInstability) {
   // 2e4 samples of white noise, 20 seeds: the IEEE 952 fit keeps only N; a bias instability is
   // reported (significant at 2 sigma) for at most 3 of 20 (a 5 % false-alarm rate gives > 3 with
-  // probability 1.6 %), and every omitted term carries an upper bound.
+  // probability 1.6 %), and every omitted term carries an upper bound (0 when even the upper end
+  // of its coefficient's interval is negative).
   int spurious = 0;
   for (unsigned seed = 1; seed <= 20; ++seed) {
     allan::AllanRequest q;
@@ -310,7 +311,7 @@ TEST(AllanChannels, PureWhiteNoiseFitsNoBiasInstability) {
     bool b = false;
     for (const auto& p : fit.parameters) {
       if (p.name == "bias_instability" && p.fitted) b = true;
-      if (!p.fitted) EXPECT_GT(p.upper_bound, 0) << p.name;
+      if (!p.fitted) EXPECT_GE(p.upper_bound, 0) << p.name;
     }
     spurious += b;
     EXPECT_NE(std::find(fit.omitted.begin(), fit.omitted.end(), "rate_random_walk"), fit.omitted.end());

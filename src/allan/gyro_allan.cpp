@@ -141,6 +141,10 @@ GyroNoiseFit fit_gyro_noise(std::span<const AllanVariancePoint> pts_in, const Gy
   const double z_conf = normal_quantile(0.5 * (1.0 + opt.confidence));
   double octaves = std::log2(tmax / tmin) + 1.0;
   const double density = std::max(1.0, static_cast<double>(n) / octaves);
+  // Overlapping estimates an octave apart still share data: with a neighbour correlation rho the
+  // variance of a least-squares coefficient grows by about (1 + rho)/(1 - rho); rho = 1/3 gives 2.
+  // The factor was checked by the coverage of the intervals in simulation (docs/allan.md).
+  constexpr double kOctaveCorrelation = 2.0;
   std::vector<double> sigma(n);
   Solution best;
   GyroNoiseFit fit;
@@ -198,7 +202,8 @@ GyroNoiseFit fit_gyro_noise(std::span<const AllanVariancePoint> pts_in, const Gy
       }
     const double dof = static_cast<double>(n) - static_cast<double>(kept.size());
     const double chi2_dof = dof > 0 ? best.chi2 / dof : 0.0;
-    const Eigen::MatrixXd cov = (A.transpose() * A).inverse() * (density * std::max(1.0, chi2_dof));
+    const Eigen::MatrixXd cov =
+        (A.transpose() * A).inverse() * (kOctaveCorrelation * density * std::max(1.0, chi2_dof));
     se = Eigen::VectorXd::Zero(best.coef.size());
     int weakest = -1;
     double weakest_z = opt.significance_sigma;
@@ -236,18 +241,36 @@ GyroNoiseFit fit_gyro_noise(std::span<const AllanVariancePoint> pts_in, const Gy
     }
     const auto it = std::find_if(omitted_terms.begin(), omitted_terms.end(),
                                  [&](const FitParameter& q) { return q.name == p.name; });
-    if (it != omitted_terms.end()) {
-      fit.parameters.push_back(*it);
-      fit.omitted.push_back(it->name);
-    } else if (allowed[j]) {
-      // Zero in the best admissible fit: the largest coefficient no point's upper limit excludes.
-      double bound = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < n; ++i)
-        bound = std::min(bound, (pts[i].avar + z_conf * sigma[i]) / power_basis(pts[i].tau_s, j));
-      p.upper_bound = std::sqrt(bound);
-      fit.parameters.push_back(p);
-      fit.omitted.push_back(p.name);
+    if (it == omitted_terms.end() && !allowed[j]) continue;
+    // Its bound: an unconstrained weighted least-squares fit of the kept terms and this one (its
+    // coefficient may come out negative), with the covariance scaled as above: c + z sigma_c.
+    std::vector<int> cols;
+    for (int k = 0; k < best.coef.size(); ++k)
+      if (best.coef(k) > 0) cols.push_back(k);
+    cols.push_back(j);
+    Eigen::MatrixXd B(n, cols.size());
+    Eigen::VectorXd y(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t c2 = 0; c2 < cols.size(); ++c2) {
+        const int id = cols[c2];
+        B(i, c2) = (id < 5 ? power_basis(pts[i].tau_s, id) : gauss_markov_avar(pts[i].tau_s, 1.0, best.gm_k[id - 5])) /
+                   sigma[i];
+      }
+      y(i) = pts[i].avar / sigma[i];
     }
+    const Eigen::MatrixXd BtB = B.transpose() * B;
+    const Eigen::VectorXd coef = BtB.ldlt().solve(B.transpose() * y);
+    const double dof_j = static_cast<double>(n) - static_cast<double>(cols.size());
+    const double chi2_j = dof_j > 0 ? (B * coef - y).squaredNorm() / dof_j : 0.0;
+    const double var_j =
+        BtB.inverse()(cols.size() - 1, cols.size() - 1) * kOctaveCorrelation * density * std::max(1.0, chi2_j);
+    const double cj = coef(static_cast<Eigen::Index>(cols.size()) - 1);
+    const double sj = std::sqrt(std::max(0.0, var_j));
+    if (it != omitted_terms.end()) p = *it;
+    p.z = sj > 0 ? cj / sj : 0.0;
+    p.upper_bound = std::sqrt(std::max(0.0, cj + z_conf * sj));
+    fit.parameters.push_back(p);
+    fit.omitted.push_back(p.name);
   }
   fit.tau_min_s = tmin;
   fit.tau_max_s = tmax;

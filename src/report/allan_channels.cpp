@@ -77,7 +77,7 @@ std::string allan_fit_table(const allan::AllanChannel& c, double confidence) {
       out += fmt::format("  {:<25} {} = {:<12.5g} [{:.5g}, {:.5g}] {}  ({:.1f} sigma)\n", pu.label, pu.symbol,
                          p.value / pu.factor, p.low / pu.factor, p.high / pu.factor, pu.unit, p.z);
     else
-      out += fmt::format("  {:<25} {} < {:<12.5g} {}  (left out: {:.1f} sigma is not significant)\n", pu.label,
+      out += fmt::format("  {:<25} {} < {:<12.5g} {}  (left out: not significant, {:+.1f} sigma)\n", pu.label,
                          pu.symbol, p.upper_bound / pu.factor, pu.unit, p.z);
   }
   for (const auto& g : f.gauss_markov)

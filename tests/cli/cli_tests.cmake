@@ -273,3 +273,8 @@ set_tests_properties(cli.plots_readable PROPERTIES ENVIRONMENT "MERIDIAN=${MERID
 # record, the progress line on a terminal only, and no file left by a killed or refused run.
 add_test(NAME cli.simulate_imu_errors_and_streaming COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_simulate_imu.sh)
 set_tests_properties(cli.simulate_imu_errors_and_streaming PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
+# The README's "characterising a gyro" example: simulate-imu's six-channel increment log through
+# allan --columns ALL, every injected parameter inside its 99 % interval; the same on a ROS CSV
+# export, a .npy and a gzip file (tests/cli/check_characterise_imu.py).
+add_test(NAME cli.characterise_imu COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_characterise_imu.py)
+set_tests_properties(cli.characterise_imu PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)

@@ -16,9 +16,10 @@
 /// estimate has the relative standard deviation sqrt(2/edf) (chi-square), so the residuals are
 /// (model - estimate) / (model sqrt(2/edf)), iterated twice on the model.
 /// Significance and intervals: the coefficients' covariance is (A^T W A)^-1 on the terms kept,
-/// scaled by the Birge ratio chi2/dof when above 1 and by the density of the points (their number
+/// scaled by the Birge ratio chi2/dof when above 1, by the density of the points (their number
 /// over the octaves they span, when above 1: estimates closer than an octave share most of their
-/// data, NIST SP 1065 Sec. 5.3, so they are not independent). A power-law term whose coefficient
+/// data, NIST SP 1065 Sec. 5.3, so they are not independent) and by 2 for the correlation that
+/// remains between estimates an octave apart (about 1/3). A power-law term whose coefficient
 /// is below significance_sigma standard errors is dropped (the least significant first) and the
 /// fit repeated; it is reported with the upper bound sqrt(c + z sigma_c). A kept term's interval
 /// is sqrt(max(0, c -/+ z sigma_c)) with z the normal quantile of the confidence. Non-negativity is exact:
