@@ -17,3 +17,7 @@ target_link_libraries(bench_alignment PRIVATE meridian::meridian benchmark::benc
 # bench_writers: the streaming writers of simulate --log and simulate-imu, MB/s of text and peak-RSS growth.
 add_executable(bench_writers bench_writers.cpp)
 target_link_libraries(bench_writers PRIVATE meridian::meridian benchmark::benchmark fmt::fmt)
+# Text logs for the ingestion benchmarks (bench/compare_allan_text.sh), and ingestion alone.
+add_executable(make_text_log make_text_log.cpp)
+add_executable(ingest_text ingest_text.cpp)
+target_link_libraries(ingest_text PRIVATE meridian::meridian)

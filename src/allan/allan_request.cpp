@@ -158,29 +158,6 @@ std::string time_column(const AllanRequest& q, const ColumnSource& src) {
 }
 
 // Checks that the stamps are uniform (see the header) and returns tau0 (s).
-double uniform_interval(const std::vector<double>& t, double to_s, const std::string& file, const std::string& column,
-                        long first_line, bool lines_exact) {
-  const std::size_t n = t.size();
-  // Each interval against the first (a gap or jitter is found where it is); the stamps' own
-  // rounding is allowed for (an epoch in ns read as a double is good to 128 ns).
-  const double dt = t[1] - t[0];
-  auto where = [&](std::size_t i) {
-    return lines_exact ? fmt::format("{}:{}", file, first_line + static_cast<long>(i))
-                       : fmt::format("{}: data row {}", file, i + 1);
-  };
-  if (!(dt > 0)) throw Error(fmt::format("{}: time must increase (first {}, then {})", where(1), t[0], t[1]));
-  const double tol = 1e-3 * dt + 8.0 * std::abs(t[0]) * std::numeric_limits<double>::epsilon();
-  for (std::size_t i = 2; i < n; ++i) {
-    const double step = t[i] - t[i - 1];
-    if (std::abs(step - dt) > tol)
-      throw Error(
-          fmt::format("{}: column '{}': sampling is not uniform: the time steps by {:.9g} s here after {:.9g} s "
-                      "between the first rows; gaps and jitter are not supported",
-                      where(i), column, step * to_s, dt * to_s));
-  }
-  return (t[n - 1] - t[0]) / static_cast<double>(n - 1) * to_s;
-}
-
 }  // namespace
 
 AllanResult run_allan(const AllanRequest& q) {
@@ -211,27 +188,37 @@ AllanResult run_allan(const AllanRequest& q) {
   }
   if (!rate_input && plans.size() != 1) throw Error("input angle: analyse one column at a time");
   if (!time.empty()) cols.push_back(src->column_index(time));
-  const long first_line = src->line() + 1;
   ColumnLoadOptions lo;
   lo.spare = 1;
   lo.threads = q.threads;
   lo.progress = q.read_progress;
+  if (!time.empty()) lo.uniform_column = cols.size() - 1;  // checked as it is read, not kept
   const auto* text = dynamic_cast<const TextTableReader*>(src.get());
-  const long data_line = text ? text->data_line() : first_line;
+  const long data_line = text ? text->data_line() : 1;
   ColumnLoad load = load_columns(*src, cols, lo);
   if (load.rows < 3) throw Error(fmt::format("{}: {} data rows: at least 3 are needed", q.file, load.rows));
-  // Time: the unit, the uniform interval, the window.
-  std::vector<double> t_s;
+  // Time: the unit, the uniform interval (see the header; gaps and jitter are errors), the window.
+  double t_first_s = 0;
   if (!time.empty()) {
-    std::vector<double>& t = load.values.back();
-    const TimeUnit tu = resolve_time_unit(q.log.time_unit.value_or("auto"), time, t[0], t[1] - t[0]);
+    const UniformSteps& us = load.uniform;
+    const TimeUnit tu = resolve_time_unit(q.log.time_unit.value_or("auto"), time, us.first, us.second - us.first);
     if (!tu.note.empty()) out.notes.push_back(tu.note);
-    out.tau0_s = uniform_interval(t, tu.to_s, q.file, time, data_line, load.parallel || !text);
-    out.time = fmt::format("column '{}' ({})", time, tu.name);
-    if (q.log.from_s || q.log.to_s) {
-      t_s = std::move(t);
-      for (auto& v : t_s) v *= tu.to_s;
+    if (!(us.second > us.first))
+      throw Error(fmt::format("{}: column '{}': time must increase (first {}, then {})",
+                              text ? fmt::format("{}:{}", q.file, data_line + 1) : q.file + ": data row 2", time,
+                              us.first, us.second));
+    if (us.bad_row != static_cast<std::size_t>(-1)) {
+      const bool exact = load.parallel || !text;
+      const std::string where = text && exact ? fmt::format("{}:{}", q.file, data_line + static_cast<long>(us.bad_row))
+                                              : fmt::format("{}: data row {}", q.file, us.bad_row + 1);
+      throw Error(
+          fmt::format("{}: column '{}': sampling is not uniform: the time steps by {:.9g} s here after {:.9g} s "
+                      "between the first rows; gaps and jitter are not supported",
+                      where, time, (us.bad_value - us.bad_prev) * tu.to_s, (us.second - us.first) * tu.to_s));
     }
+    out.tau0_s = (us.last - us.first) / static_cast<double>(load.rows - 1) * tu.to_s;
+    t_first_s = us.first * tu.to_s;
+    out.time = fmt::format("column '{}' ({})", time, tu.name);
     load.values.pop_back();
   } else {
     out.tau0_s = 1.0 / *q.log.sample_rate_hz;
@@ -242,13 +229,16 @@ AllanResult run_allan(const AllanRequest& q) {
   std::size_t lo_i = 0, hi_i = load.rows;
   if (q.log.from_s || q.log.to_s) {
     const double from = q.log.from_s.value_or(-1e300), to = q.log.to_s.value_or(1e300);
-    auto t_at = [&](std::size_t i) { return t_s.empty() ? (static_cast<double>(i) + 0.5) * out.tau0_s : t_s[i]; };
+    // Uniform stamps: row i is at t_first + i tau0 (the middle of its interval at a fixed rate).
+    auto t_at = [&](std::size_t i) {
+      return time.empty() ? (static_cast<double>(i) + 0.5) * out.tau0_s
+                          : t_first_s + static_cast<double>(i) * out.tau0_s;
+    };
     while (lo_i < hi_i && t_at(lo_i) < from) ++lo_i;
     while (hi_i > lo_i && t_at(hi_i - 1) > to) --hi_i;
     if (hi_i - lo_i < 3)
       throw Error(fmt::format("the window from_s {} s to to_s {} s holds {} rows: at least 3 are needed", from, to,
                               hi_i - lo_i));
-    t_s = {};
   }
   out.samples = hi_i - lo_i;
   // Channels in parallel: scale to SI, integrate in place, analyse, fit.

@@ -188,23 +188,32 @@ const char* noise_name(int alpha) {
 }
 
 namespace {
-// Lag-1 autocorrelation of z(0..n-1), in long double about the mean (two passes).
+// Lag-1 autocorrelation of z(0..n-1) about the mean (two passes). Sums in double over four
+// interleaved accumulators (the relative rounding, ~1e-16 sqrt(n), is far below what the noise
+// identification resolves: delta against 0.25).
 template <class Z>
 double lag1_acf_of(std::size_t n, Z z) {
-  long double mean = 0;
-  for (std::size_t i = 0; i < n; ++i) mean += z(i);
-  mean /= n;
-  long double num = 0, den = 0;
-  long double a = z(0) - mean;
-  for (std::size_t i = 0; i < n; ++i) {
-    den += a * a;
-    if (i + 1 < n) {
-      const long double b = z(i + 1) - mean;
-      num += a * b;
-      a = b;
+  double m4[4] = {0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    for (int k = 0; k < 4; ++k) m4[k] += z(i + k);
+  for (; i < n; ++i) m4[0] += z(i);
+  const double mean = ((m4[0] + m4[1]) + (m4[2] + m4[3])) / static_cast<double>(n);
+  double num[4] = {0, 0, 0, 0}, den[4] = {0, 0, 0, 0};
+  i = 0;
+  for (; i + 5 <= n; i += 4)
+    for (int k = 0; k < 4; ++k) {
+      const double a = z(i + k) - mean;
+      den[k] += a * a;
+      num[k] += a * (z(i + k + 1) - mean);
     }
+  double d = (den[0] + den[1]) + (den[2] + den[3]), u = (num[0] + num[1]) + (num[2] + num[3]);
+  for (; i < n; ++i) {
+    const double a = z(i) - mean;
+    d += a * a;
+    if (i + 1 < n) u += a * (z(i + 1) - mean);
   }
-  return den > 0 ? static_cast<double>(num / den) : 0.0;
+  return d > 0 ? u / d : 0.0;
 }
 
 double b1_expected(double N, int alpha) {

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <fast_float/fast_float.h>
+#include <limits>
 #include <thread>
 
 #include "meridian/core/error.hpp"
@@ -23,9 +24,29 @@ namespace meridian::inline io {
 
 namespace {
 
+// Steps of a column checked as it is parsed (a time column), for one chunk.
+struct StepCheck {
+  double dt = 0, tol = 0;
+  bool have = false;
+  double first = 0, prev = 0;
+  std::size_t bad_row = static_cast<std::size_t>(-1);
+  double bad_prev = 0, bad_value = 0;
+  void add(double v, std::size_t row) {
+    if (have && bad_row == static_cast<std::size_t>(-1) && std::abs(v - prev - dt) > tol) {
+      bad_row = row;
+      bad_prev = prev;
+      bad_value = v;
+    }
+    if (!have) first = v;
+    have = true;
+    prev = v;
+  }
+};
+
 struct Target {
   std::size_t column;  // field index in the line
-  double* out;         // where row 0 of this chunk goes
+  double* out;         // where row 0 of this chunk goes (null: checked, not kept)
+  StepCheck* check = nullptr;
 };
 
 inline bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
@@ -42,7 +63,7 @@ void release(const char*& from, const char* to) {
 }
 
 // Newlines in [b, e), eight bytes at a time: a byte of x = w ^ 0x0a..0a is zero exactly where w
-// holds '\n', and ~(((x & 0x7f..) + 0x7f..) | x) keeps the high bit of exactly those bytes.
+// holds '\n', and ~(((x & 0x7f..) + 0x7f..) | x | 0x7f..) keeps the high bit of exactly those bytes.
 std::size_t count_newlines(const char* b, const char* e) {
   std::size_t n = 0;
   constexpr std::uint64_t nl = 0x0a0a0a0a0a0a0a0aULL, lo7 = 0x7f7f7f7f7f7f7f7fULL;
@@ -52,7 +73,9 @@ std::size_t count_newlines(const char* b, const char* e) {
     std::uint64_t w;
     std::memcpy(&w, b, 8);
     const std::uint64_t x = w ^ nl;
-    n += static_cast<std::size_t>(std::popcount(~(((x & lo7) + lo7) | x | lo7)));
+    // One 0x01 per '\n' byte, summed by a multiply (no popcount instruction in the baseline ISA).
+    const std::uint64_t ones = (~(((x & lo7) + lo7) | x | lo7)) >> 7;
+    n += static_cast<std::size_t>((ones * 0x0101010101010101ULL) >> 56);
     if (b - released >= (std::ptrdiff_t{8} << 20)) release(released, b);
   }
   while (b < e) n += *b++ == '\n';
@@ -89,7 +112,10 @@ bool parse_chunk(const char* b, const char* e, char delim, std::size_t ncol, std
         const auto res = fast_float::from_chars(p, e, v);
         if (res.ec != std::errc() || !std::isfinite(v)) return false;
         p = res.ptr;
-        targets[t].out[r] = v;
+        if (targets[t].out)
+          targets[t].out[r] = v;
+        else
+          targets[t].check->add(v, r);
         ++t;
         while (p < e && blank(*p) && *p != '\n') ++p;
         if (p >= e) return false;
@@ -193,10 +219,26 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
     total += rows[k];
   }
   std::vector<std::vector<double>> values(cols.size());
-  for (auto& v : values) {
-    v.reserve(total + opt.spare);
-    advise_huge_pages(v);
-    v.resize(total);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i == opt.uniform_column) continue;
+    values[i].reserve(total + opt.spare);
+    advise_huge_pages(values[i]);
+    values[i].resize(total);
+  }
+  // The uniform column's first step, from the first two rows (the row reader, on its own copy).
+  std::vector<StepCheck> checks(threads);
+  if (opt.uniform_column < cols.size()) {
+    if (total < 2) return false;
+    TextTableReader head(reader.path(), reader.options());
+    const std::size_t c = cols[opt.uniform_column];
+    double v0 = 0, v1 = 0;
+    if (!head.next({&c, 1}, {&v0, 1}) || !head.next({&c, 1}, {&v1, 1})) return false;
+    for (auto& k : checks) {
+      k.dt = v1 - v0;
+      k.tol = 1e-3 * std::abs(k.dt) + 8.0 * std::abs(v0) * std::numeric_limits<double>::epsilon();
+    }
+    out.uniform.first = v0;
+    out.uniform.second = v1;
   }
   // Targets sorted by field index (a column asked twice is parsed once per request).
   std::vector<std::size_t> order(cols.size());
@@ -210,7 +252,9 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
     for (unsigned k = 0; k < threads; ++k)
       pool.emplace_back([&, k] {
         std::vector<Target> targets;
-        for (std::size_t i : order) targets.push_back({cols[i], values[i].data() + first[k]});
+        for (std::size_t i : order)
+          targets.push_back({cols[i], i == opt.uniform_column ? nullptr : values[i].data() + first[k],
+                             i == opt.uniform_column ? &checks[k] : nullptr});
         const std::function<void(double)>* progress = (k == 0 && opt.progress) ? &opt.progress : nullptr;
         if (!parse_chunk(cut[k], cut[k + 1], reader.delimiter(), reader.columns().size(), targets, rows[k], progress))
           ok = false;
@@ -218,6 +262,24 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
     for (auto& t : pool) t.join();
   }
   if (!ok) return false;
+  if (opt.uniform_column < cols.size()) {
+    // Within chunks, then across their boundaries; the first bad step in file order.
+    for (unsigned k = 0; k < threads; ++k) {
+      const StepCheck& c = checks[k];
+      if (k > 0 && checks[k - 1].have && c.have && out.uniform.bad_row == static_cast<std::size_t>(-1) &&
+          std::abs(c.first - checks[k - 1].prev - c.dt) > c.tol) {
+        out.uniform.bad_row = first[k];
+        out.uniform.bad_prev = checks[k - 1].prev;
+        out.uniform.bad_value = c.first;
+      }
+      if (out.uniform.bad_row == static_cast<std::size_t>(-1) && c.bad_row != static_cast<std::size_t>(-1)) {
+        out.uniform.bad_row = first[k] + c.bad_row;
+        out.uniform.bad_prev = c.bad_prev;
+        out.uniform.bad_value = c.bad_value;
+      }
+    }
+    out.uniform.last = checks[threads - 1].prev;
+  }
   out.values = std::move(values);
   out.rows = total;
   out.parallel = true;
@@ -233,13 +295,46 @@ ColumnLoad load_columns(ColumnSource& source, std::span<const std::size_t> cols,
   out.values.assign(cols.size(), {});
   if (source.read_all(cols, out.values, opt.spare)) {
     out.rows = out.values.empty() ? 0 : out.values[0].size();
+    if (opt.uniform_column < cols.size()) {
+      std::vector<double>& v = out.values[opt.uniform_column];
+      StepCheck check;
+      if (v.size() >= 2) {
+        check.dt = v[1] - v[0];
+        check.tol = 1e-3 * std::abs(check.dt) + 8.0 * std::abs(v[0]) * std::numeric_limits<double>::epsilon();
+        out.uniform.first = v[0];
+        out.uniform.second = v[1];
+        out.uniform.last = v.back();
+      }
+      for (std::size_t i = 0; i < v.size(); ++i) check.add(v[i], i);
+      out.uniform.bad_row = check.bad_row;
+      out.uniform.bad_prev = check.bad_prev;
+      out.uniform.bad_value = check.bad_value;
+      std::vector<double>().swap(v);
+    }
     return out;
   }
   std::vector<double> row(cols.size());
+  StepCheck check;
   while (source.next(cols, row)) {
-    for (std::size_t i = 0; i < cols.size(); ++i) out.values[i].push_back(row[i]);
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      if (i != opt.uniform_column) out.values[i].push_back(row[i]);
+    if (opt.uniform_column < cols.size()) {
+      const double v = row[opt.uniform_column];
+      if (out.rows == 0) out.uniform.first = v;
+      if (out.rows == 1) {
+        out.uniform.second = v;
+        check.dt = v - out.uniform.first;
+        check.tol =
+            1e-3 * std::abs(check.dt) + 8.0 * std::abs(out.uniform.first) * std::numeric_limits<double>::epsilon();
+      }
+      check.add(v, out.rows);
+      out.uniform.last = v;
+    }
     if (++out.rows % 1000000 == 0 && opt.progress) opt.progress(-static_cast<double>(out.rows));
   }
+  out.uniform.bad_row = check.bad_row;
+  out.uniform.bad_prev = check.bad_prev;
+  out.uniform.bad_value = check.bad_value;
   for (auto& v : out.values) v.reserve(v.size() + opt.spare);
   return out;
 }

@@ -26,12 +26,24 @@ struct ColumnLoadOptions {
   std::size_t spare = 0;  ///< extra capacity per column (e.g. 1 for an in-place rate-to-phase integration)
   unsigned threads = 0;   ///< 0 = the hardware's concurrency
   std::function<void(double)> progress;  ///< fraction read (may be empty)
+  /// Index (into the requested columns) of a column to check for uniform steps instead of storing
+  /// (a time column): every step must equal the first to within 1e-3 of it plus the rounding of
+  /// the values (8 ulp of the first); its values are not kept (values[i] stays empty). npos = none.
+  std::size_t uniform_column = static_cast<std::size_t>(-1);
+};
+
+/// What the uniform check found (ColumnLoadOptions::uniform_column).
+struct UniformSteps {
+  double first = 0, second = 0, last = 0;              ///< values of the first, second and last rows
+  std::size_t bad_row = static_cast<std::size_t>(-1);  ///< 0-based row of the first bad step, or npos
+  double bad_prev = 0, bad_value = 0;                  ///< the values around it
 };
 
 struct ColumnLoad {
   std::vector<std::vector<double>> values;  ///< one vector per requested column, in request order
   std::size_t rows = 0;
   bool parallel = false;  ///< read by the parallel text path
+  UniformSteps uniform;   ///< when a uniform_column was given
 };
 
 /// Reads every row of the requested columns of a freshly opened source (nothing read from it yet).

@@ -1,0 +1,43 @@
+// Writes a gyro rate log as text for the ingestion benchmarks: N rows "time_s,rate_dph" at 100 Hz,
+// the time with two decimals and the rate (white noise plus a random walk, deg/h) with seven
+// significant digits, as loggers commonly write them (about 23 bytes a row).
+//   make_text_log N FILE
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: make_text_log N FILE\n");
+    return 2;
+  }
+  const long n = std::atol(argv[1]);
+  std::FILE* f = std::fopen(argv[2], "wb");
+  if (!f) return 1;
+  std::mt19937_64 g(2026);
+  std::normal_distribution<double> z;
+  std::string buf = "time_s,rate_dph\n";
+  double walk = 0;
+  char num[64];
+  for (long i = 0; i < n; ++i) {
+    const long c = i;  // t = c / 100 s, printed with two decimals
+    auto r = std::to_chars(num, num + sizeof num, c / 100);
+    buf.append(num, r.ptr);
+    buf += '.';
+    buf += static_cast<char>('0' + (c % 100) / 10);
+    buf += static_cast<char>('0' + c % 10);
+    buf += ',';
+    walk += 1e-3 * z(g);
+    r = std::to_chars(num, num + sizeof num, 0.01 * z(g) + 1e-3 * walk, std::chars_format::scientific, 6);
+    buf.append(num, r.ptr);
+    buf += '\n';
+    if (buf.size() > (1u << 22)) {
+      std::fwrite(buf.data(), 1, buf.size(), f);
+      buf.clear();
+    }
+  }
+  std::fwrite(buf.data(), 1, buf.size(), f);
+  return std::fclose(f) == 0 ? 0 : 1;
+}
