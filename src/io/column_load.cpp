@@ -62,20 +62,22 @@ void release(const char*& from, const char* to) {
   from = reinterpret_cast<const char*>(z);
 }
 
-// Newlines in [b, e), eight bytes at a time: a byte of x = w ^ 0x0a..0a is zero exactly where w
-// holds '\n', and ~(((x & 0x7f..) + 0x7f..) | x | 0x7f..) keeps the high bit of exactly those bytes.
+// Newlines in [b, e), sixteen bytes at a time (GCC vector extension: SSE2, in the baseline ISA):
+// a compare gives -1 per '\n' byte, subtracted into byte counters that are summed every 255 rounds.
 std::size_t count_newlines(const char* b, const char* e) {
+  using v16 = signed char __attribute__((vector_size(16)));
   std::size_t n = 0;
-  constexpr std::uint64_t nl = 0x0a0a0a0a0a0a0a0aULL, lo7 = 0x7f7f7f7f7f7f7f7fULL;
-  while (b < e && (reinterpret_cast<std::uintptr_t>(b) & 7) != 0) n += *b++ == '\n';
   const char* released = b;
-  for (; e - b >= 8; b += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, b, 8);
-    const std::uint64_t x = w ^ nl;
-    // One 0x01 per '\n' byte, summed by a multiply (no popcount instruction in the baseline ISA).
-    const std::uint64_t ones = (~(((x & lo7) + lo7) | x | lo7)) >> 7;
-    n += static_cast<std::size_t>((ones * 0x0101010101010101ULL) >> 56);
+  const v16 nl = {10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10};
+  while (e - b >= 16) {
+    v16 acc = {};
+    int rounds = 0;
+    for (; rounds < 255 && e - b >= 16; ++rounds, b += 16) {
+      v16 w;
+      std::memcpy(&w, b, 16);
+      acc -= (w == nl);
+    }
+    for (int k = 0; k < 16; ++k) n += static_cast<unsigned char>(acc[k]);
     if (b - released >= (std::ptrdiff_t{8} << 20)) release(released, b);
   }
   while (b < e) n += *b++ == '\n';
