@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <thread>
 #include <cmath>
 
 #include "meridian/allan/total_stats.hpp"
@@ -140,11 +141,27 @@ AllanAnalysis analyse(const PhaseRecord& x, const std::vector<Estimator>& estima
       }
     }
   }
-  std::vector<NoiseId> anchor_noise;
+  // Each anchor's identification is independent but for the fallback of the shortest records (an
+  // anchor with too few points inherits the previous anchor's alpha): computed on two threads (the
+  // first anchor, a pass over the whole record, on its own), the fallbacks filled in order after.
+  std::vector<NoiseId> anchor_noise(anchor_idx.size());
+  {
+    auto work = [&](std::size_t from, std::size_t step) {
+      for (std::size_t j = from; j < anchor_idx.size(); j += step)
+        anchor_noise[j] = identify_noise(x, a.m[anchor_idx[j]], 0);
+    };
+    if (x.size() > (std::size_t{1} << 20) && anchor_idx.size() > 1) {
+      std::thread first([&] { anchor_noise[0] = identify_noise(x, a.m[anchor_idx[0]], 0); });
+      work(1, 1);
+      first.join();
+    } else {
+      work(0, 1);
+    }
+  }
   int prev = 0;
-  for (std::size_t k : anchor_idx) {
-    anchor_noise.push_back(identify_noise(x, a.m[k], prev));
-    prev = anchor_noise.back().alpha;
+  for (auto& id : anchor_noise) {
+    if (id.method == NoiseId::Method::inherited) id.alpha = id.alpha_raw = prev;
+    prev = id.alpha;
   }
   a.noise.resize(nm);
   {

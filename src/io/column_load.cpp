@@ -94,6 +94,63 @@ void advise_huge_pages(std::vector<double>& v) {
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
+// A decimal number the fast path can convert exactly: up to 19 digits whose value m fits in 53
+// bits and a power of ten p with |p| <= 22. Then m and 10^|p| are doubles exactly and one IEEE
+// multiply or divide rounds correctly (Clinger's fast path, as in fast_float): the result is the
+// correctly rounded value, the same as std::from_chars. Anything else (more digits, larger
+// exponents, inf/nan, hex) returns false and fast_float takes it.
+constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                               1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+inline bool parse_simple(const char*& p, const char* e, double& out) {
+  const char* s = p;
+  bool neg = false;
+  if (s < e && (*s == '-' || *s == '+')) {
+    neg = *s == '-';
+    ++s;
+  }
+  std::uint64_t m = 0;
+  int digits = 0, frac = 0;
+  while (s < e && static_cast<unsigned>(*s - '0') < 10) {
+    m = m * 10 + static_cast<unsigned>(*s - '0');
+    ++s;
+    ++digits;
+  }
+  if (s < e && *s == '.') {
+    ++s;
+    while (s < e && static_cast<unsigned>(*s - '0') < 10) {
+      m = m * 10 + static_cast<unsigned>(*s - '0');
+      ++s;
+      ++digits;
+      ++frac;
+    }
+  }
+  if (digits == 0 || digits > 19) return false;
+  int exp = 0;
+  if (s < e && (*s == 'e' || *s == 'E')) {
+    ++s;
+    bool eneg = false;
+    if (s < e && (*s == '-' || *s == '+')) {
+      eneg = *s == '-';
+      ++s;
+    }
+    int ed = 0;
+    while (s < e && static_cast<unsigned>(*s - '0') < 10 && ed < 4) {
+      exp = exp * 10 + (*s - '0');
+      ++s;
+      ++ed;
+    }
+    if (ed == 0 || (s < e && static_cast<unsigned>(*s - '0') < 10)) return false;
+    if (eneg) exp = -exp;
+  }
+  const int pw = exp - frac;
+  if (m > (std::uint64_t{1} << 53) || pw < -22 || pw > 22) return false;
+  double v = static_cast<double>(m);
+  v = pw < 0 ? v / kPow10[-pw] : v * kPow10[pw];
+  out = neg ? -v : v;
+  p = s;
+  return true;
+}
+
 // Parses the rows of [b, e) (whole lines, each ending in '\n'). Returns false at the first thing
 // that is not a plain row of ncol finite numbers where wanted; targets sorted by column.
 bool parse_chunk(const char* b, const char* e, char delim, std::size_t ncol, std::span<const Target> targets,
@@ -111,9 +168,11 @@ bool parse_chunk(const char* b, const char* e, char delim, std::size_t ncol, std
       if (t < targets.size() && targets[t].column == col) {
         while (delim == ',' && blank(*p)) ++p;
         double v;
-        const auto res = fast_float::from_chars(p, e, v);
-        if (res.ec != std::errc() || !std::isfinite(v)) return false;
-        p = res.ptr;
+        if (!parse_simple(p, e, v)) {
+          const auto res = fast_float::from_chars(p, e, v);
+          if (res.ec != std::errc() || !std::isfinite(v)) return false;
+          p = res.ptr;
+        }
         if (targets[t].out)
           targets[t].out[r] = v;
         else
