@@ -107,7 +107,8 @@ class Mapping {
     }
     size_ = static_cast<std::size_t>(st.st_size);
     if (size_ > 0) {
-      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+      // Populated at once: records are read in full, and 4 KiB faults would cost more than the copy.
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
       if (p == MAP_FAILED) {
         ::close(fd);
         throw Error(path + ": cannot map file (" + std::strerror(errno) + ")");
@@ -183,6 +184,12 @@ class RecordReader final : public ColumnSource {
       auto& v = out[i];
       const std::size_t start = v.size();
       v.reserve(start + n + spare);
+      if (v.capacity() * sizeof(double) >= (std::size_t{8} << 20)) {  // huge pages: fewer faults
+        const auto page = std::uintptr_t{2} << 20;
+        const auto a = (reinterpret_cast<std::uintptr_t>(v.data()) + page - 1) & ~(page - 1);
+        const auto z = reinterpret_cast<std::uintptr_t>(v.data() + v.capacity()) & ~(page - 1);
+        if (z > a) ::madvise(reinterpret_cast<void*>(a), z - a, MADV_HUGEPAGE);
+      }
       v.resize(start + n);
       const unsigned char* p = map_.data() + begin_ + row_ * record_ + f.offset;
       double* dst = v.data() + start;
