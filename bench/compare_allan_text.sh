@@ -31,7 +31,7 @@ secs = t1 - t0
 n = c["n_phase_points"] - 1
 print(f"N = {n}, {nbytes / 1e6:.0f} MB of text ({nbytes / n:.1f} B/row)")
 print(f"ingestion alone (bench/ingest_text, best of 3): {ing['mb_per_s']:.0f} MB/s ({ing['seconds']:.3f} s)")
-print(f"meridian allan, whole job: {secs:.3f} s ({nbytes / 1e6 / secs:.0f} MB/s), peak RSS {rss_kb / 1024:.0f} MB "
+print(f"whole job, meridian allan: {secs:.3f} s ({nbytes / 1e6 / secs:.0f} MB/s), peak RSS {rss_kb / 1024:.0f} MB "
       f"= {rss_kb * 1024 / n:.1f} B/sample (two columns read: time and rate)")
 if p:
     worst = max(abs(a - b) / b for a, b in zip(c["oadev"], p["oadev"]))
