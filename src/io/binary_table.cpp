@@ -16,6 +16,7 @@
 #include "meridian/io/input_file.hpp"
 #include "meridian/io/text_list.hpp"
 #include "meridian/io/text_table.hpp"
+#include "io/detail/memory.hpp"
 
 namespace meridian::inline io {
 
@@ -184,12 +185,7 @@ class RecordReader final : public ColumnSource {
       auto& v = out[i];
       const std::size_t start = v.size();
       v.reserve(start + n + spare);
-      if (v.capacity() * sizeof(double) >= (std::size_t{8} << 20)) {  // huge pages: fewer faults
-        const auto page = std::uintptr_t{2} << 20;
-        const auto a = (reinterpret_cast<std::uintptr_t>(v.data()) + page - 1) & ~(page - 1);
-        const auto z = reinterpret_cast<std::uintptr_t>(v.data() + v.capacity()) & ~(page - 1);
-        if (z > a) ::madvise(reinterpret_cast<void*>(a), z - a, MADV_HUGEPAGE);
-      }
+      detail::advise_huge_pages(v);
       v.resize(start + n);
       const unsigned char* p = map_.data() + begin_ + row_ * record_ + f.offset;
       double* dst = v.data() + start;

@@ -19,6 +19,7 @@
 
 #include "meridian/core/error.hpp"
 #include "meridian/io/text_table.hpp"
+#include "io/detail/memory.hpp"
 
 namespace meridian::inline io {
 
@@ -31,6 +32,11 @@ struct StepCheck {
   double first = 0, prev = 0;
   std::size_t bad_row = static_cast<std::size_t>(-1);
   double bad_prev = 0, bad_value = 0;
+  // The first step and its tolerance: 1e-3 of it plus the rounding of the values (8 ulp of the first).
+  void start(double v0, double v1) {
+    dt = v1 - v0;
+    tol = 1e-3 * std::abs(dt) + 8.0 * std::abs(v0) * std::numeric_limits<double>::epsilon();
+  }
   void add(double v, std::size_t row) {
     if (have && bad_row == static_cast<std::size_t>(-1) && std::abs(v - prev - dt) > tol) {
       bad_row = row;
@@ -82,16 +88,6 @@ std::size_t count_newlines(const char* b, const char* e) {
   }
   while (b < e) n += *b++ == '\n';
   return n;
-}
-
-// Large columns are backed by transparent huge pages where the kernel offers them on request:
-// 512 times fewer page faults while the columns fill.
-void advise_huge_pages(std::vector<double>& v) {
-  if (v.capacity() * sizeof(double) < (std::size_t{8} << 20)) return;
-  const auto page = std::uintptr_t{2} << 20;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(v.data()) + page - 1) & ~(page - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(v.data() + v.capacity())) & ~(page - 1);
-  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
 // A decimal number the fast path can convert exactly: up to 19 digits whose value m fits in 53
@@ -283,7 +279,7 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (i == opt.uniform_column) continue;
     values[i].reserve(total + opt.spare);
-    advise_huge_pages(values[i]);
+    detail::advise_huge_pages(values[i]);
     values[i].resize(total);
   }
   // The uniform column's first step, from the first two rows (the row reader, on its own copy).
@@ -294,10 +290,7 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
     const std::size_t c = cols[opt.uniform_column];
     double v0 = 0, v1 = 0;
     if (!head.next({&c, 1}, {&v0, 1}) || !head.next({&c, 1}, {&v1, 1})) return false;
-    for (auto& k : checks) {
-      k.dt = v1 - v0;
-      k.tol = 1e-3 * std::abs(k.dt) + 8.0 * std::abs(v0) * std::numeric_limits<double>::epsilon();
-    }
+    for (auto& k : checks) k.start(v0, v1);
     out.uniform.first = v0;
     out.uniform.second = v1;
   }
@@ -360,8 +353,7 @@ ColumnLoad load_columns(ColumnSource& source, std::span<const std::size_t> cols,
       std::vector<double>& v = out.values[opt.uniform_column];
       StepCheck check;
       if (v.size() >= 2) {
-        check.dt = v[1] - v[0];
-        check.tol = 1e-3 * std::abs(check.dt) + 8.0 * std::abs(v[0]) * std::numeric_limits<double>::epsilon();
+        check.start(v[0], v[1]);
         out.uniform.first = v[0];
         out.uniform.second = v[1];
         out.uniform.last = v.back();
@@ -384,9 +376,7 @@ ColumnLoad load_columns(ColumnSource& source, std::span<const std::size_t> cols,
       if (out.rows == 0) out.uniform.first = v;
       if (out.rows == 1) {
         out.uniform.second = v;
-        check.dt = v - out.uniform.first;
-        check.tol =
-            1e-3 * std::abs(check.dt) + 8.0 * std::abs(out.uniform.first) * std::numeric_limits<double>::epsilon();
+        check.start(out.uniform.first, v);
       }
       check.add(v, out.rows);
       out.uniform.last = v;
