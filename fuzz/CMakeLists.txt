@@ -3,7 +3,7 @@
 # the whole library is then compiled with -fsanitize=fuzzer-no-link,address,undefined.
 # The commands' sources (tools/CMakeLists.txt MERIDIAN_COMMAND_SOURCES, without main).
 set(MERIDIAN_TOOL_SOURCES
-  cli_checks.cpp cmd_demo.cpp cmd_simulate.cpp cmd_reproduce.cpp cmd_design.cpp cmd_budget.cpp cmd_montecarlo.cpp
+  cli_checks.cpp progress.cpp cmd_demo.cpp cmd_simulate.cpp cmd_reproduce.cpp cmd_design.cpp cmd_budget.cpp cmd_montecarlo.cpp
   cmd_eop.cpp cmd_reduce.cpp cmd_calibrate.cpp reduction_options.cpp cmd_allan.cpp cmd_solve.cpp cmd_simulate_imu.cpp)
 list(TRANSFORM MERIDIAN_TOOL_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/tools/)
 # Each harness links only the modules it exercises (OBJECT libraries: objects of a direct link

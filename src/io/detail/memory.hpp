@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace meridian::io::detail {
+namespace meridian::inline io::detail {
 
 inline void advise_huge_pages(std::vector<double>& v) {
   if (v.capacity() * sizeof(double) < (std::size_t{8} << 20)) return;
