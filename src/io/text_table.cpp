@@ -39,6 +39,17 @@ TextTableReader::TextTableReader(const std::string& path, TextTableOptions optio
   if (!gz) throw Error(path + ": cannot open file for reading (" + std::strerror(errno) + ")");
   file_ = gz;
   gzbuffer(gz, 1 << 17);
+  try {
+    read_preamble();
+  } catch (...) {
+    gzclose(gz);  // the destructor does not run for a constructor that throws
+    file_ = nullptr;
+    throw;
+  }
+}
+
+void TextTableReader::read_preamble() {
+  const std::string& path = path_;
   std::string_view line;
   for (std::size_t i = 0; i < opt_.skip_lines; ++i)
     if (!read_line(line)) throw Error(fmt::format("{}: file ends within the {} lines to skip", path, opt_.skip_lines));
@@ -57,7 +68,7 @@ TextTableReader::TextTableReader(const std::string& path, TextTableOptions optio
     break;
   }
   if (!got) throw Error(path + ": no data (only comments or blank lines)");
-  compressed_ = gzdirect(gz) == 0;
+  compressed_ = gzdirect(static_cast<gzFile>(file_)) == 0;
   if (opt_.delimiter == 0) opt_.delimiter = line.find(',') != std::string_view::npos ? ',' : ' ';
   split(line);
   if (fields_.size() > kMaxColumns)

@@ -47,6 +47,7 @@ class TextTableReader final : public ColumnSource {
   const TextTableOptions& options() const { return opt_; }
 
  private:
+  void read_preamble();  // skipped lines, comments, the header or the first data row
   bool read_line(std::string_view& out);
   [[noreturn]] void line_too_long();
   void split(std::string_view line);
