@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "field_flags.hpp"
 #include "log_flags.hpp"
+#include "progress.hpp"
 #include "meridian/allan/allan_request.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
@@ -27,26 +28,6 @@ struct AllanOpts {
   std::string plot, noise_block, yaml, plot_unit;
   bool json = false;
   FieldFlags flags;
-};
-
-class Progress {
- public:
-  explicit Progress(const char* what) : on_(::isatty(2) != 0), what_(what) {}
-  ~Progress() {
-    if (on_ && shown_) std::cerr << "\r\033[K" << std::flush;
-  }
-  void fraction(double f) {
-    if (!on_) return;
-    if (f < 0)
-      std::cerr << fmt::format("\r{}: {:.0f} M rows", what_, -f / 1e6) << std::flush;
-    else
-      std::cerr << fmt::format("\r{}: {:3.0f} %", what_, 100 * f) << std::flush;
-    shown_ = true;
-  }
-
- private:
-  bool on_, shown_ = false;
-  const char* what_;
 };
 
 // One plot per sensor triad: FILE for the gyros, FILE with "-accel" before its extension for the
@@ -87,8 +68,12 @@ int run_allan(const AllanOpts& o) {
     plot_units = allan::allan_units("rate", o.plot_unit);
   }
   try {
-    Progress read_progress("reading"), analysis_progress("allan");
-    q.read_progress = [&](double f) { read_progress.fraction(f); };
+    // On a terminal only, with an ETA; the row reader (gzip, a text log it must read row by row)
+    // reports rows read (negative), not a fraction.
+    TerminalProgress read_progress("allan: reading " + q.file), analysis_progress("allan: analysing");
+    q.read_progress = [&](double f) {
+      if (f >= 0) read_progress.fraction(f);
+    };
     q.analysis_progress = [&](double f) { analysis_progress.fraction(f); };
     r = allan::run_allan(q);
     if (!o.noise_block.empty()) block = allan::allan_noise_block(r, q.file);

@@ -6,6 +6,7 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 #include "meridian/report/noise_report.hpp"
 
 namespace meridian::cli {
@@ -41,17 +42,9 @@ Runner register_montecarlo(CLI::App& app) {
     opt.threads = o->threads;
     opt.method = parse_mc_method(o->method);
     if (!o->estimator.empty()) opt.estimator = parse_azimuth_estimator(o->estimator);
-    if (isatty(2)) {
-      opt.progress = [](std::uint64_t done, std::uint64_t total) {
-        const int width = 40;
-        const int filled = static_cast<int>(width * static_cast<double>(done) / static_cast<double>(total));
-        std::fprintf(stderr, "\r[%s%s] %llu/%llu", std::string(filled, '#').c_str(),
-                     std::string(width - filled, ' ').c_str(), static_cast<unsigned long long>(done),
-                     static_cast<unsigned long long>(total));
-        if (done == total) std::fprintf(stderr, "\n");
-        std::fflush(stderr);
-      };
-    }
+    TerminalProgress progress("montecarlo", "trials");  // on a terminal only, with an ETA
+    if (auto cb = progress.callback())
+      opt.progress = [cb](std::uint64_t done, std::uint64_t total) { cb(done, total); };
     const MonteCarloResult r = run_montecarlo(sc, opt);
     if (o->json)
       std::cout << montecarlo_json(sc, r) << "\n";

@@ -18,8 +18,12 @@ std::string count(std::uint64_t n) {
 }
 }  // namespace
 
-TerminalProgress::TerminalProgress(std::string label)
-    : label_(std::move(label)), active_(::isatty(2) == 1), start_(std::chrono::steady_clock::now()), last_(start_) {}
+TerminalProgress::TerminalProgress(std::string label, std::string unit)
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      active_(::isatty(2) == 1),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 TerminalProgress::~TerminalProgress() { clear(); }
 
@@ -29,19 +33,28 @@ SampleProgress TerminalProgress::callback() {
 }
 
 void TerminalProgress::update(std::uint64_t done, std::uint64_t total) {
+  if (total == 0 || done >= total) return;
+  draw(static_cast<double>(done) / static_cast<double>(total),
+       fmt::format(" ({} of {} {})", count(done), count(total), unit_));
+}
+
+void TerminalProgress::fraction(double f) {
+  if (f >= 0 && f < 1) draw(f, "");
+}
+
+void TerminalProgress::draw(double f, const std::string& counts) {
   using namespace std::chrono;
   const auto now = steady_clock::now();
   const double elapsed = duration<double>(now - start_).count();
   // Quiet for a short run; then at most 4 redraws a second.
-  if (!active_ || total == 0 || elapsed < 1.0 || (shown_ && now - last_ < milliseconds(250)) || done >= total) return;
+  if (!active_ || elapsed < 1.0 || (shown_ && now - last_ < milliseconds(250))) return;
   last_ = now;
-  const double f = static_cast<double>(done) / static_cast<double>(total);
   const double eta = f > 0 ? elapsed * (1.0 - f) / f : 0.0;
-  const std::string eta_text = eta < 120
+  const std::string eta_text = f <= 0 ? std::string("?")
+                               : eta < 120
                                    ? fmt::format("{:.0f} s", eta)
                                    : fmt::format("{:.0f} min {:02.0f} s", std::floor(eta / 60), std::fmod(eta, 60));
-  const std::string line = fmt::format("\r{}: {:.0f} % ({} of {} samples), ETA {}\033[K", label_, 100.0 * f,
-                                       count(done), count(total), eta_text);
+  const std::string line = fmt::format("\r{}: {:.0f} %{}, ETA {}\033[K", label_, 100.0 * f, counts, eta_text);
   std::fputs(line.c_str(), stderr);
   std::fflush(stderr);
   shown_ = true;

@@ -12,17 +12,21 @@ namespace meridian::cli {
 
 class TerminalProgress {
  public:
-  explicit TerminalProgress(std::string label);
+  /// unit names what update() counts ("samples", "trials").
+  explicit TerminalProgress(std::string label, std::string unit = "samples");
   ~TerminalProgress();  // clears the line
   TerminalProgress(const TerminalProgress&) = delete;
   TerminalProgress& operator=(const TerminalProgress&) = delete;
   /// The callback to hand to the library: empty (no calls at all) when stderr is not a terminal.
   SampleProgress callback();
   void update(std::uint64_t done, std::uint64_t total);
+  /// The same for work known only as a fraction done (0..1): "allan: 42 %, ETA 3 s".
+  void fraction(double f);
   void clear();
 
  private:
-  std::string label_;
+  void draw(double f, const std::string& counts);
+  std::string label_, unit_;
   bool active_;
   bool shown_ = false;
   std::chrono::steady_clock::time_point start_, last_;
