@@ -50,7 +50,7 @@ void TerminalProgress::draw(double f, const std::string& counts) {
   if (!active_ || elapsed < 1.0 || (shown_ && now - last_ < milliseconds(250))) return;
   last_ = now;
   const double eta = f > 0 ? elapsed * (1.0 - f) / f : 0.0;
-  const std::string eta_text = f <= 0 ? std::string("?")
+  const std::string eta_text = f < 0.02 ? std::string("?")  // too early to tell
                                : eta < 120
                                    ? fmt::format("{:.0f} s", eta)
                                    : fmt::format("{:.0f} min {:02.0f} s", std::floor(eta / 60), std::fmod(eta, 60));
