@@ -9,7 +9,7 @@ k = 24 h, stationary start). Output: the azimuth-error variance of the report's 
               (two variates) plus one white variate per sample, vectorised over trials, looping
               over time in chunks of time steps.
   dwell-means the four dwell means drawn from their exact joint Gaussian (Cholesky of the 4 x 4
-              covariance, seed-physics.md closed form C0, C1, C2, C3 plus arw^2/tau on the diagonal).
+              covariance, docs/theory.md closed form C0, C1, C2, C3 plus arw^2/tau on the diagonal).
 Prints one JSON object. Timing covers the Monte Carlo only (not the NumPy import).
 """
 import argparse

@@ -90,7 +90,7 @@ TEST(AllanGyro, GaussMarkovAllanVarianceLimitsAndClosedForm) {
   // tau << k: rate random walk K^2 tau/3 with K^2 = q; tau >> k: white, N^2/tau with N^2 = q k^2.
   EXPECT_NEAR(gauss_markov_avar(1e-3, q, k), q * 1e-3 / 3, 1e-4 * q * 1e-3 / 3);
   EXPECT_NEAR(gauss_markov_avar(1e6, q, k), q * k * k / 1e6 * (1 - k / 2e6 * 3), 1e-9 * q * k * k / 1e6);
-  // seed-physics.md: dwell means of length tau, C0 = q k^2 [tau - k(1-e)]/tau^2,
+  // docs/theory.md: dwell means of length tau, C0 = q k^2 [tau - k(1-e)]/tau^2,
   // C1 = q k^3 (1-e)^2 / (2 tau^2); the Allan variance is C0 - C1.
   for (double tau : {0.3, 10.0, 49.0, 51.0, 400.0}) {
     const double e = std::exp(-tau / k);

@@ -94,7 +94,7 @@ TEST(Earth, NormalGravityWgs84) {
 }
 
 TEST(Units, Conversions) {
-  EXPECT_NEAR(u::meru / u::deg_per_h, 0.01504107, 1e-8);  // seed-physics.md: 0.015041 deg/h
+  EXPECT_NEAR(u::meru / u::deg_per_h, 0.01504107, 1e-8);  // docs/theory.md: 0.015041 deg/h
   EXPECT_NEAR(u::arcsec, 4.84813681109536e-6, 1e-20);
   EXPECT_NEAR(u::arcmin2_per_h3 * std::pow(3600.0, 3) / std::pow(u::arcmin, 2), 1.0, 1e-15);
 }

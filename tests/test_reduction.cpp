@@ -62,7 +62,7 @@ TEST(PolarMotion, ExactReductionIsNotTrivial) {
 }
 
 TEST(PolarMotion, MaximumAt45DegreesIsAlphaSqrt2) {
-  // Rhoades (1972) e4(max) = alpha sec L = alpha sqrt(2) at 45 deg (seed-physics.md), with
+  // Rhoades (1972) e4(max) = alpha sec L = alpha sqrt(2) at 45 deg (docs/theory.md), with
   // alpha = |(x_p, y_p)|. Scan longitude in 0.05 deg steps with the exact ERFA computation; the
   // sampled maximum misses the true one by at most alpha sqrt2 (1 - cos 0.025 deg) = 9e-8 alpha.
   const PolarMotion pm{0.12 * u::arcsec, 0.35 * u::arcsec};
@@ -324,7 +324,7 @@ TEST(ReduceAzimuth, ChainsTheStagesAndNeedsDeflectionForGrid) {
   in.longitude_rad = -71 * u::deg;
   in.polar_motion = {0.1 * u::arcsec, 0.3 * u::arcsec};
   AzimuthReductions r = reduce_azimuth(in);
-  // seed-physics.md: A_CTP = A_obs - (x_p sin L + y_p cos L) sec P
+  // docs/theory.md: A_CTP = A_obs - (x_p sin L + y_p cos L) sec P
   const double corr = (0.1 * std::sin(-71 * u::deg) + 0.3 * std::cos(-71 * u::deg)) / std::cos(45 * u::deg);
   EXPECT_NEAR((r.ctp.azimuth_rad - in.azimuth_rad) / u::arcsec, -corr, 1e-9);  // rounding of 30 deg in rad: ~2e-11"
   EXPECT_FALSE(r.geodetic.has_value());

@@ -1,5 +1,5 @@
 // The reproduction of Rhoades (1972): each value against a closed form derived independently here
-// (seed-physics.md), and the printed values as the report has them.
+// (docs/theory.md), and the printed values as the report has them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,7 +27,7 @@ const ReproducedValue& get(const std::string& id) {
 }
 
 // Four back-to-back dwells of length tau, stationary GM drift (N, k): Var of (s1 - s2 + s3 - s4)/4
-// (seed-physics.md). With k = 24 h and tau = 150 s the combination cancels to ~tau/(6k) of its terms,
+// (docs/theory.md). With k = 24 h and tau = 150 s the combination cancels to ~tau/(6k) of its terms,
 // so it is evaluated in long double with expm1 (relative error ~1e-15; plain double loses 8 digits).
 double gm_four_position_variance(double N_, double k_, double tau_) {
   const long double N = N_, k = k_, tau = tau_, x = tau / k;
@@ -69,7 +69,7 @@ TEST(Reproduction, DriftVarianceTable) {
     EXPECT_NEAR(v.exact, exact, 1e-9 * exact) << ids[i];
     EXPECT_NEAR(v.exact / v.own_formula, 1.0 / 3.0, 0.01);  // k = 24 h >> T: the random-walk limit N T/48
   }
-  EXPECT_NEAR(get("Ee2_production").own_formula, 80.0, 0.1);  // seed-physics.md: 80 / 40 / 8
+  EXPECT_NEAR(get("Ee2_production").own_formula, 80.0, 0.1);  // docs/theory.md: 80 / 40 / 8
   EXPECT_NEAR(get("future_3sigma").own_formula, 8.485, 0.01);
 }
 

@@ -18,7 +18,7 @@ namespace meridian::allan {
 namespace u = units;
 
 double gauss_markov_avar(double tau, double q, double k) {
-  // (q k^2/tau) h(x), x = tau/k, h = 1 - (1/2x)(3 - 4e^-x + e^-2x) (seed-physics.md: C0 - C1).
+  // (q k^2/tau) h(x), x = tau/k, h = 1 - (1/2x)(3 - 4e^-x + e^-2x) (docs/theory.md: C0 - C1).
   const double x = tau / k;
   double h;
   if (x < 0.5) {

@@ -17,6 +17,7 @@ PATTERNS = [
     (re.compile(r"(?<![\w.])/(work|home|Users|root)/"), "an absolute path outside the repository"),
     (re.compile(r"\bissues?[ -]?#?\d", re.I), "an issue number"),
     (re.compile(r"\(issue\b", re.I), "an issue reference"),
+    (re.compile(r"\bseed" + "-physics"), "a document outside the repository (docs/theory.md has its content)"),
 ]
 SCOPE = ("README.md", "CHANGELOG.md", "CMakeLists.txt", "CMakePresets.json", "dev", "docs/", "include/", "src/",
          "tools/", "python/", "tests/", "bench/", "fuzz/", "scripts/", "examples/", "cmake/", "data/")

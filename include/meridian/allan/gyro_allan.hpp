@@ -10,7 +10,7 @@
 ///   bias instability (2 ln 2 / pi) B^2     (flat floor 0.664 B; B: rad/s)
 ///   rate random walk   K^2 tau / 3         (K: rad/s^(3/2); the +1/2 line has the value K at tau = 3 s)
 ///   rate ramp          R^2 tau^2 / 2       (R: rad/s^2; fitted so that it does not bias K, not emitted)
-///   Gauss-Markov (PSD q of the driving noise, correlation time k; seed-physics.md, C0 - C1):
+///   Gauss-Markov (PSD q of the driving noise, correlation time k; docs/theory.md, C0 - C1):
 ///                      (q k^2 / tau) [1 - (k / 2 tau)(3 - 4 e^{-tau/k} + e^{-2 tau/k})]
 /// The coefficients are found by non-negative weighted least squares on the variances: each
 /// estimate has the relative standard deviation sqrt(2/edf) (chi-square), so the residuals are

@@ -16,7 +16,7 @@
 /// |phi| <= 60 deg and z >= 45 deg. The exact rotation between the two local
 /// frames is in tests/test_reduction.cpp.
 ///
-/// e5 (seed-physics.md): the four-position estimate scales as sec(latitude used), so feeding latitude
+/// e5 (docs/theory.md): the four-position estimate scales as sec(latitude used), so feeding latitude
 /// P + delta instead of the astronomic P makes eps_D_hat = eps_D (1 + tan P delta), an error
 ///   e5 = eps_D tan P delta;  with the geodetic latitude, delta = phi - P = -xi.
 

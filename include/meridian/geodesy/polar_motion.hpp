@@ -3,7 +3,7 @@
 /// Reduction of astronomic azimuth, latitude and longitude from the instantaneous rotation pole (which a
 /// gyro and the stars sense) to the conventional terrestrial pole (CTP, the ITRS z axis).
 ///
-/// Conventions (IERS Conventions 2010, ch. 5; seed-physics.md): x_p toward Greenwich, y_p toward 90 deg W;
+/// Conventions (IERS Conventions 2010, ch. 5; docs/theory.md): x_p toward Greenwich, y_p toward 90 deg W;
 /// longitude east-positive; azimuth clockwise from north. First order in (x_p, y_p):
 ///   A_CTP = A_obs - (x_p sin L + y_p cos L) sec P         (the gyro's e4 with the opposite sign)
 ///   P_CTP = P_obs - (x_p cos L - y_p sin L)
