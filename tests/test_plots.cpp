@@ -1,7 +1,7 @@
 // The residual bars of `solve --plot` and the multi-channel Allan plot (report/allan_report.hpp allan_plot_channels) as people read it: a
 // gyro triad and an accelerometer triad drawn from Meridian's own noise generator, the SVG's text
 // checked for the axis labels, the channel names and the fitted values in the key, the latter
-// against the noise that was put in. Skipped when gnuplot is not installed.
+// against the noise that was put in. gnuplot (a dependency) must be on PATH.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -93,7 +93,8 @@ std::vector<double> values_after(const std::string& text, const std::string& pre
 class AllanPlotChannels : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!have_gnuplot()) GTEST_SKIP() << "gnuplot is not installed";
+    // gnuplot is a dependency (gnuplot-nox, scripts/setup.sh): without it these tests fail, not skip.
+    ASSERT_TRUE(have_gnuplot()) << "gnuplot is not on PATH: install gnuplot-nox (scripts/setup.sh)";
     // MERIDIAN_TEST_PLOT_DIR keeps the pictures there, to look at them.
     const char* keep = std::getenv("MERIDIAN_TEST_PLOT_DIR");
     keep_ = keep && *keep;

@@ -295,18 +295,15 @@ AllanResult run_allan(const AllanRequest& q) {
 
 namespace {
 
-// The axis a column names: its last x, y or z after a separator (gx, dtheta_x_rad, field.angular_velocity.y).
+// The axis a column names: its last x, y or z before the unit suffix (gx_dph, dtheta_x_rad,
+// field.angular_velocity.y), else its position in the triad.
 std::string axis_of(const std::string& column, std::size_t position) {
-  std::string lower(column);
-  for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  for (const std::string_view unit : {"_rad_s", "_dps", "_deg_s", "_dph", "_deg_h", "_arcsec_s", "_meru", "_m_s2",
-                                      "_mps2", "_m_s", "_rad", "_deg", "_arcsec", "_ug", "_mg", "_g"})
-    if (lower.size() > unit.size() && lower.compare(lower.size() - unit.size(), unit.size(), unit) == 0) {
-      lower.resize(lower.size() - unit.size());
-      break;
-    }
-  if (!lower.empty()) {
-    const char last = lower.back();
+  std::size_t suffix = 0;
+  unit_from_name(column, &suffix);
+  std::string_view stem(column);
+  stem.remove_suffix(suffix);
+  if (!stem.empty()) {
+    const char last = static_cast<char>(std::tolower(static_cast<unsigned char>(stem.back())));
     if (last == 'x' || last == 'y' || last == 'z') return std::string(1, last);
   }
   return std::string(1, "xyz"[position % 3]);

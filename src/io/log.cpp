@@ -50,7 +50,8 @@ bool ends_with(std::string_view s, std::string_view x) {
 }
 }  // namespace
 
-std::string unit_from_name(std::string_view column) {
+std::string unit_from_name(std::string_view column, std::size_t* suffix_length) {
+  if (suffix_length) *suffix_length = 0;
   std::string lower(column);
   for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const std::string_view s = lower;
@@ -64,7 +65,10 @@ std::string unit_from_name(std::string_view column) {
       {"_deg", "deg"},     {"_arcsec", "arcsec"},     {"_ug", "ug"},       {"_mg", "mg"},
       {"_g", "g"}};
   for (const auto& [suffix, unit] : suffixes)
-    if (ends_with(s, suffix)) return std::string(unit);
+    if (ends_with(s, suffix)) {
+      if (suffix_length) *suffix_length = suffix.size();
+      return std::string(unit);
+    }
   return "";
 }
 

@@ -101,9 +101,7 @@ std::string allan_result_table(const allan::AllanResult& r, const std::string& f
 
 std::string allan_result_json(const allan::AllanResult& r, const std::string& file) {
   auto channel_json = [&](const allan::AllanChannel& c) {
-    nlohmann::json j = nlohmann::json::parse(allan_json(c.analysis, c.units, c.fit ? &*c.fit : nullptr));
-    j.erase("meridian_version");
-    j.erase("schema_version");
+    nlohmann::json j = detail::allan_json_value(c.analysis, c.units, c.fit ? &*c.fit : nullptr);
     j["channel"] = {{"column", c.column},
                     {"sensor", c.sensor},
                     {"unit", c.unit},

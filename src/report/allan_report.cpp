@@ -72,7 +72,8 @@ nlohmann::json fit_json(const allan::GyroNoiseFit& f) {
 }
 }  // namespace
 
-std::string allan_json(const allan::AllanAnalysis& a, const AllanUnits& u, const allan::GyroNoiseFit* fit) {
+namespace detail {
+json allan_json_value(const allan::AllanAnalysis& a, const AllanUnits& u, const allan::GyroNoiseFit* fit) {
   nlohmann::json j;
   j["tau0_s"] = a.tau0_s;
   j["n_phase_points"] = a.n_phase;
@@ -106,7 +107,12 @@ std::string allan_json(const allan::AllanAnalysis& a, const AllanUnits& u, const
     }
   }
   j["gyro"] = fit ? fit_json(*fit) : nlohmann::json(nullptr);
-  return detail::document(std::move(j), 1);
+  return j;
+}
+}  // namespace detail
+
+std::string allan_json(const allan::AllanAnalysis& a, const AllanUnits& u, const allan::GyroNoiseFit* fit) {
+  return detail::document(detail::allan_json_value(a, u, fit), 1);
 }
 
 std::string allan_table(const allan::AllanAnalysis& a, const AllanUnits& u, const allan::GyroNoiseFit* fit) {

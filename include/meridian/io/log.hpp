@@ -55,7 +55,8 @@ double parse_angle_unit(std::string_view unit);
 /// _dph or _deg_h, _arcsec_s, _meru (rates); _rad, _deg, _arcsec, _urad (increments per sample);
 /// _m_s2 or _mps2, _g, _mg, _ug (specific force); _m_s (velocity increments); and the ROS message
 /// fields angular_velocity (rad/s) and linear_acceleration (m/s^2). "" when the name says nothing.
-std::string unit_from_name(std::string_view column);
+/// suffix_length (if given) receives the length of the matched suffix (0 for none or a ROS field).
+std::string unit_from_name(std::string_view column, std::size_t* suffix_length = nullptr);
 /// The same, restricted to gyro units (accel = false) or accelerometer units (accel = true).
 std::string unit_from_column_name(std::string_view column, bool accel);
 /// What a unit measures: "gyro" (a rate or an angle increment), "accel" (specific force or a

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "meridian/allan/allan_request.hpp"
 #include "meridian/design/error_budget.hpp"
 #include "meridian/geodesy/eop.hpp"
 #include "meridian/solve/alignment.hpp"
@@ -16,6 +17,8 @@ using json = nlohmann::json;
 /// The text of a command's JSON object: `meridian_version` and `schema_version` added (the one
 /// place they are set; docs/json.md), -0.0 written as 0.0.
 std::string document(json j, int indent = 2);
+/// One Allan analysis as a JSON value (the object `allan_json` prints, without the version keys).
+json allan_json_value(const allan::AllanAnalysis& a, const allan::AllanUnits& u, const allan::GyroNoiseFit* fit);
 /// A double, or null when NaN.
 json number_or_null(double v);
 /// v / scale, or null when absent.
