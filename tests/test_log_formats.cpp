@@ -131,6 +131,40 @@ TEST(LogFormats, ParallelLoaderEqualsTheRowReader) {
   EXPECT_NE(e.find("bad.csv:" + std::to_string(line) + ": column 'a'"), std::string::npos) << e;
 }
 
+TEST(LogFormats, ParallelLoaderReadsLinesLongerThanItsBlock) {
+  // 14 rows of 9001 fields padded with blanks to 41 bytes (369 kB a line, longer than the loader's
+  // 256 KiB read block; 5.2 MB, so two chunks): the same values as the row reader, in the parallel path.
+  std::mt19937_64 g(7);
+  std::normal_distribution<double> z;
+  std::string text = "time_s";
+  for (int c = 0; c < 9000; ++c) text += ",c" + std::to_string(c);
+  text += '\n';
+  char buf[64];
+  for (int r = 0; r < 14; ++r) {
+    text += std::to_string(r);
+    for (int c = 0; c < 9000; ++c) {
+      std::snprintf(buf, sizeof buf, ",%40.17e", z(g));
+      text += buf;
+    }
+    text += '\n';
+  }
+  ASSERT_GT(text.size(), std::size_t{4} << 20);
+  const std::string p = write("long.csv", text);
+  bool parallel = false;
+  const auto fast = read_all(p, {}, {"c8999", "c0", "time_s"}, &parallel);
+  EXPECT_TRUE(parallel);
+  TextTableReader r(p);
+  std::vector<std::size_t> cols{r.column_index("c8999"), r.column_index("c0"), r.column_index("time_s")};
+  std::vector<double> row(3);
+  std::size_t i = 0;
+  while (r.next(cols, row)) {
+    for (std::size_t k = 0; k < 3; ++k) ASSERT_EQ(fast[k][i], row[k]) << i << " " << k;
+    ++i;
+  }
+  EXPECT_EQ(i, 14u);
+  EXPECT_EQ(fast[2][13], 13.0);
+}
+
 TEST(LogFormats, GzipBomAndRosHeader) {
   const std::string text = csv(1000, 2);
   const auto plain = read_all(write("plain.csv", text), {}, {"a"});

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -188,32 +189,121 @@ const char* noise_name(int alpha) {
 }
 
 namespace {
-// Lag-1 autocorrelation of z(0..n-1) about the mean (two passes). Sums in double over four
-// interleaved accumulators (the relative rounding, ~1e-16 sqrt(n), is far below what the noise
-// identification resolves: delta against 0.25).
-template <class Z>
-double lag1_acf_of(std::size_t n, Z z) {
-  double m4[4] = {0, 0, 0, 0};
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4)
-    for (int k = 0; k < 4; ++k) m4[k] += z(i + k);
-  for (; i < n; ++i) m4[0] += z(i);
-  const double mean = ((m4[0] + m4[1]) + (m4[2] + m4[3])) / static_cast<double>(n);
-  double num[4] = {0, 0, 0, 0}, den[4] = {0, 0, 0, 0};
-  i = 0;
-  for (; i + 5 <= n; i += 4)
-    for (int k = 0; k < 4; ++k) {
-      const double a = z(i + k) - mean;
-      den[k] += a * a;
-      num[k] += a * (z(i + k + 1) - mean);
+// The sums behind the lag-1 autocorrelations of the decimated phase z_i = x[i m] (i < L) and of
+// its first and second differences (levels 0, 1, 2), in one pass over the record: Riley &
+// Greenhall (2004) need them in turn, and reading the record once costs a third of three passes.
+// Level 0 is summed about a pilot value (the mean of evenly spaced points, near the true mean, so
+// that the one-pass sums do not cancel); the differences' means telescope exactly. Over four
+// lanes (GCC vector extension, AVX2 where the CPU has it): the relative rounding, ~1e-16 sqrt(L),
+// is far below what the identification resolves (delta against 0.25).
+struct Lag1Sums {
+  double s0 = 0, q0 = 0, p0 = 0;  // level 0: sum a, sum a^2 (i < L), sum a_i a_{i+1} (i < L-1)
+  double q1 = 0, p1 = 0;          // level 1: sum b^2 (i < L-1), sum b_i b_{i+1} (i < L-2)
+  double q2 = 0, p2 = 0;          // level 2: sum c^2 (i < L-2), sum c_i c_{i+1} (i < L-3)
+};
+
+// Adds the terms of i in [i0, i1) (i1 <= L - 3, so that z(i + 3) exists) to every sum.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(MERIDIAN_NO_SIMD)
+typedef double v4d __attribute__((vector_size(32)));
+__attribute__((target_clones("avx2", "default"))) void lag1_body(const double* x, std::size_t m, std::size_t i0,
+                                                                 std::size_t i1, double pilot, double mu1, double mu2,
+                                                                 Lag1Sums& out) {
+  v4d s0 = {}, q0 = {}, p0 = {}, q1 = {}, p1 = {}, q2 = {}, p2 = {};
+  const v4d k = {pilot, pilot, pilot, pilot}, u1 = {mu1, mu1, mu1, mu1}, u2 = {mu2, mu2, mu2, mu2};
+  auto load = [&](std::size_t i) {
+    if (m == 1) {
+      v4d v;
+      __builtin_memcpy(&v, x + i, 32);
+      return v;
     }
-  double d = (den[0] + den[1]) + (den[2] + den[3]), u = (num[0] + num[1]) + (num[2] + num[3]);
-  for (; i < n; ++i) {
-    const double a = z(i) - mean;
-    d += a * a;
-    if (i + 1 < n) u += a * (z(i + 1) - mean);
+    return v4d{x[i * m], x[(i + 1) * m], x[(i + 2) * m], x[(i + 3) * m]};
+  };
+  std::size_t i = i0;
+  for (; i + 4 <= i1; i += 4) {
+    const v4d z0 = load(i), z1 = load(i + 1), z2 = load(i + 2), z3 = load(i + 3);
+    const v4d a0 = z0 - k, a1 = z1 - k;
+    const v4d d0 = z1 - z0, d1 = z2 - z1, d2 = z3 - z2;
+    const v4d b0 = d0 - u1, b1 = d1 - u1;
+    const v4d c0 = (d1 - d0) - u2, c1 = (d2 - d1) - u2;
+    s0 += a0;
+    q0 += a0 * a0;
+    p0 += a0 * a1;
+    q1 += b0 * b0;
+    p1 += b0 * b1;
+    q2 += c0 * c0;
+    p2 += c0 * c1;
   }
-  return d > 0 ? u / d : 0.0;
+  auto sum = [](v4d v) { return (v[0] + v[1]) + (v[2] + v[3]); };
+  out.s0 += sum(s0);
+  out.q0 += sum(q0);
+  out.p0 += sum(p0);
+  out.q1 += sum(q1);
+  out.p1 += sum(p1);
+  out.q2 += sum(q2);
+  out.p2 += sum(p2);
+  for (; i < i1; ++i) {
+    const double z0 = x[i * m], z1 = x[(i + 1) * m], z2 = x[(i + 2) * m], z3 = x[(i + 3) * m];
+    const double a0 = z0 - pilot, a1 = z1 - pilot, d0 = z1 - z0, d1 = z2 - z1, d2 = z3 - z2;
+    const double b0 = d0 - mu1, b1 = d1 - mu1, c0 = (d1 - d0) - mu2, c1 = (d2 - d1) - mu2;
+    out.s0 += a0;
+    out.q0 += a0 * a0;
+    out.p0 += a0 * a1;
+    out.q1 += b0 * b0;
+    out.p1 += b0 * b1;
+    out.q2 += c0 * c0;
+    out.p2 += c0 * c1;
+  }
+}
+#else
+void lag1_body(const double* x, std::size_t m, std::size_t i0, std::size_t i1, double pilot, double mu1, double mu2,
+               Lag1Sums& out) {
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double z0 = x[i * m], z1 = x[(i + 1) * m], z2 = x[(i + 2) * m], z3 = x[(i + 3) * m];
+    const double a0 = z0 - pilot, a1 = z1 - pilot, d0 = z1 - z0, d1 = z2 - z1, d2 = z3 - z2;
+    const double b0 = d0 - mu1, b1 = d1 - mu1, c0 = (d1 - d0) - mu2, c1 = (d2 - d1) - mu2;
+    out.s0 += a0;
+    out.q0 += a0 * a0;
+    out.p0 += a0 * a1;
+    out.q1 += b0 * b0;
+    out.p1 += b0 * b1;
+    out.q2 += c0 * c0;
+    out.p2 += c0 * c1;
+  }
+}
+#endif
+
+// r1 of levels 0, 1 and 2 of the decimated series (L >= 32).
+std::array<double, 3> lag1_acfs(const std::vector<double>& xv, std::size_t m, std::size_t L) {
+  const double* x = xv.data();
+  auto z = [&](std::size_t i) { return x[i * m]; };
+  constexpr std::size_t kPilot = 64;
+  double pilot = 0;
+  for (std::size_t j = 0; j < kPilot; ++j) pilot += z(j * (L - 1) / (kPilot - 1));
+  pilot /= static_cast<double>(kPilot);
+  const double Ld = static_cast<double>(L);
+  const double mu1 = (z(L - 1) - z(0)) / (Ld - 1);
+  const double mu2 = ((z(L - 1) - z(L - 2)) - (z(1) - z(0))) / (Ld - 2);
+  Lag1Sums s;
+  lag1_body(x, m, 0, L - 3, pilot, mu1, mu2, s);
+  // The last terms of each level: level 0 at i = L-3, L-2 (with a lag product) and L-1; level 1
+  // at L-3 (with one) and L-2; level 2 at L-3.
+  for (std::size_t i = L - 3; i < L; ++i) {
+    const double a = z(i) - pilot;
+    s.s0 += a;
+    s.q0 += a * a;
+    if (i + 1 < L) s.p0 += a * (z(i + 1) - pilot);
+  }
+  const double b3 = (z(L - 2) - z(L - 3)) - mu1, b2 = (z(L - 1) - z(L - 2)) - mu1;
+  s.q1 += b3 * b3 + b2 * b2;
+  s.p1 += b3 * b2;
+  const double c3 = ((z(L - 1) - z(L - 2)) - (z(L - 2) - z(L - 3))) - mu2;
+  s.q2 += c3 * c3;
+  // Level 0 about its own mean: abar = mean of a; the sums re-centred.
+  const double abar = s.s0 / Ld, a_first = z(0) - pilot, a_last = z(L - 1) - pilot;
+  const double den0 = s.q0 - s.s0 * abar;
+  const double num0 = s.p0 - abar * ((s.s0 - a_last) + (s.s0 - a_first)) + (Ld - 1) * abar * abar;
+  auto ratio = [](double num, double den) { return den > 0 ? num / den : 0.0; };
+  return {ratio(num0, den0), ratio(s.p1, s.q1), ratio(s.p2, s.q2)};
 }
 
 double b1_expected(double N, int alpha) {
@@ -232,14 +322,10 @@ NoiseId identify_noise(const PhaseRecord& rec, std::size_t m, int fallback_alpha
     // PSD exponent is beta = -2 (delta + d), alpha = beta + 2. The decimated, differenced series
     // is formed on the fly (no copy of the record), with the same double differences as a copy.
     constexpr int dmax = 2;
+    const std::array<double, 3> r = lag1_acfs(x, m, L);
     double p = 0;
     for (int dd = 0; dd <= dmax; ++dd) {
-      const double r1 = dd == 0   ? lag1_acf_of(L, [&](std::size_t i) { return x[i * m]; })
-                        : dd == 1 ? lag1_acf_of(L - 1, [&](std::size_t i) { return x[(i + 1) * m] - x[i * m]; })
-                                  : lag1_acf_of(L - 2, [&](std::size_t i) {
-                                      return (x[(i + 2) * m] - x[(i + 1) * m]) - (x[(i + 1) * m] - x[i * m]);
-                                    });
-      const double delta = r1 / (1.0 + r1);
+      const double delta = r[dd] / (1.0 + r[dd]);
       if (delta < 0.25 || dd == dmax) {
         p = -2.0 * (delta + dd);
         break;

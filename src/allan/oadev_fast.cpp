@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <new>
+#include <thread>
 #include <vector>
 
 #include <unsupported/Eigen/FFT>
@@ -131,7 +132,6 @@ std::vector<VarianceEstimate> oadev_fused(std::span<const double> xv, double tau
     if (term_count(Estimator::oadev, n, m) == 0)
       throw Error(fmt::format("oadev: averaging factor {} is out of range for {} phase points (at most {})", m, n,
                               max_factor(Estimator::oadev, n)));
-  std::vector<double> sums(ms.size(), 0.0);
   // Loop interchange, indexed by the LATEST point j = i + 2m so that x[j - m] and x[j - 2m] lie
   // behind the streaming front, in data loaded a moment ago.
   //  - Small factors (2m <= B): one pass over blocks of B points; each block serves every small
@@ -158,45 +158,60 @@ std::vector<VarianceEstimate> oadev_fused(std::span<const double> xv, double tau
     chains.push_back({small[q], g});
     q += g;
   }
-  std::vector<double> part(6);
-  if (!small.empty())
-    for (std::size_t a = 0; a < n; a += B) {
-      const std::size_t b = std::min(a + B, n);
-      for (const Chain& c : chains) {
-        const std::size_t m_last = ms[c.first_k + c.g - 1];
-        if (c.g == 6 && a >= 2 * m_last) {
+  // The terms j in [lo, hi) into sums.
+  auto sum_range = [&](std::size_t lo, std::size_t hi, std::vector<double>& sums) {
+    std::vector<double> part(6);
+    if (!small.empty())
+      for (std::size_t a = lo; a < hi; a += B) {
+        const std::size_t b = std::min(a + B, hi);
+        for (const Chain& c : chains) {
+          const std::size_t m_last = ms[c.first_k + c.g - 1];
+          if (c.g == 6 && a >= 2 * m_last) {
+            std::fill(part.begin(), part.end(), 0.0);
+            sum_second_differences_chain(x, a, b, ms[c.first_k], c.g, part.data());
+            for (int i = 0; i < c.g; ++i) sums[c.first_k + i] += part[i];
+            continue;
+          }
+          for (int i = 0; i < c.g; ++i) {
+            const std::size_t k = c.first_k + i;
+            const std::size_t j0 = std::max(a, 2 * ms[k]);  // terms: j in [2m, n)
+            if (j0 < b) sums[k] += sum_second_differences(x, j0, b, ms[k]);
+          }
+        }
+      }
+    for (std::size_t g = 0; g < large.size(); g += G) {
+      const std::size_t g_end = std::min(large.size(), g + G);
+      const std::size_t first = 2 * ms[large[g]];
+      bool is_chain6 = g_end - g == 6;
+      for (std::size_t q = g + 1; is_chain6 && q < g_end; ++q)
+        is_chain6 = large[q] == large[q - 1] + 1 && ms[large[q]] == 2 * ms[large[q - 1]];
+      for (std::size_t a = std::max(first, lo); a < hi; a += C) {
+        const std::size_t b = std::min(a + C, hi);
+        if (is_chain6 && a >= 2 * ms[large[g + 5]]) {
           std::fill(part.begin(), part.end(), 0.0);
-          sum_second_differences_chain(x, a, b, ms[c.first_k], c.g, part.data());
-          for (int i = 0; i < c.g; ++i) sums[c.first_k + i] += part[i];
+          sum_second_differences_chain(x, a, b, ms[large[g]], 6, part.data());
+          for (int i = 0; i < 6; ++i) sums[large[g + i]] += part[i];
           continue;
         }
-        for (int i = 0; i < c.g; ++i) {
-          const std::size_t k = c.first_k + i;
-          const std::size_t j0 = std::max(a, 2 * ms[k]);  // terms: j in [2m, n)
+        for (std::size_t q = g; q < g_end; ++q) {
+          const std::size_t k = large[q];
+          const std::size_t j0 = std::max(a, 2 * ms[k]);
           if (j0 < b) sums[k] += sum_second_differences(x, j0, b, ms[k]);
         }
       }
     }
-  for (std::size_t g = 0; g < large.size(); g += G) {
-    const std::size_t g_end = std::min(large.size(), g + G);
-    const std::size_t first = 2 * ms[large[g]];
-    bool is_chain6 = g_end - g == 6;
-    for (std::size_t q = g + 1; is_chain6 && q < g_end; ++q)
-      is_chain6 = large[q] == large[q - 1] + 1 && ms[large[q]] == 2 * ms[large[q - 1]];
-    for (std::size_t a = first; a < n; a += C) {
-      const std::size_t b = std::min(a + C, n);
-      if (is_chain6 && a >= 2 * ms[large[g + 5]]) {
-        std::fill(part.begin(), part.end(), 0.0);
-        sum_second_differences_chain(x, a, b, ms[large[g]], 6, part.data());
-        for (int i = 0; i < 6; ++i) sums[large[g + i]] += part[i];
-        continue;
-      }
-      for (std::size_t q = g; q < g_end; ++q) {
-        const std::size_t k = large[q];
-        const std::size_t j0 = std::max(a, 2 * ms[k]);
-        if (j0 < b) sums[k] += sum_second_differences(x, j0, b, ms[k]);
-      }
-    }
+  };
+  // Long records in two halves of j on two threads (always two halves there, so that the result
+  // does not depend on the machine), summed after.
+  std::vector<double> sums(ms.size(), 0.0);
+  if (n >= (std::size_t{1} << 20)) {
+    std::vector<double> upper(ms.size(), 0.0);
+    std::thread t([&] { sum_range(n / 2, n, upper); });
+    sum_range(0, n / 2, sums);
+    t.join();
+    for (std::size_t k = 0; k < ms.size(); ++k) sums[k] += upper[k];
+  } else {
+    sum_range(0, n, sums);
   }
   std::vector<VarianceEstimate> out(ms.size());
   for (std::size_t k = 0; k < ms.size(); ++k) {

@@ -2,8 +2,8 @@
 #include "meridian/io/column_load.hpp"
 
 #include <fcntl.h>
+#include <cerrno>
 #include <fmt/format.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -57,23 +57,11 @@ struct Target {
 
 inline bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
-// Drops the pages of [from, to) of a read-only file mapping from this process (they stay in the
-// page cache), so that reading a file does not add its size to the resident memory; from advances.
-void release(const char*& from, const char* to) {
-  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-  const auto a = (reinterpret_cast<std::uintptr_t>(from) + page - 1) & ~(page - 1);
-  const auto z = reinterpret_cast<std::uintptr_t>(to) & ~(page - 1);
-  if (z <= a) return;
-  ::madvise(reinterpret_cast<void*>(a), z - a, MADV_DONTNEED);
-  from = reinterpret_cast<const char*>(z);
-}
-
 // Newlines in [b, e), sixteen bytes at a time (GCC vector extension: SSE2, in the baseline ISA):
 // a compare gives -1 per '\n' byte, subtracted into byte counters that are summed every 255 rounds.
 std::size_t count_newlines(const char* b, const char* e) {
   using v16 = signed char __attribute__((vector_size(16)));
   std::size_t n = 0;
-  const char* released = b;
   const v16 nl = {10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10};
   while (e - b >= 16) {
     v16 acc = {};
@@ -84,7 +72,6 @@ std::size_t count_newlines(const char* b, const char* e) {
       acc -= (w == nl);
     }
     for (int k = 0; k < 16; ++k) n += static_cast<unsigned char>(acc[k]);
-    if (b - released >= (std::ptrdiff_t{8} << 20)) release(released, b);
   }
   while (b < e) n += *b++ == '\n';
   return n;
@@ -98,12 +85,10 @@ std::size_t count_newlines(const char* b, const char* e) {
 constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 inline bool parse_simple(const char*& p, const char* e, double& out) {
+  // The sign without a branch: a random sign would be mispredicted every other number.
   const char* s = p;
-  bool neg = false;
-  if (s < e && (*s == '-' || *s == '+')) {
-    neg = *s == '-';
-    ++s;
-  }
+  const bool neg = *s == '-';
+  s += static_cast<int>(neg) | static_cast<int>(*s == '+');
   std::uint64_t m = 0;
   int digits = 0, frac = 0;
   while (s < e && static_cast<unsigned>(*s - '0') < 10) {
@@ -142,23 +127,27 @@ inline bool parse_simple(const char*& p, const char* e, double& out) {
   if (m > (std::uint64_t{1} << 53) || pw < -22 || pw > 22) return false;
   double v = static_cast<double>(m);
   v = pw < 0 ? v / kPow10[-pw] : v * kPow10[pw];
-  out = neg ? -v : v;
+  out = std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | (static_cast<std::uint64_t>(neg) << 63));
   p = s;
   return true;
 }
 
-// Parses the rows of [b, e) (whole lines, each ending in '\n'). Returns false at the first thing
-// that is not a plain row of ncol finite numbers where wanted; targets sorted by column.
-bool parse_chunk(const char* b, const char* e, char delim, std::size_t ncol, std::span<const Target> targets,
-                 std::size_t rows, const std::function<void(double)>* progress) {
+constexpr std::size_t npos = static_cast<std::size_t>(-1);
+
+// Parses the whole lines of [b, e) (e[-1] == '\n') as rows row0, row0 + 1, ... (before row_end).
+// Returns the rows parsed, or npos at the first thing that is not a plain row of ncol finite
+// numbers where wanted, or at a row past row_end; targets sorted by column.
+std::size_t parse_lines(const char* b, const char* e, char delim, std::size_t ncol, std::span<const Target> targets,
+                        std::size_t row0, std::size_t row_end) {
   const char* p = b;
-  const char* released = b;
   const std::size_t last_col = targets.back().column;
-  for (std::size_t r = 0; r < rows; ++r) {
+  std::size_t r = row0;
+  for (; p < e; ++r) {
+    if (r == row_end) return npos;
     std::size_t t = 0, col = 0;
     if (delim == ' ')
       while (p < e && blank(*p)) ++p;
-    if (p >= e || *p == '\n') return false;  // blank line
+    if (p >= e || *p == '\n') return npos;  // blank line
     for (;;) {
       // p is at the start of field `col` (blanks skipped for ' ').
       if (t < targets.size() && targets[t].column == col) {
@@ -166,7 +155,7 @@ bool parse_chunk(const char* b, const char* e, char delim, std::size_t ncol, std
         double v;
         if (!parse_simple(p, e, v)) {
           const auto res = fast_float::from_chars(p, e, v);
-          if (res.ec != std::errc() || !std::isfinite(v)) return false;
+          if (res.ec != std::errc() || !std::isfinite(v)) return npos;
           p = res.ptr;
         }
         if (targets[t].out)
@@ -175,16 +164,16 @@ bool parse_chunk(const char* b, const char* e, char delim, std::size_t ncol, std
           targets[t].check->add(v, r);
         ++t;
         while (p < e && blank(*p) && *p != '\n') ++p;
-        if (p >= e) return false;
+        if (p >= e) return npos;
         if (*p == '\n') break;
         if (delim == ',') {
-          if (*p != ',') return false;
+          if (*p != ',') return npos;
           ++p;
         }
       } else if (col > last_col && delim == ',') {
         // Only the field count is left to check: count the commas to the end of the line.
         const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(e - p)));
-        if (!nl) return false;
+        if (!nl) return npos;
         col += static_cast<std::size_t>(std::count(p, nl, ','));
         p = nl;
         break;
@@ -192,54 +181,86 @@ bool parse_chunk(const char* b, const char* e, char delim, std::size_t ncol, std
         // Skip an unwanted field.
         if (delim == ',') {
           while (p < e && *p != ',' && *p != '\n') ++p;
-          if (p >= e) return false;
+          if (p >= e) return npos;
           if (*p == '\n') break;
           ++p;
         } else {
           while (p < e && !blank(*p) && *p != '\n') ++p;
           while (p < e && blank(*p)) ++p;
-          if (p >= e) return false;
+          if (p >= e) return npos;
           if (*p == '\n') break;
         }
       }
       ++col;
     }
-    if (col + 1 != ncol || t != targets.size()) return false;
+    if (col + 1 != ncol || t != targets.size()) return npos;
     ++p;  // past '\n'
-    if ((r & 0x3FFFF) == 0) {
-      if (p - released >= (std::ptrdiff_t{8} << 20)) release(released, p);
-      if (progress) (*progress)(static_cast<double>(p - b) / static_cast<double>(e - b));
-    }
   }
-  return p == e;
+  return r - row0;
 }
 
-class FileMap {
+// A file opened for reading by offset (pread: one copy from the page cache into a buffer that
+// stays in the core's cache; on this class of machine that is several times cheaper than the page
+// faults of a mapping, and it adds nothing to the resident memory).
+class File {
  public:
-  explicit FileMap(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return;
+  explicit File(const std::string& path) : fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
     struct stat st {};
-    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-      size_ = static_cast<std::size_t>(st.st_size);
-      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
-      if (p != MAP_FAILED) {
-        data_ = static_cast<const char*>(p);
-        ::madvise(p, size_, MADV_SEQUENTIAL);
-      }
-    }
-    ::close(fd);
+    if (fd_ >= 0 && ::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode)) size_ = static_cast<std::size_t>(st.st_size);
   }
-  ~FileMap() {
-    if (data_) ::munmap(const_cast<char*>(data_), size_);
+  ~File() {
+    if (fd_ >= 0) ::close(fd_);
   }
-  FileMap(const FileMap&) = delete;
-  FileMap& operator=(const FileMap&) = delete;
-  const char* data() const { return data_; }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
   std::size_t size() const { return size_; }
+  // Reads up to n bytes at offset; the bytes read (0 at the end or on an error).
+  std::size_t read(char* to, std::size_t n, std::size_t offset) const {
+    for (;;) {
+      const ssize_t got = ::pread(fd_, to, n, static_cast<off_t>(offset));
+      if (got >= 0) return static_cast<std::size_t>(got);
+      if (errno != EINTR) return 0;
+    }
+  }
+  // The first line start at or after offset (size() if none).
+  std::size_t line_start(std::size_t offset) const {
+    char c;
+    if (offset == 0 || (read(&c, 1, offset - 1) == 1 && c == '\n')) return offset;
+    char buf[4096];
+    while (offset < size_) {
+      const std::size_t got = read(buf, sizeof buf, offset);
+      if (got == 0) return size_;
+      if (const void* nl = std::memchr(buf, '\n', got))
+        return offset + static_cast<std::size_t>(static_cast<const char*>(nl) - buf) + 1;
+      offset += got;
+    }
+    return size_;
+  }
+  // Calls f(b, e) on the whole lines of bytes [from, to) (to: a line start) a block at a time;
+  // false when f does, on a read error, or when [from, to) does not end a line.
+  template <class F>
+  bool for_each_block(std::size_t from, std::size_t to, F&& f) const {
+    constexpr std::size_t kBlock = std::size_t{256} << 10;
+    std::vector<char> buf(kBlock);
+    std::size_t have = 0;  // a partial line carried over, at buf[0, have)
+    while (from < to) {
+      if (have == buf.size()) buf.resize(2 * buf.size());  // a line longer than the buffer
+      const std::size_t got = read(buf.data() + have, std::min(buf.size() - have, to - from), from);
+      if (got == 0) return false;
+      from += got;
+      have += got;
+      const char* nl = static_cast<const char*>(::memrchr(buf.data(), '\n', have));
+      if (!nl) continue;
+      const std::size_t whole = static_cast<std::size_t>(nl - buf.data()) + 1;
+      if (!f(buf.data(), buf.data() + whole, from)) return false;
+      std::memmove(buf.data(), buf.data() + whole, have - whole);
+      have -= whole;
+    }
+    return have == 0;
+  }
 
  private:
-  const char* data_ = nullptr;
+  int fd_;
   std::size_t size_ = 0;
 };
 
@@ -247,28 +268,36 @@ class FileMap {
 bool load_text_parallel(const TextTableReader& reader, std::span<const std::size_t> cols, const ColumnLoadOptions& opt,
                         ColumnLoad& out) {
   if (reader.compressed() || cols.empty()) return false;
-  FileMap map(reader.path());
-  if (!map.data() || reader.data_offset() >= map.size()) return false;
-  const char* begin = map.data() + reader.data_offset();
-  const char* end = map.data() + map.size();
-  if (end[-1] != '\n') return false;  // the row reader names the truncated line
+  const File file(reader.path());
+  const std::size_t begin = reader.data_offset(), end = file.size();
+  if (begin >= end) return false;
+  char last = 0;
+  if (file.read(&last, 1, end - 1) != 1 || last != '\n') return false;  // the row reader names the truncated line
   unsigned threads = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t bytes = static_cast<std::size_t>(end - begin);
+  const std::size_t bytes = end - begin;
   threads = static_cast<unsigned>(std::clamp<std::size_t>(bytes >> 22, 1, threads));  // >= 4 MiB a chunk
-  std::vector<const char*> cut(threads + 1);
+  // Chunks split at line starts; newlines counted first, so that each thread knows where its rows go.
+  std::vector<std::size_t> cut(threads + 1);
   cut[0] = begin;
   cut[threads] = end;
-  for (unsigned k = 1; k < threads; ++k) {
-    const char* s = begin + bytes * k / threads;
-    s = static_cast<const char*>(std::memchr(s, '\n', static_cast<std::size_t>(end - s)));
-    cut[k] = s ? s + 1 : end;
-  }
+  for (unsigned k = 1; k < threads; ++k) cut[k] = std::max(cut[k - 1], file.line_start(begin + bytes * k / threads));
   std::vector<std::size_t> rows(threads, 0);
+  std::atomic<bool> ok{true};
   {
     std::vector<std::thread> pool;
-    for (unsigned k = 0; k < threads; ++k) pool.emplace_back([&, k] { rows[k] = count_newlines(cut[k], cut[k + 1]); });
+    for (unsigned k = 0; k < threads; ++k)
+      pool.emplace_back([&, k] {
+        std::size_t n = 0;
+        if (!file.for_each_block(cut[k], cut[k + 1], [&](const char* b, const char* e, std::size_t) {
+              n += count_newlines(b, e);
+              return true;
+            }))
+          ok = false;
+        rows[k] = n;
+      });
     for (auto& t : pool) t.join();
   }
+  if (!ok) return false;
   std::size_t total = 0;
   std::vector<std::size_t> first(threads);
   for (unsigned k = 0; k < threads; ++k) {
@@ -300,18 +329,26 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cols[a] < cols[b]; });
   for (std::size_t i = 1; i < order.size(); ++i)
     if (cols[order[i]] == cols[order[i - 1]]) return false;  // duplicates: the row reader copes
-  std::atomic<bool> ok{true};
   {
     std::vector<std::thread> pool;
     for (unsigned k = 0; k < threads; ++k)
       pool.emplace_back([&, k] {
         std::vector<Target> targets;
         for (std::size_t i : order)
-          targets.push_back({cols[i], i == opt.uniform_column ? nullptr : values[i].data() + first[k],
+          targets.push_back({cols[i], i == opt.uniform_column ? nullptr : values[i].data(),
                              i == opt.uniform_column ? &checks[k] : nullptr});
         const std::function<void(double)>* progress = (k == 0 && opt.progress) ? &opt.progress : nullptr;
-        if (!parse_chunk(cut[k], cut[k + 1], reader.delimiter(), reader.columns().size(), targets, rows[k], progress))
-          ok = false;
+        std::size_t row = first[k];
+        const double span = static_cast<double>(cut[k + 1] - cut[k]);
+        const bool read = file.for_each_block(cut[k], cut[k + 1], [&](const char* b, const char* e, std::size_t at) {
+          const std::size_t n =
+              parse_lines(b, e, reader.delimiter(), reader.columns().size(), targets, row, first[k] + rows[k]);
+          if (n == npos) return false;
+          row += n;
+          if (progress) (*progress)(static_cast<double>(at - cut[k]) / span);
+          return true;
+        });
+        if (!read || row != first[k] + rows[k]) ok = false;
       });
     for (auto& t : pool) t.join();
   }
@@ -327,7 +364,7 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
         out.uniform.bad_value = c.first;
       }
       if (out.uniform.bad_row == static_cast<std::size_t>(-1) && c.bad_row != static_cast<std::size_t>(-1)) {
-        out.uniform.bad_row = first[k] + c.bad_row;
+        out.uniform.bad_row = c.bad_row;
         out.uniform.bad_prev = c.bad_prev;
         out.uniform.bad_value = c.bad_value;
       }

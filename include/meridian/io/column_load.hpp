@@ -2,13 +2,15 @@
 /// \file column_load.hpp
 /// Whole columns of a log in memory, as fast as the storage allows (docs/performance.md).
 ///
-/// Plain text (CSV or whitespace) is memory-mapped and parsed in parallel chunks split at line
-/// ends: newlines are counted first, so every column is allocated once at its exact size and each
-/// thread writes its rows in place (8 bytes per value, nothing else per row); numbers are parsed
-/// with fast_float (the algorithm of std::from_chars in recent C++ libraries: exact, locale-free).
-/// A chunk that holds anything but plain rows (a comment or blank line, a field that is not a
-/// finite number, a wrong field count, a last line without newline) sends the whole file through
-/// the row-by-row reader, which accepts what it accepts and reports the first bad line exactly.
+/// Plain text (CSV or whitespace) is read with pread(2) in 256 KiB blocks into a buffer that stays
+/// in the core's cache (one copy from the page cache, where a mapping costs a page fault per 4 KiB)
+/// and parsed in parallel chunks split at line starts: newlines are counted first, so every column
+/// is allocated once at its exact size and each thread writes its rows in place (8 bytes per value,
+/// nothing else per row); numbers are converted by Clinger's exact fast path, else fast_float (the
+/// algorithm of std::from_chars in recent C++ libraries: exact, locale-free). A chunk that holds
+/// anything but plain rows (a comment or blank line, a field that is not a finite number, a wrong
+/// field count, a last line without newline) sends the whole file through the row-by-row reader,
+/// which accepts what it accepts and reports the first bad line exactly.
 /// Binary and .npy records are copied column by column from the mapping; gzip text streams
 /// through zlib row by row.
 
