@@ -323,34 +323,36 @@ void write_imu_motion(const ImuMotionConfig& c, const std::string& path, const s
   detail::ImuRowWriter out(s, path, imu_truth_header(s, "base_motion", motion_keys(c, truth_path)));
   AtomicFileStream truth(truth_path);
   truth.write("time_s,q_w,q_x,q_y,q_z,heading_deg,pitch_deg,roll_deg\n");
-  detail::ImuBlock block;
-  for (std::uint64_t i0 = 0; i0 < n; i0 += detail::kImuBlock) {
-    const std::size_t mm = static_cast<std::size_t>(std::min<std::uint64_t>(detail::kImuBlock, n - i0));
-    block.resize(mm);
-    sampler.fill(i0, block);
-    sensor.measure(i0, block.w, block.f);
-    out.write(i0, block, sensor);
-    for (std::size_t q = 0; q < mm; ++q) {
-      const double t = static_cast<double>(i0 + q + 1) * dt;
-      const Mat3 C = m.n_R_b(t);
-      const Eigen::Quaterniond qb(C);
-      const double heading = std::atan2(C(1, 0), C(0, 0)), pitch = std::asin(std::clamp(-C(2, 0), -1.0, 1.0));
-      const double roll = std::atan2(C(2, 1), C(2, 2));
-      char* p = truth.reserve(8 * (kNumberChars + 1));
-      p = write_fixed(p, t, decimals);
-      for (double v : {qb.w(), qb.x(), qb.y(), qb.z()}) {
-        *p++ = ',';
-        p = write_shortest(p, v);
-      }
-      for (double v : {heading, pitch, roll}) {
-        *p++ = ',';
-        p = write_fixed(p, v / units::deg, 12);
-      }
-      *p++ = '\n';
-      truth.advance(p);
-    }
-    if (progress) progress(i0 + mm, n);
-  }
+  detail::pipelined_blocks(
+      n,
+      [&](std::uint64_t i0, detail::ImuBlock& block) {
+        sampler.fill(i0, block);
+        sensor.measure(i0, block.w, block.f);
+      },
+      [&](std::uint64_t i0, const detail::ImuBlock& block) {
+        const std::size_t mm = block.w[0].size();
+        out.write(i0, block, sensor);
+        for (std::size_t q = 0; q < mm; ++q) {
+          const double t = static_cast<double>(i0 + q + 1) * dt;
+          const Mat3 C = m.n_R_b(t);
+          const Eigen::Quaterniond qb(C);
+          const double heading = std::atan2(C(1, 0), C(0, 0)), pitch = std::asin(std::clamp(-C(2, 0), -1.0, 1.0));
+          const double roll = std::atan2(C(2, 1), C(2, 2));
+          char* p = truth.reserve(8 * (kNumberChars + 1));
+          p = write_fixed(p, t, decimals);
+          for (double v : {qb.w(), qb.x(), qb.y(), qb.z()}) {
+            *p++ = ',';
+            p = write_shortest(p, v);
+          }
+          for (double v : {heading, pitch, roll}) {
+            *p++ = ',';
+            p = write_fixed(p, v / units::deg, 12);
+          }
+          *p++ = '\n';
+          truth.advance(p);
+        }
+        if (progress) progress(i0 + mm, n);
+      });
   out.commit();
   truth.commit();
 }

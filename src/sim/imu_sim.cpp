@@ -139,22 +139,24 @@ void simulate_imu_log(const ImuSimConfig& c, const std::string& path, const Samp
   };
   Vec3 w0, f0;
   truth(0, w0, f0);
-  detail::ImuBlock block;
-  for (std::uint64_t i0 = 0; i0 < n; i0 += detail::kImuBlock) {
-    const std::size_t m = static_cast<std::size_t>(std::min<std::uint64_t>(detail::kImuBlock, n - i0));
-    block.resize(m);
-    for (std::size_t i = 0; i < m; ++i) {
-      Vec3 w = w0, f = f0;
-      if (!constant) truth(i0 + i, w, f);  // at rest every sample is the same
-      for (int k = 0; k < 3; ++k) {
-        block.w[k][i] = w(k);
-        block.f[k][i] = f(k);
-      }
-    }
-    sensor.measure(i0, block.w, block.f);
-    out.write(i0, block, sensor);
-    if (progress) progress(i0 + m, n);
-  }
+  detail::pipelined_blocks(
+      n,
+      [&](std::uint64_t i0, detail::ImuBlock& block) {
+        const std::size_t m = block.w[0].size();
+        for (std::size_t i = 0; i < m; ++i) {
+          Vec3 w = w0, f = f0;
+          if (!constant) truth(i0 + i, w, f);  // at rest every sample is the same
+          for (int k = 0; k < 3; ++k) {
+            block.w[k][i] = w(k);
+            block.f[k][i] = f(k);
+          }
+        }
+        sensor.measure(i0, block.w, block.f);
+      },
+      [&](std::uint64_t i0, const detail::ImuBlock& block) {
+        out.write(i0, block, sensor);
+        if (progress) progress(i0 + block.w[0].size(), n);
+      });
   out.commit();
 }
 

@@ -2,9 +2,13 @@
 // Internal: the block and the CSV row writer shared by the static and the base-motion IMU
 // simulators (sim/imu_sim.hpp, sim/imu_motion.hpp).
 #include <array>
+#include <condition_variable>
 #include <cstdint>
+#include <exception>
+#include <mutex>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "meridian/io/atomic_file.hpp"
@@ -39,5 +43,61 @@ class ImuRowWriter {
   double dt_;
   int decimals_;
 };
+
+/// Runs produce(i0, block) (the truth and the sensor: the random numbers) for the blocks of n
+/// samples on a helper thread, one block ahead of consume(i0, block) (the formatting) on the
+/// calling thread, so that the two share the cores; blocks are produced in order, so the record is
+/// the one a single thread writes. An exception on either side stops both and is rethrown here.
+template <class Produce, class Consume>
+void pipelined_blocks(std::uint64_t n, Produce&& produce, Consume&& consume) {
+  ImuBlock slot[2];
+  bool full[2] = {false, false}, stop = false;
+  std::mutex mu;
+  std::condition_variable cv;
+  std::exception_ptr error;
+  auto fail = [&](std::exception_ptr e) {
+    std::lock_guard lock(mu);
+    if (!error) error = e;
+    stop = true;
+    cv.notify_all();
+  };
+  std::thread helper([&] {
+    try {
+      int s = 0;
+      for (std::uint64_t i0 = 0; i0 < n; i0 += kImuBlock, s ^= 1) {
+        {
+          std::unique_lock lock(mu);
+          cv.wait(lock, [&] { return !full[s] || stop; });
+          if (stop) return;
+        }
+        slot[s].resize(static_cast<std::size_t>(std::min<std::uint64_t>(kImuBlock, n - i0)));
+        produce(i0, slot[s]);
+        std::lock_guard lock(mu);
+        full[s] = true;
+        cv.notify_all();
+      }
+    } catch (...) {
+      fail(std::current_exception());
+    }
+  });
+  try {
+    int s = 0;
+    for (std::uint64_t i0 = 0; i0 < n; i0 += kImuBlock, s ^= 1) {
+      {
+        std::unique_lock lock(mu);
+        cv.wait(lock, [&] { return full[s] || stop; });
+        if (stop) break;
+      }
+      consume(i0, static_cast<const ImuBlock&>(slot[s]));
+      std::lock_guard lock(mu);
+      full[s] = false;
+      cv.notify_all();
+    }
+  } catch (...) {
+    fail(std::current_exception());
+  }
+  helper.join();
+  if (error) std::rethrow_exception(error);
+}
 
 }  // namespace meridian::inline sim::detail
