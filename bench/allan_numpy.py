@@ -25,6 +25,29 @@ def oadev_octave(y, tau0):
     return taus, devs
 
 
+def oadev_octave_allantools_ops(y, tau0):
+    """The same OADEV with the NumPy operations allantools.oadev(data_type="freq", taus="octave")
+    performs (allantools is not in Debian, so it cannot be installed here): frequency to phase by
+    removing the nanmean, a cumsum times tau0 and an insert of the leading zero (a copy); then per
+    tau the three slices trimmed to a common length, the expression d2 - 2 d1 + d0 (two temporary
+    arrays) and the sum of its elementwise square (a third)."""
+    y = y - np.nanmean(y)
+    x = np.cumsum(y) * tau0
+    x = np.insert(x, 0, 0)
+    n = len(x)
+    taus, devs = [], []
+    m = 1
+    while m <= (n - 1) // 2:
+        d2, d1, d0 = x[2 * m:], x[m:], x[:]
+        k = min(len(d0), len(d1), len(d2))
+        v = d2[:k] - 2 * d1[:k] + d0[:k]
+        s = np.sum(v * v)
+        devs.append(float(np.sqrt(s / (2.0 * k)) / (m * tau0)))
+        taus.append(m * tau0)
+        m *= 2
+    return taus, devs
+
+
 def main():
     y = np.fromfile(sys.argv[1], dtype="<f8")
     tau0 = float(sys.argv[2])

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """NumPy side of bench/compare_allan_text.sh: the fastest NumPy text reader on this log (np.loadtxt,
-NumPy's C parser since 1.23; genfromtxt is slower) of the rate column, then the octave OADEV of
-bench/allan_numpy.py (the vectorised allantools way). Prints JSON: the times and the values."""
+NumPy's C parser since 1.23; genfromtxt is slower) of the rate column, then two octave OADEVs of
+bench/allan_numpy.py: the leanest vectorised one (np.dot, no square temporary) and one with the
+operations allantools.oadev performs. Prints JSON: the times and the values."""
 import json
 import os
 import sys
@@ -10,7 +11,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from allan_numpy import oadev_octave  # noqa: E402
+from allan_numpy import oadev_octave, oadev_octave_allantools_ops  # noqa: E402
 
 
 def main():
@@ -20,7 +21,11 @@ def main():
     t1 = time.perf_counter()
     taus, devs = oadev_octave(y, tau0)  # deg/h, the unit meridian reports for a rate_dph column
     t2 = time.perf_counter()
+    taus_a, devs_a = oadev_octave_allantools_ops(y, tau0)
+    t3 = time.perf_counter()
+    assert taus_a == taus and max(abs(a - b) / b for a, b in zip(devs_a, devs)) < 1e-9
     print(json.dumps({"n": len(y), "load_seconds": t1 - t0, "oadev_seconds": t2 - t1, "seconds": t2 - t0,
+                      "allantools_ops_oadev_seconds": t3 - t2, "allantools_ops_seconds": (t1 - t0) + (t3 - t2),
                       "tau_s": taus, "oadev": devs}))
 
 

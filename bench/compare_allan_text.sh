@@ -37,7 +37,10 @@ if p:
     worst = max(abs(a - b) / b for a, b in zip(c["oadev"], p["oadev"]))
     assert [round(t, 9) for t in c["tau_s"]] == [round(t, 9) for t in p["tau_s"]], "tau sets differ"
     print(f"numpy: loadtxt {p['load_seconds']:.3f} s + oadev {p['oadev_seconds']:.3f} s = {p['seconds']:.3f} s")
-    print(f"ratio (numpy / meridian, whole job): {p['seconds'] / secs:.1f}x; "
+    print(f"numpy, allantools' operations: loadtxt {p['load_seconds']:.3f} s + oadev "
+          f"{p['allantools_ops_oadev_seconds']:.3f} s = {p['allantools_ops_seconds']:.3f} s")
+    print(f"ratio (numpy / meridian, whole job): {p['seconds'] / secs:.1f}x against the lean OADEV, "
+          f"{p['allantools_ops_seconds'] / secs:.1f}x against allantools' operations; "
           f"largest relative difference of the deviations: {worst:.2e}")
     sys.exit(0 if worst < 1e-9 else 1)
 PY

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <fast_float/fast_float.h>
 #include <limits>
+#include <memory>
 #include <thread>
 
 #include "meridian/core/error.hpp"
@@ -236,24 +237,35 @@ class File {
     }
     return size_;
   }
+  // A read buffer, not zero-filled (on this class of machine every first touch of a page is a
+  // costly fault: pread touches only what it fills), kept by a thread for both of its passes.
+  struct Buffer {
+    std::unique_ptr<char[]> data;
+    std::size_t size = 0;
+  };
   // Calls f(b, e) on the whole lines of bytes [from, to) (to: a line start) a block at a time;
   // false when f does, on a read error, or when [from, to) does not end a line.
   template <class F>
-  bool for_each_block(std::size_t from, std::size_t to, F&& f) const {
+  bool for_each_block(std::size_t from, std::size_t to, Buffer& buf, F&& f) const {
     constexpr std::size_t kBlock = std::size_t{256} << 10;
-    std::vector<char> buf(kBlock);
+    if (!buf.data) buf = {std::unique_ptr<char[]>(new char[kBlock]), kBlock};
     std::size_t have = 0;  // a partial line carried over, at buf[0, have)
     while (from < to) {
-      if (have == buf.size()) buf.resize(2 * buf.size());  // a line longer than the buffer
-      const std::size_t got = read(buf.data() + have, std::min(buf.size() - have, to - from), from);
+      if (have == buf.size) {  // a line longer than the buffer
+        Buffer bigger{std::unique_ptr<char[]>(new char[2 * buf.size]), 2 * buf.size};
+        std::memcpy(bigger.data.get(), buf.data.get(), have);
+        buf = std::move(bigger);
+      }
+      char* const b = buf.data.get();
+      const std::size_t got = read(b + have, std::min(buf.size - have, to - from), from);
       if (got == 0) return false;
       from += got;
       have += got;
-      const char* nl = static_cast<const char*>(::memrchr(buf.data(), '\n', have));
+      const char* nl = static_cast<const char*>(::memrchr(b, '\n', have));
       if (!nl) continue;
-      const std::size_t whole = static_cast<std::size_t>(nl - buf.data()) + 1;
-      if (!f(buf.data(), buf.data() + whole, from)) return false;
-      std::memmove(buf.data(), buf.data() + whole, have - whole);
+      const std::size_t whole = static_cast<std::size_t>(nl - b) + 1;
+      if (!f(b, b + whole, from)) return false;
+      std::memmove(b, b + whole, have - whole);
       have -= whole;
     }
     return have == 0;
@@ -282,13 +294,14 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
   cut[threads] = end;
   for (unsigned k = 1; k < threads; ++k) cut[k] = std::max(cut[k - 1], file.line_start(begin + bytes * k / threads));
   std::vector<std::size_t> rows(threads, 0);
+  std::vector<File::Buffer> buffers(threads);
   std::atomic<bool> ok{true};
   {
     std::vector<std::thread> pool;
     for (unsigned k = 0; k < threads; ++k)
       pool.emplace_back([&, k] {
         std::size_t n = 0;
-        if (!file.for_each_block(cut[k], cut[k + 1], [&](const char* b, const char* e, std::size_t) {
+        if (!file.for_each_block(cut[k], cut[k + 1], buffers[k], [&](const char* b, const char* e, std::size_t) {
               n += count_newlines(b, e);
               return true;
             }))
@@ -340,14 +353,15 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
         const std::function<void(double)>* progress = (k == 0 && opt.progress) ? &opt.progress : nullptr;
         std::size_t row = first[k];
         const double span = static_cast<double>(cut[k + 1] - cut[k]);
-        const bool read = file.for_each_block(cut[k], cut[k + 1], [&](const char* b, const char* e, std::size_t at) {
-          const std::size_t n =
-              parse_lines(b, e, reader.delimiter(), reader.columns().size(), targets, row, first[k] + rows[k]);
-          if (n == npos) return false;
-          row += n;
-          if (progress) (*progress)(static_cast<double>(at - cut[k]) / span);
-          return true;
-        });
+        const bool read =
+            file.for_each_block(cut[k], cut[k + 1], buffers[k], [&](const char* b, const char* e, std::size_t at) {
+              const std::size_t n =
+                  parse_lines(b, e, reader.delimiter(), reader.columns().size(), targets, row, first[k] + rows[k]);
+              if (n == npos) return false;
+              row += n;
+              if (progress) (*progress)(static_cast<double>(at - cut[k]) / span);
+              return true;
+            });
         if (!read || row != first[k] + rows[k]) ok = false;
       });
     for (auto& t : pool) t.join();

@@ -33,7 +33,7 @@ bool parse_finite_double(std::string_view text, double& out) {
 }
 
 TextTableReader::TextTableReader(const std::string& path, TextTableOptions options)
-    : path_(path), opt_(std::move(options)), buf_(kBufferSize) {
+    : path_(path), opt_(std::move(options)), buf_(new char[kBufferSize]) {
   check_input_path(path);
   gzFile gz = gzopen(path.c_str(), "rb");
   if (!gz) throw Error(path + ": cannot open file for reading (" + std::strerror(errno) + ")");
@@ -132,7 +132,7 @@ bool TextTableReader::read_line(std::string_view& out) {
                         carry_.size()));
       }
       offset_ += end_;
-      const int got = gzread(static_cast<gzFile>(file_), buf_.data(), static_cast<unsigned>(buf_.size()));
+      const int got = gzread(static_cast<gzFile>(file_), buf_.get(), static_cast<unsigned>(kBufferSize));
       if (got < 0) {
         int code = 0;
         const char* what = gzerror(static_cast<gzFile>(file_), &code);
@@ -141,11 +141,11 @@ bool TextTableReader::read_line(std::string_view& out) {
       }
       end_ = static_cast<std::size_t>(got);
       begin_ = 0;
-      check_not_binary(std::string_view(buf_.data(), end_), path_, offset_);
-      if (end_ < buf_.size()) eof_ = true;
+      check_not_binary(std::string_view(buf_.get(), end_), path_, offset_);
+      if (end_ < kBufferSize) eof_ = true;
       if (end_ == 0) continue;
     }
-    const char* start = buf_.data() + begin_;
+    const char* start = buf_.get() + begin_;
     const void* nl = std::memchr(start, '\n', end_ - begin_);
     if (nl) {
       const std::size_t len = static_cast<const char*>(nl) - start;

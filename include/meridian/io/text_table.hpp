@@ -57,7 +57,7 @@ class TextTableReader final : public ColumnSource {
   TextTableOptions opt_;
   void* file_ = nullptr;  // gzFile (zlib reads plain files unchanged)
   bool compressed_ = false;
-  std::vector<char> buf_;
+  std::unique_ptr<char[]> buf_;  // not zero-filled: a page is touched only when data arrive
   std::size_t begin_ = 0, end_ = 0;
   std::size_t offset_ = 0;       // file offset of buf_[0]
   std::size_t line_offset_ = 0;  // file offset of the line last read
