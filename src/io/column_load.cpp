@@ -322,6 +322,9 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
     if (i == opt.uniform_column) continue;
     values[i].reserve(total + opt.spare);
     detail::advise_huge_pages(values[i]);
+    // Faulted in on every thread before resize() writes its zeros: at 10^8 rows this took the
+    // allocation from 0.7-1.6 s in most runs (one thread faulting 800 MB of huge pages) to 0.06 s.
+    detail::populate(values[i].data(), values[i].capacity(), threads);
     values[i].resize(total);
   }
   // The uniform column's first step, from the first two rows (the row reader, on its own copy).
