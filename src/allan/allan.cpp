@@ -286,8 +286,14 @@ double integrate_rate(std::span<const double> rate, double tau0_s, std::span<dou
 }
 
 PhaseRecord phase_from_rate(std::vector<double>&& rate, double tau0_s) {
+  return phase_from_rate(std::move(rate), tau0_s, 1.0);
+}
+
+PhaseRecord phase_from_rate(std::vector<double>&& rate, double tau0_s, double to_rad_s) {
   if (!(tau0_s > 0.0) || !std::isfinite(tau0_s))
     throw Error(fmt::format("sample interval must be positive, got {}", tau0_s));
+  if (!(to_rad_s > 0.0) || !std::isfinite(to_rad_s))
+    throw Error(fmt::format("rate scale must be positive, got {}", to_rad_s));
   const std::size_t n = rate.size();
   const double mean = block_sum(rate.data(), n) / static_cast<double>(std::max<std::size_t>(n, 1));
   PhaseRecord rec;
@@ -296,7 +302,8 @@ PhaseRecord phase_from_rate(std::vector<double>&& rate, double tau0_s) {
   rec.x_rad.push_back(0.0);  // N+1 phase points in the same storage (reserve N+1 to avoid a copy)
   // Removing the mean first keeps x small (x[0] = x[N] = 0, no linear trend), so plain double
   // accumulation leaves an error of order eps |x| sqrt(N), far below any second difference.
-  integrate_in_place(rec.x_rad.data(), n, mean, tau0_s);
+  // The unit conversion rides in the integration's multiply: one pass over the record fewer.
+  integrate_in_place(rec.x_rad.data(), n, mean, tau0_s * to_rad_s);
   return rec;
 }
 

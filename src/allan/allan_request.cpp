@@ -257,9 +257,10 @@ AllanResult run_allan(const AllanRequest& q) {
           v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(lo_i));
         }
         const double f = p.out.increments ? p.to_si / out.tau0_s : p.to_si;
-        for (double& x : v) x *= f;
+        if (!rate_input)
+          for (double& x : v) x *= f;
         const PhaseRecord x =
-            rate_input ? phase_from_rate(std::move(v), out.tau0_s) : phase_from_angle(std::move(v), out.tau0_s);
+            rate_input ? phase_from_rate(std::move(v), out.tau0_s, f) : phase_from_angle(std::move(v), out.tau0_s);
         std::function<void(double)> progress;
         if (q.analysis_progress)
           progress = [&, k](double fr) {

@@ -78,6 +78,8 @@ struct PhaseRecord {
 /// one array of N+1 doubles is held. The mean rate is removed before integration, which also
 /// removes the linear trend of x (x[0] = x[N] = 0).
 PhaseRecord phase_from_rate(std::vector<double>&& rate_rad_s, double tau0_s);
+/// The same for rates in another unit: rate_rad_s = rate x to_rad_s, applied in the integration.
+PhaseRecord phase_from_rate(std::vector<double>&& rate, double tau0_s, double to_rad_s);
 /// Copies angle samples (rad) and removes their least-squares line.
 PhaseRecord phase_from_angle(std::vector<double>&& angle_rad, double tau0_s);
 
