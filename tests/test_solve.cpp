@@ -30,8 +30,18 @@ namespace u = meridian::units;
 
 namespace {
 
+// Files in a directory of this process, removed when the tests end.
+struct TempDir {
+  std::filesystem::path path = std::filesystem::temp_directory_path() / fmt::format("meridian_solve.{}", ::getpid());
+  TempDir() { std::filesystem::create_directories(path); }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
 std::string tmp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / fmt::format("meridian_solve_{}_{}", ::getpid(), name)).string();
+  static TempDir dir;
+  return (dir.path / name).string();
 }
 
 // The columns simulate_carousel_log writes.
