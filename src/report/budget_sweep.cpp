@@ -21,7 +21,10 @@ std::string sweep_table(const BudgetSweep& s) {
       fmt::format("error budget against {} (arcsec; deterministic terms signed, random terms 1σ)\n\n", s.resolved_key);
   if (s.budgets.empty()) return o;
   o += fmt::format("{:>14}", s.key);
-  for (const auto& t : s.budgets.front().terms) o += " " + pad_left(t.name, 13);
+  for (const auto& t : s.budgets.front().terms) {
+    o += ' ';  // appended apart: `" " + pad_left(...)` trips a GCC 12 -Wrestrict false positive
+    o += pad_left(t.name, 13);
+  }
   o += fmt::format(" {:>13} {:>13}  dominant\n", "random RSS", "total RSS");
   for (std::size_t i = 0; i < s.values.size(); ++i) {
     const ErrorBudget& b = s.budgets[i];
