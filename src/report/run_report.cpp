@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <fmt/format.h>
 
-#include "meridian/io/atomic_file.hpp"
 #include "meridian/io/text_width.hpp"
+#include "meridian/sim/sample_log.hpp"
 #include "meridian/core/units.hpp"
 #include "report/detail/json.hpp"
 
@@ -167,35 +168,26 @@ std::string run_table(const Scenario& sc, const GyrocompassRun& run, std::option
 
 void write_sample_log(const std::string& path, const Scenario& sc, const SimulationResult& sim,
                       std::optional<std::uint64_t> seed) {
-  AtomicFile f(path);
-  auto& out = f.stream();
-  out << "# meridian sample log; scenario: " << sc.source << "\n";
-  if (seed)
-    out << "# noise: [gyro.noise] of the scenario, seed " << *seed << "\n";
-  else
-    out << "# noise: none\n";
-  out << "# columns: t_s = mid-interval time from sequence start (s); position = 1-based index;\n";
-  out << "#          rate_rad_s = gyro output (rad/s; mean rate over the sample interval, with noise);\n";
-  out << "#          truth_rate_rad_s = Eq. (1) without noise (rad/s);\n";
-  out << "#          input_rate_rad_s = IRA component of the case's inertial rate (rad/s);\n";
-  out << "#          noise_rad_s = rate_rad_s - truth_rate_rad_s (rad/s)\n";
+  // The kept samples through the streaming writer of `simulate --log`, one block per dwell.
+  SampleLogWriter out(path, sc, seed);
   const auto& s = sim.samples;
-  // With [platform.disturbance]: a tiltmeter reading the true tilt at the stamp (docs/disturbances.md).
   const bool tilt = !s.tilt_north_rad.empty();
-  if (tilt) {
-    out << "#          tilt_north_arcsec, tilt_east_arcsec = true platform tilt (eps_N, eps_E with the\n";
-    out << "#          [platform.disturbance]) at t_s (arcsec; solve --tilt-north-column/--tilt-east-column)\n";
+  for (std::size_t a = 0, b = 0; a < s.t_s.size(); a = b) {
+    while (b < s.t_s.size() && s.position[b] == s.position[a]) ++b;
+    auto part = [&](const std::vector<double>& v) { return std::span<const double>(v).subspan(a, b - a); };
+    SampleBlock block;
+    block.position = static_cast<std::size_t>(s.position[a] - 1);
+    block.t_s = part(s.t_s);
+    block.rate_rad_s = part(s.rate_rad_s);
+    block.truth_rate_rad_s = part(s.truth_rate_rad_s);
+    block.input_rate_rad_s = part(s.input_rate_rad_s);
+    if (tilt) {
+      block.tilt_north_rad = part(s.tilt_north_rad);
+      block.tilt_east_rad = part(s.tilt_east_rad);
+    }
+    out.write(block);
   }
-  out << "t_s,position,rate_rad_s,truth_rate_rad_s,input_rate_rad_s,noise_rad_s"
-      << (tilt ? ",tilt_north_arcsec,tilt_east_arcsec" : "") << "\n";
-  for (std::size_t i = 0; i < s.t_s.size(); ++i) {
-    out << fmt::format("{:.6f},{},{:.17g},{:.17g},{:.17g},{:.17g}", s.t_s[i], s.position[i], s.rate_rad_s[i],
-                       s.truth_rate_rad_s[i], s.input_rate_rad_s[i], s.rate_rad_s[i] - s.truth_rate_rad_s[i]);
-    if (tilt)
-      out << fmt::format(",{:.17g},{:.17g}", s.tilt_north_rad[i] / units::arcsec, s.tilt_east_rad[i] / units::arcsec);
-    out << "\n";
-  }
-  f.commit();
+  out.commit();
 }
 
 }  // namespace meridian::inline report
