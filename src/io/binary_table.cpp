@@ -10,6 +10,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
+#include <memory>
+#include <thread>
+#include <vector>
 
 #include "meridian/core/error.hpp"
 #include "meridian/io/column_source.hpp"
@@ -94,40 +98,53 @@ double value_at(const unsigned char* p, Type t) {
   }
 }
 
-// A read-only mapping of a whole file.
+// A read-only file: mapped (pages fault in only where the header or a row is read) for next(),
+// and read by offset (pread) in blocks for read_all: one copy from the page cache into a buffer in
+// the core's cache, nothing of the file added to the resident memory, no fault per page.
 class Mapping {
  public:
   explicit Mapping(const std::string& path) {
     check_input_path(path);
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) throw Error(path + ": cannot open file for reading (" + std::strerror(errno) + ")");
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw Error(path + ": cannot open file for reading (" + std::strerror(errno) + ")");
     struct stat st {};
-    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-      ::close(fd);
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
       throw Error(path + ": binary logs must be regular files (they are memory-mapped)");
     }
     size_ = static_cast<std::size_t>(st.st_size);
     if (size_ > 0) {
-      // Populated at once: records are read in full, and 4 KiB faults would cost more than the copy.
-      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
       if (p == MAP_FAILED) {
-        ::close(fd);
+        ::close(fd_);
         throw Error(path + ": cannot map file (" + std::strerror(errno) + ")");
       }
       data_ = static_cast<const unsigned char*>(p);
-      ::madvise(p, size_, MADV_SEQUENTIAL);
     }
-    ::close(fd);
   }
   ~Mapping() {
     if (data_) ::munmap(const_cast<unsigned char*>(data_), size_);
+    ::close(fd_);
   }
   Mapping(const Mapping&) = delete;
   Mapping& operator=(const Mapping&) = delete;
   const unsigned char* data() const { return data_; }
   std::size_t size() const { return size_; }
+  // Reads exactly n bytes at offset; false on an error or a short file.
+  bool read(unsigned char* to, std::size_t n, std::size_t offset) const {
+    while (n > 0) {
+      const ssize_t got = ::pread(fd_, to, n, static_cast<off_t>(offset));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) return false;
+      to += got;
+      n -= static_cast<std::size_t>(got);
+      offset += static_cast<std::size_t>(got);
+    }
+    return true;
+  }
 
  private:
+  int fd_ = -1;
   const unsigned char* data_ = nullptr;
   std::size_t size_ = 0;
 };
@@ -180,39 +197,79 @@ class RecordReader final : public ColumnSource {
   bool read_all(std::span<const std::size_t> cols, std::vector<std::vector<double>>& out, std::size_t spare) override {
     const std::size_t n = rows_ - row_;
     out.resize(cols.size());
+    std::vector<double*> dst(cols.size());
+    const unsigned threads =
+        n * record_ >= (std::size_t{64} << 20) ? std::max(1u, std::thread::hardware_concurrency()) : 1;
     for (std::size_t i = 0; i < cols.size(); ++i) {
-      const Field& f = fields_[cols[i]];
       auto& v = out[i];
       const std::size_t start = v.size();
       v.reserve(start + n + spare);
       detail::advise_huge_pages(v);
+      detail::populate(v.data(), v.capacity(), threads);  // see column_load.cpp
       v.resize(start + n);
-      const unsigned char* p = map_.data() + begin_ + row_ * record_ + f.offset;
-      double* dst = v.data() + start;
-      auto copy = [&]<class T>(T) {
-        for (std::size_t k = 0; k < n; ++k, p += record_) dst[k] = load<T>(p) * f.scale;
-      };
-      switch (f.type) {
-        case Type::f32:
-          copy(float{});
-          break;
-        case Type::f64:
-          copy(double{});
-          break;
-        case Type::i16:
-          copy(std::int16_t{});
-          break;
-        case Type::i32:
-          copy(std::int32_t{});
-          break;
-        default:
-          for (std::size_t k = 0; k < n; ++k, p += record_) dst[k] = value_at(p, f.type) * f.scale;
-      }
-      for (std::size_t k = 0; k < n; ++k)
-        if (!std::isfinite(dst[k])) {
-          row_ += k + 1;
-          fail_column(cols[i], "not a finite number (NaN or Inf)");
+      dst[i] = v.data() + start;
+    }
+    // Rows [r0, r1) of the remaining ones, a block of records at a time; the first row that holds
+    // a value that is not finite (npos: none) and its column.
+    struct Bad {
+      std::size_t row = static_cast<std::size_t>(-1), col = 0;
+      bool io = false;
+    };
+    auto run = [&](std::size_t r0, std::size_t r1, Bad& bad) {
+      const std::size_t per_block = std::max<std::size_t>(1, (std::size_t{256} << 10) / record_);
+      std::unique_ptr<unsigned char[]> buf(new unsigned char[per_block * record_]);
+      for (std::size_t r = r0; r < r1; r += per_block) {
+        const std::size_t m = std::min(per_block, r1 - r);
+        if (!map_.read(buf.get(), m * record_, begin_ + (row_ + r) * record_)) {
+          bad.io = true;
+          return;
         }
+        for (std::size_t i = 0; i < cols.size(); ++i) {
+          const Field& f = fields_[cols[i]];
+          const unsigned char* p = buf.get() + f.offset;
+          double* d = dst[i] + r;
+          auto copy = [&]<class T>(T) {
+            for (std::size_t k = 0; k < m; ++k, p += record_) d[k] = load<T>(p) * f.scale;
+          };
+          switch (f.type) {
+            case Type::f32:
+              copy(float{});
+              break;
+            case Type::f64:
+              copy(double{});
+              break;
+            case Type::i16:
+              copy(std::int16_t{});
+              break;
+            case Type::i32:
+              copy(std::int32_t{});
+              break;
+            default:
+              for (std::size_t k = 0; k < m; ++k, p += record_) d[k] = value_at(p, f.type) * f.scale;
+          }
+          for (std::size_t k = 0; k < m; ++k)
+            if (!std::isfinite(d[k]) && r + k < bad.row) {
+              bad.row = r + k;
+              bad.col = i;
+            }
+        }
+        if (bad.row != static_cast<std::size_t>(-1)) return;
+      }
+    };
+    std::vector<Bad> bad(threads);
+    {
+      std::vector<std::thread> pool;
+      for (unsigned k = 1; k < threads; ++k)
+        pool.emplace_back(run, n * k / threads, n * (k + 1) / threads, std::ref(bad[k]));
+      run(0, n / threads, bad[0]);
+      for (auto& t : pool) t.join();
+    }
+    for (const Bad& b : bad) {
+      if (b.io) throw Error(fmt::format("{}: read error (the file changed while it was read?)", path_));
+      if (b.row != static_cast<std::size_t>(-1)) {
+        row_ += b.row + 1;
+        fail_column(cols[b.col], "not a finite number (NaN or Inf)");
+      }
     }
     row_ = rows_;
     return true;

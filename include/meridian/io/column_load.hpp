@@ -11,7 +11,7 @@
 /// anything but plain rows (a comment or blank line, a field that is not a finite number, a wrong
 /// field count, a last line without newline) sends the whole file through the row-by-row reader,
 /// which accepts what it accepts and reports the first bad line exactly.
-/// Binary and .npy records are copied column by column from the mapping; gzip text streams
+/// Binary and .npy records are read in blocks (pread) and converted column by column; gzip text streams
 /// through zlib row by row.
 
 #include <cstddef>
