@@ -1,6 +1,7 @@
 // One log reader for every format (io/column_source.hpp): gzip, ROS CSV, NumPy .npy, raw binary;
 // the parallel column loader against the row reader; time units; `allan` on several channels,
 // increments and the significance of the IEEE 952 terms.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -129,6 +130,65 @@ TEST(LogFormats, ParallelLoaderEqualsTheRowReader) {
   const long line = static_cast<long>(std::count(bad.begin(), bad.begin() + static_cast<long>(at) + 1, '\n')) + 1;
   const std::string e = error_of([&] { read_all(write("bad.csv", bad), {}, {"a"}); });
   EXPECT_NE(e.find("bad.csv:" + std::to_string(line) + ": column 'a'"), std::string::npos) << e;
+}
+
+TEST(LogFormats, ParallelLoaderPlacesRowsByUniformStamps) {
+  // With a uniform time column the rows are placed from the stamps, with no newline count; the
+  // values are still the row reader's. Stamps that drift (every step inside the 1e-3 tolerance of
+  // the first, 27 rows off by the end) or jump send the loader back to counting, and the first
+  // bad step is still named at its exact row.
+  auto load = [](const std::string& path, ColumnLoad& l) {
+    auto src = open_log(path, {});
+    const std::size_t cols[2] = {src->column_index("a"), src->column_index("time_s")};
+    ColumnLoadOptions o;
+    o.threads = 2;
+    o.uniform_column = 1;
+    l = load_columns(*src, cols, o);
+  };
+  const std::string text = csv(300000, 3);
+  const std::string p = write("stamps.csv", text);
+  ColumnLoad l;
+  load(p, l);
+  EXPECT_TRUE(l.parallel);
+  EXPECT_TRUE(l.rows_from_stamps);
+  ASSERT_EQ(l.rows, 300000u);
+  EXPECT_EQ(l.uniform.bad_row, static_cast<std::size_t>(-1));
+  EXPECT_DOUBLE_EQ(l.uniform.last, 2999.99);
+  const auto rows = read_all(p, {}, {"a"});
+  EXPECT_EQ(l.values[0], rows[0]);
+  // Drift: the first step 0.01 s, every later one 0.0100009 s.
+  std::string drift = "time_s,a,b\n";
+  std::mt19937_64 g(5);
+  std::normal_distribution<double> z;
+  char buf[96];
+  for (int i = 0; i < 300000; ++i) {
+    const double t = i == 0 ? 0.0 : 0.01 + (i - 1) * 0.0100009;
+    const double a = z(g);
+    std::snprintf(buf, sizeof buf, "%.7f,%.17g,%.9g\n", t, a, -2 * a);
+    drift += buf;
+  }
+  const std::string pd = write("drift.csv", drift);
+  load(pd, l);
+  EXPECT_TRUE(l.parallel);
+  EXPECT_FALSE(l.rows_from_stamps);
+  ASSERT_EQ(l.rows, 300000u);
+  EXPECT_EQ(l.uniform.bad_row, static_cast<std::size_t>(-1));
+  EXPECT_EQ(l.values[0], read_all(pd, {}, {"a"})[0]);
+  // A gap of one missing row at row 200000 (second chunk): counted, named at its row.
+  std::string gap = text;
+  const std::size_t at = [&] {
+    std::size_t q = 0;
+    for (int i = 0; i < 200000; ++i) q = gap.find('\n', q) + 1;
+    return q;
+  }();
+  gap.erase(at, gap.find('\n', at) + 1 - at);
+  const std::string pg = write("gap.csv", gap);
+  load(pg, l);
+  EXPECT_TRUE(l.parallel);
+  EXPECT_FALSE(l.rows_from_stamps);
+  ASSERT_EQ(l.rows, 299999u);
+  EXPECT_EQ(l.uniform.bad_row, 199999u);
+  EXPECT_EQ(l.values[0], read_all(pg, {}, {"a"})[0]);
 }
 
 TEST(LogFormats, ParallelLoaderReadsLinesLongerThanItsBlock) {
@@ -338,7 +398,7 @@ TEST(AllanChannels, PureWhiteNoiseFitsNoBiasInstability) {
   int spurious = 0;
   for (unsigned seed = 1; seed <= 20; ++seed) {
     allan::AllanRequest q;
-    q.file = white_log("w" + std::to_string(seed) + ".csv", 1e-4, 0.1, 20000, 100 + seed);
+    q.file = white_log(fmt::format("w{}.csv", seed), 1e-4, 0.1, 20000, 100 + seed);  // not "w" + ...: GCC 12 -Wrestrict
     q.log.columns = {"rate_dph"};
     const allan::AllanResult r = allan::run_allan(q);
     const auto& fit = *r.channels.at(0).fit;

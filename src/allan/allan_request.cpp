@@ -322,15 +322,20 @@ std::string allan_noise_block(const AllanResult& r, const std::string& source) {
     ++fitted;
     const bool accel = c.sensor == "accel";
     const std::size_t pos = accel ? n_accel++ : n_gyro++;
-    const std::string table =
-        std::string(accel ? "accel.noise" : "gyro.noise") + (several ? "." + axis_of(c.column, pos) : "");
+    // Built piece by piece: `"." + std::string` here trips a GCC 12 -Wrestrict false positive.
+    std::string table = accel ? "accel.noise" : "gyro.noise";
+    if (several) {
+      table += '.';
+      table += axis_of(c.column, pos);
+    }
     const std::string header = fmt::format(
         "{} noise identified by `meridian allan` from {} column '{}' ({} samples, tau0 = {:.6g} s)\n"
         "IEEE Std 952-1997 Annex C fit to OADEV over {:.4g} s .. {:.4g} s, chi2/dof = {:.3g}{}",
         accel ? "Accelerometer" : "Gyro", source, c.column, r.samples, r.tau0_s, c.fit->tau_min_s, c.fit->tau_max_s,
         c.fit->chi2_per_dof,
         several ? "" : "\nPaste into a scenario file; `meridian budget` and `meridian montecarlo` read it as is.");
-    out += (out.empty() ? "" : "\n") + noise_block_toml(*c.fit, header, table, accel);
+    if (!out.empty()) out += '\n';
+    out += noise_block_toml(*c.fit, header, table, accel);
   }
   if (fitted == 0) throw Error("noise_block: too few tau for a noise fit");
   return out;

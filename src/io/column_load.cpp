@@ -276,6 +276,68 @@ class File {
   std::size_t size_ = 0;
 };
 
+// The line that holds byte offset `at` (a line start) of the file, whole: [b, e) in buf.
+bool line_at(const File& file, std::size_t at, std::vector<char>& buf, const char*& b, const char*& e) {
+  buf.resize(std::size_t{64} << 10);
+  const std::size_t got = file.read(buf.data(), buf.size(), at);
+  const void* nl = std::memchr(buf.data(), '\n', got);
+  if (!nl) return false;  // longer than 64 KiB: not worth it here
+  b = buf.data();
+  e = static_cast<const char*>(nl) + 1;
+  return true;
+}
+
+// Row positions from the stamps of a uniformly sampled log, without counting its newlines: the
+// row of a line whose time is t is (t - t0) / dt, rounded, so the first line of each chunk and the
+// last line of the file give every chunk's first row and the total. Only a guess: the parse checks
+// it (each chunk must hold exactly the rows between its first row and the next chunk's, and the
+// steps are checked as always); a log whose stamps drift or jump sends the loader back to counting.
+bool rows_from_stamps(const File& file, const TextTableReader& reader, std::size_t time_col,
+                      std::span<const std::size_t> cut, double t0, double t1, std::vector<std::size_t>& first,
+                      std::vector<std::size_t>& rows) {
+  const double dt = t1 - t0;
+  if (!(dt > 0) || !std::isfinite(dt)) return false;
+  const std::size_t ncol = reader.columns().size(), threads = cut.size() - 1, end = cut.back();
+  std::vector<char> buf;
+  auto row_of_line = [&](std::size_t at, std::size_t& row) {
+    const char *b, *e;
+    double t = 0;
+    const Target target{time_col, &t};
+    if (!line_at(file, at, buf, b, e) || parse_lines(b, e, reader.delimiter(), ncol, {&target, 1}, 0, 1) != 1)
+      return false;
+    const double r = std::round((t - t0) / dt);
+    // A sane row: not before the first, and not more rows than the bytes could hold (two a field).
+    if (!(r >= 0) || r > static_cast<double>(end - cut[0]) / static_cast<double>(2 * ncol)) return false;
+    row = static_cast<std::size_t>(r);
+    return true;
+  };
+  // The last line's start: after the last newline but the final one.
+  const std::size_t tail = std::min<std::size_t>(end - cut[0], std::size_t{64} << 10);
+  std::vector<char> t(tail);
+  if (file.read(t.data(), tail, end - tail) != tail) return false;
+  const void* nl = tail >= 2 ? ::memrchr(t.data(), '\n', tail - 1) : nullptr;
+  const std::size_t last = nl ? end - tail + static_cast<std::size_t>(static_cast<const char*>(nl) - t.data()) + 1
+                              : (tail == end - cut[0] ? cut[0] : end);
+  if (last >= end) return false;
+  std::size_t total = 0;
+  if (!row_of_line(last, total)) return false;
+  ++total;
+  first.assign(threads, 0);
+  rows.assign(threads, 0);
+  for (std::size_t k = 1; k < threads; ++k)
+    if (cut[k] < end && !row_of_line(cut[k], first[k])) return false;
+  for (std::size_t k = 0; k < threads; ++k) {
+    const std::size_t next = k + 1 < threads && cut[k + 1] < end ? first[k + 1] : total;
+    if (cut[k] == cut[k + 1]) {
+      first[k] = next;  // an empty chunk
+      continue;
+    }
+    if (next < first[k] || (k > 0 && first[k] < first[k - 1])) return false;
+    rows[k] = next - first[k];
+  }
+  return true;
+}
+
 // The parallel path; false when the file is not plain rows (nothing kept then).
 bool load_text_parallel(const TextTableReader& reader, std::span<const std::size_t> cols, const ColumnLoadOptions& opt,
                         ColumnLoad& out) {
@@ -288,110 +350,118 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
   unsigned threads = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
   const std::size_t bytes = end - begin;
   threads = static_cast<unsigned>(std::clamp<std::size_t>(bytes >> 22, 1, threads));  // >= 4 MiB a chunk
-  // Chunks split at line starts; newlines counted first, so that each thread knows where its rows go.
+  // Chunks split at line starts.
   std::vector<std::size_t> cut(threads + 1);
   cut[0] = begin;
   cut[threads] = end;
   for (unsigned k = 1; k < threads; ++k) cut[k] = std::max(cut[k - 1], file.line_start(begin + bytes * k / threads));
-  std::vector<std::size_t> rows(threads, 0);
-  std::vector<File::Buffer> buffers(threads);
-  std::atomic<bool> ok{true};
-  {
-    std::vector<std::thread> pool;
-    for (unsigned k = 0; k < threads; ++k)
-      pool.emplace_back([&, k] {
-        std::size_t n = 0;
-        if (!file.for_each_block(cut[k], cut[k + 1], buffers[k], [&](const char* b, const char* e, std::size_t) {
-              n += count_newlines(b, e);
-              return true;
-            }))
-          ok = false;
-        rows[k] = n;
-      });
-    for (auto& t : pool) t.join();
-  }
-  if (!ok) return false;
-  std::size_t total = 0;
-  std::vector<std::size_t> first(threads);
-  for (unsigned k = 0; k < threads; ++k) {
-    first[k] = total;
-    total += rows[k];
-  }
-  std::vector<std::vector<double>> values(cols.size());
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (i == opt.uniform_column) continue;
-    values[i].reserve(total + opt.spare);
-    detail::advise_huge_pages(values[i]);
-    // Faulted in on every thread before resize() writes its zeros: at 10^8 rows this took the
-    // allocation from 0.7-1.6 s in most runs (one thread faulting 800 MB of huge pages) to 0.06 s.
-    detail::populate(values[i].data(), values[i].capacity(), threads);
-    values[i].resize(total);
-  }
-  // The uniform column's first step, from the first two rows (the row reader, on its own copy).
-  std::vector<StepCheck> checks(threads);
-  if (opt.uniform_column < cols.size()) {
-    if (total < 2) return false;
-    TextTableReader head(reader.path(), reader.options());
-    const std::size_t c = cols[opt.uniform_column];
-    double v0 = 0, v1 = 0;
-    if (!head.next({&c, 1}, {&v0, 1}) || !head.next({&c, 1}, {&v1, 1})) return false;
-    for (auto& k : checks) k.start(v0, v1);
-    out.uniform.first = v0;
-    out.uniform.second = v1;
-  }
-  // Targets sorted by field index (a column asked twice is parsed once per request).
+  // Targets sorted by field index (a column asked twice goes to the row reader).
   std::vector<std::size_t> order(cols.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cols[a] < cols[b]; });
   for (std::size_t i = 1; i < order.size(); ++i)
-    if (cols[order[i]] == cols[order[i - 1]]) return false;  // duplicates: the row reader copes
-  {
-    std::vector<std::thread> pool;
-    for (unsigned k = 0; k < threads; ++k)
-      pool.emplace_back([&, k] {
-        std::vector<Target> targets;
-        for (std::size_t i : order)
-          targets.push_back({cols[i], i == opt.uniform_column ? nullptr : values[i].data(),
-                             i == opt.uniform_column ? &checks[k] : nullptr});
-        const std::function<void(double)>* progress = (k == 0 && opt.progress) ? &opt.progress : nullptr;
-        std::size_t row = first[k];
-        const double span = static_cast<double>(cut[k + 1] - cut[k]);
-        const bool read =
-            file.for_each_block(cut[k], cut[k + 1], buffers[k], [&](const char* b, const char* e, std::size_t at) {
-              const std::size_t n =
-                  parse_lines(b, e, reader.delimiter(), reader.columns().size(), targets, row, first[k] + rows[k]);
-              if (n == npos) return false;
-              row += n;
-              if (progress) (*progress)(static_cast<double>(at - cut[k]) / span);
-              return true;
-            });
-        if (!read || row != first[k] + rows[k]) ok = false;
-      });
-    for (auto& t : pool) t.join();
+    if (cols[order[i]] == cols[order[i - 1]]) return false;
+  // The uniform column's first step, from the first two rows (the row reader, on its own copy).
+  const bool uniform = opt.uniform_column < cols.size();
+  double v0 = 0, v1 = 0;
+  if (uniform) {
+    TextTableReader head(reader.path(), reader.options());
+    const std::size_t c = cols[opt.uniform_column];
+    if (!head.next({&c, 1}, {&v0, 1}) || !head.next({&c, 1}, {&v1, 1})) return false;
+    out.uniform.first = v0;
+    out.uniform.second = v1;
   }
-  if (!ok) return false;
-  if (opt.uniform_column < cols.size()) {
-    // Within chunks, then across their boundaries; the first bad step in file order.
-    for (unsigned k = 0; k < threads; ++k) {
-      const StepCheck& c = checks[k];
-      if (k > 0 && checks[k - 1].have && c.have && out.uniform.bad_row == static_cast<std::size_t>(-1) &&
-          std::abs(c.first - checks[k - 1].prev - c.dt) > c.tol) {
-        out.uniform.bad_row = first[k];
-        out.uniform.bad_prev = checks[k - 1].prev;
-        out.uniform.bad_value = c.first;
-      }
-      if (out.uniform.bad_row == static_cast<std::size_t>(-1) && c.bad_row != static_cast<std::size_t>(-1)) {
-        out.uniform.bad_row = c.bad_row;
-        out.uniform.bad_prev = c.bad_prev;
-        out.uniform.bad_value = c.bad_value;
-      }
+  // Where each thread's rows go: from the stamps where the time column is uniform (no pass over
+  // the file), else from the newlines counted first.
+  std::vector<std::size_t> rows(threads, 0), first(threads, 0);
+  std::vector<File::Buffer> buffers(threads);
+  bool guessed = uniform && rows_from_stamps(file, reader, cols[opt.uniform_column], cut, v0, v1, first, rows);
+  for (;;) {
+    std::atomic<bool> ok{true};
+    if (!guessed) {
+      std::vector<std::thread> pool;
+      for (unsigned k = 0; k < threads; ++k)
+        pool.emplace_back([&, k] {
+          std::size_t n = 0;
+          if (!file.for_each_block(cut[k], cut[k + 1], buffers[k], [&](const char* b, const char* e, std::size_t) {
+                n += count_newlines(b, e);
+                return true;
+              }))
+            ok = false;
+          rows[k] = n;
+        });
+      for (auto& t : pool) t.join();
+      if (!ok) return false;
+      for (unsigned k = 1; k < threads; ++k) first[k] = first[k - 1] + rows[k - 1];
     }
-    out.uniform.last = checks[threads - 1].prev;
+    const std::size_t total = first[threads - 1] + rows[threads - 1];
+    if (uniform && total < 2) return false;
+    std::vector<std::vector<double>> values(cols.size());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (i == opt.uniform_column) continue;
+      values[i].reserve(total + opt.spare);
+      detail::advise_huge_pages(values[i]);
+      // Faulted in on every thread before resize() writes its zeros: at 10^8 rows this took the
+      // allocation from 0.7-1.6 s in most runs (one thread faulting 800 MB of huge pages) to 0.06 s.
+      detail::populate(values[i].data(), values[i].capacity(), threads);
+      values[i].resize(total);
+    }
+    std::vector<StepCheck> checks(threads);
+    for (auto& c : checks) c.start(v0, v1);
+    {
+      std::vector<std::thread> pool;
+      for (unsigned k = 0; k < threads; ++k)
+        pool.emplace_back([&, k] {
+          std::vector<Target> targets;
+          for (std::size_t i : order)
+            targets.push_back({cols[i], i == opt.uniform_column ? nullptr : values[i].data(),
+                               i == opt.uniform_column ? &checks[k] : nullptr});
+          const std::function<void(double)>* progress = (k == 0 && opt.progress) ? &opt.progress : nullptr;
+          std::size_t row = first[k];
+          const double span = static_cast<double>(cut[k + 1] - cut[k]);
+          const bool read =
+              file.for_each_block(cut[k], cut[k + 1], buffers[k], [&](const char* b, const char* e, std::size_t at) {
+                const std::size_t n =
+                    parse_lines(b, e, reader.delimiter(), reader.columns().size(), targets, row, first[k] + rows[k]);
+                if (n == npos) return false;
+                row += n;
+                if (progress) (*progress)(static_cast<double>(at - cut[k]) / span);
+                return true;
+              });
+          if (!read || row != first[k] + rows[k]) ok = false;
+        });
+      for (auto& t : pool) t.join();
+    }
+    if (!ok) {
+      if (!guessed) return false;
+      guessed = false;  // the stamps misled (a drift, a gap, a line that is not a row): count
+      first.assign(threads, 0);
+      continue;
+    }
+    if (uniform) {
+      // Within chunks, then across their boundaries; the first bad step in file order.
+      for (unsigned k = 0; k < threads; ++k) {
+        const StepCheck& c = checks[k];
+        if (k > 0 && checks[k - 1].have && c.have && out.uniform.bad_row == npos &&
+            std::abs(c.first - checks[k - 1].prev - c.dt) > c.tol) {
+          out.uniform.bad_row = first[k];
+          out.uniform.bad_prev = checks[k - 1].prev;
+          out.uniform.bad_value = c.first;
+        }
+        if (out.uniform.bad_row == npos && c.bad_row != npos) {
+          out.uniform.bad_row = c.bad_row;
+          out.uniform.bad_prev = c.bad_prev;
+          out.uniform.bad_value = c.bad_value;
+        }
+      }
+      out.uniform.last = checks[threads - 1].prev;
+    }
+    out.values = std::move(values);
+    out.rows = total;
+    out.parallel = true;
+    out.rows_from_stamps = guessed;
+    return true;
   }
-  out.values = std::move(values);
-  out.rows = total;
-  out.parallel = true;
-  return true;
 }
 
 }  // namespace

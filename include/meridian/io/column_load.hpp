@@ -44,8 +44,9 @@ struct UniformSteps {
 struct ColumnLoad {
   std::vector<std::vector<double>> values;  ///< one vector per requested column, in request order
   std::size_t rows = 0;
-  bool parallel = false;  ///< read by the parallel text path
-  UniformSteps uniform;   ///< when a uniform_column was given
+  bool parallel = false;          ///< read by the parallel text path
+  bool rows_from_stamps = false;  ///< its rows placed by the uniform column's stamps (no newline count)
+  UniformSteps uniform;           ///< when a uniform_column was given
 };
 
 /// Reads every row of the requested columns of a freshly opened source (nothing read from it yet).
