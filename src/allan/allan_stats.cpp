@@ -203,6 +203,22 @@ struct Lag1Sums {
 };
 
 // Adds the terms of i in [i0, i1) (i1 <= L - 3, so that z(i + 3) exists) to every sum.
+void lag1_scalar(const double* x, std::size_t m, std::size_t i0, std::size_t i1, double pilot, double mu1, double mu2,
+                 Lag1Sums& out) {
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double z0 = x[i * m], z1 = x[(i + 1) * m], z2 = x[(i + 2) * m], z3 = x[(i + 3) * m];
+    const double a0 = z0 - pilot, a1 = z1 - pilot, d0 = z1 - z0, d1 = z2 - z1, d2 = z3 - z2;
+    const double b0 = d0 - mu1, b1 = d1 - mu1, c0 = (d1 - d0) - mu2, c1 = (d2 - d1) - mu2;
+    out.s0 += a0;
+    out.q0 += a0 * a0;
+    out.p0 += a0 * a1;
+    out.q1 += b0 * b0;
+    out.p1 += b0 * b1;
+    out.q2 += c0 * c0;
+    out.p2 += c0 * c1;
+  }
+}
+// The same, four i at a time.
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(MERIDIAN_NO_SIMD)
 typedef double v4d __attribute__((vector_size(32)));
 __attribute__((target_clones("avx2", "default"))) void lag1_body(const double* x, std::size_t m, std::size_t i0,
@@ -210,17 +226,20 @@ __attribute__((target_clones("avx2", "default"))) void lag1_body(const double* x
                                                                  Lag1Sums& out) {
   v4d s0 = {}, q0 = {}, p0 = {}, q1 = {}, p1 = {}, q2 = {}, p2 = {};
   const v4d k = {pilot, pilot, pilot, pilot}, u1 = {mu1, mu1, mu1, mu1}, u2 = {mu2, mu2, mu2, mu2};
-  auto load = [&](std::size_t i) {
-    if (m == 1) {
-      v4d v;
+  // Written into v, not returned: a vector return value would change the ABI without AVX (-Wpsabi).
+  auto load = [&](std::size_t i, v4d& v) {
+    if (m == 1)
       __builtin_memcpy(&v, x + i, 32);
-      return v;
-    }
-    return v4d{x[i * m], x[(i + 1) * m], x[(i + 2) * m], x[(i + 3) * m]};
+    else
+      v = v4d{x[i * m], x[(i + 1) * m], x[(i + 2) * m], x[(i + 3) * m]};
   };
   std::size_t i = i0;
   for (; i + 4 <= i1; i += 4) {
-    const v4d z0 = load(i), z1 = load(i + 1), z2 = load(i + 2), z3 = load(i + 3);
+    v4d z0, z1, z2, z3;
+    load(i, z0);
+    load(i + 1, z1);
+    load(i + 2, z2);
+    load(i + 3, z3);
     const v4d a0 = z0 - k, a1 = z1 - k;
     const v4d d0 = z1 - z0, d1 = z2 - z1, d2 = z3 - z2;
     const v4d b0 = d0 - u1, b1 = d1 - u1;
@@ -241,34 +260,12 @@ __attribute__((target_clones("avx2", "default"))) void lag1_body(const double* x
   out.p1 += sum(p1);
   out.q2 += sum(q2);
   out.p2 += sum(p2);
-  for (; i < i1; ++i) {
-    const double z0 = x[i * m], z1 = x[(i + 1) * m], z2 = x[(i + 2) * m], z3 = x[(i + 3) * m];
-    const double a0 = z0 - pilot, a1 = z1 - pilot, d0 = z1 - z0, d1 = z2 - z1, d2 = z3 - z2;
-    const double b0 = d0 - mu1, b1 = d1 - mu1, c0 = (d1 - d0) - mu2, c1 = (d2 - d1) - mu2;
-    out.s0 += a0;
-    out.q0 += a0 * a0;
-    out.p0 += a0 * a1;
-    out.q1 += b0 * b0;
-    out.p1 += b0 * b1;
-    out.q2 += c0 * c0;
-    out.p2 += c0 * c1;
-  }
+  lag1_scalar(x, m, i, i1, pilot, mu1, mu2, out);  // the last i1 - i0 mod 4
 }
 #else
 void lag1_body(const double* x, std::size_t m, std::size_t i0, std::size_t i1, double pilot, double mu1, double mu2,
                Lag1Sums& out) {
-  for (std::size_t i = i0; i < i1; ++i) {
-    const double z0 = x[i * m], z1 = x[(i + 1) * m], z2 = x[(i + 2) * m], z3 = x[(i + 3) * m];
-    const double a0 = z0 - pilot, a1 = z1 - pilot, d0 = z1 - z0, d1 = z2 - z1, d2 = z3 - z2;
-    const double b0 = d0 - mu1, b1 = d1 - mu1, c0 = (d1 - d0) - mu2, c1 = (d2 - d1) - mu2;
-    out.s0 += a0;
-    out.q0 += a0 * a0;
-    out.p0 += a0 * a1;
-    out.q1 += b0 * b0;
-    out.p1 += b0 * b1;
-    out.q2 += c0 * c0;
-    out.p2 += c0 * c1;
-  }
+  lag1_scalar(x, m, i0, i1, pilot, mu1, mu2, out);
 }
 #endif
 
