@@ -132,6 +132,36 @@ TEST(LogFormats, ParallelLoaderEqualsTheRowReader) {
   EXPECT_NE(e.find("bad.csv:" + std::to_string(line) + ": column 'a'"), std::string::npos) << e;
 }
 
+TEST(LogFormats, ParallelLoaderConvertsEveryDigitCountExactly) {
+  // Runs of 1 to 19 digits before and after the point, with and without exponents, signs and
+  // leading zeros (the fast path reads eight digits at a time): bit for bit the row reader's values.
+  std::mt19937_64 g(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_int_distribution<int> digits(1, 19), scale(-12, 12);
+  std::string text = "time_s,a,b,c\n";
+  char buf[160];
+  for (int i = 0; i < 200000; ++i) {
+    const double x = u(g) * std::pow(10.0, scale(g));
+    const int d = digits(g);
+    std::snprintf(buf, sizeof buf, "%d,%.*e,%.*f,%+0*lld\n", i, d - 1, x, std::min(d, 16), u(g), d,
+                  static_cast<long long>(u(g) * 1e18));
+    text += buf;
+  }
+  const std::string p = write("digits.csv", text);
+  bool parallel = false;
+  const auto fast = read_all(p, {}, {"a", "b", "c"}, &parallel);
+  EXPECT_TRUE(parallel);
+  TextTableReader r(p);
+  std::vector<std::size_t> cols{r.column_index("a"), r.column_index("b"), r.column_index("c")};
+  std::vector<double> row(3);
+  std::size_t i = 0;
+  while (r.next(cols, row)) {
+    for (std::size_t k = 0; k < 3; ++k) ASSERT_EQ(fast[k][i], row[k]) << i << " " << k;
+    ++i;
+  }
+  EXPECT_EQ(i, 200000u);
+}
+
 TEST(LogFormats, ParallelLoaderPlacesRowsByUniformStamps) {
   // With a uniform time column the rows are placed from the stamps, with no newline count; the
   // values are still the row reader's. Stamps that drift (every step inside the 1e-3 tolerance of
@@ -405,7 +435,9 @@ TEST(AllanChannels, PureWhiteNoiseFitsNoBiasInstability) {
     bool b = false;
     for (const auto& p : fit.parameters) {
       if (p.name == "bias_instability" && p.fitted) b = true;
-      if (!p.fitted) EXPECT_GE(p.upper_bound, 0) << p.name;
+      if (!p.fitted) {
+        EXPECT_GE(p.upper_bound, 0) << p.name;
+      }
     }
     spurious += b;
     EXPECT_NE(std::find(fit.omitted.begin(), fit.omitted.end(), "rate_random_walk"), fit.omitted.end());

@@ -78,6 +78,27 @@ std::size_t count_newlines(const char* b, const char* e) {
   return n;
 }
 
+// Eight characters from p as a little-endian word (the first in the low byte).
+inline std::uint64_t load8(const char* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, 8);
+  if constexpr (std::endian::native == std::endian::big) v = __builtin_bswap64(v);
+  return v;
+}
+// True when all eight are decimal digits: a byte b is one when neither b + 0x46 nor b - 0x30 sets
+// bit 7 (a carry or borrow between bytes starts only at a byte that is not a digit).
+inline bool eight_digits(std::uint64_t v) {
+  return (((v + 0x4646464646464646u) | (v - 0x3030303030303030u)) & 0x8080808080808080u) == 0;
+}
+// Their value, combined in pairs, fours and eights: three multiplies instead of a chain of eight
+// multiply-adds, which is what a long fraction ("-1.311765933e-02") otherwise waits on.
+inline std::uint64_t eight_digits_value(std::uint64_t v) {
+  v -= 0x3030303030303030u;
+  v = (v * 10 + (v >> 8)) & 0x00FF00FF00FF00FFu;    // 16-bit lanes: 10 d0 + d1, ...
+  v = (v * 100 + (v >> 16)) & 0x0000FFFF0000FFFFu;  // 32-bit lanes: four digits each
+  return (v & 0xFFFFFFFFu) * 10000 + (v >> 32);
+}
+
 // A decimal number the fast path can convert exactly: up to 19 digits whose value m fits in 53
 // bits and a power of ten p with |p| <= 22. Then m and 10^|p| are doubles exactly and one IEEE
 // multiply or divide rounds correctly (Clinger's fast path, as in fast_float): the result is the
@@ -92,6 +113,8 @@ inline bool parse_simple(const char*& p, const char* e, double& out) {
   s += static_cast<int>(neg) | static_cast<int>(*s == '+');
   std::uint64_t m = 0;
   int digits = 0, frac = 0;
+  for (std::uint64_t v; e - s >= 8 && eight_digits(v = load8(s)); s += 8, digits += 8)
+    m = m * 100000000 + eight_digits_value(v);
   while (s < e && static_cast<unsigned>(*s - '0') < 10) {
     m = m * 10 + static_cast<unsigned>(*s - '0');
     ++s;
@@ -99,6 +122,8 @@ inline bool parse_simple(const char*& p, const char* e, double& out) {
   }
   if (s < e && *s == '.') {
     ++s;
+    for (std::uint64_t v; e - s >= 8 && eight_digits(v = load8(s)); s += 8, digits += 8, frac += 8)
+      m = m * 100000000 + eight_digits_value(v);
     while (s < e && static_cast<unsigned>(*s - '0') < 10) {
       m = m * 10 + static_cast<unsigned>(*s - '0');
       ++s;
@@ -155,7 +180,9 @@ std::size_t parse_lines(const char* b, const char* e, char delim, std::size_t nc
         while (delim == ',' && blank(*p)) ++p;
         double v;
         if (!parse_simple(p, e, v)) {
-          const auto res = fast_float::from_chars(p, e, v);
+          // fast_float, like std::from_chars, takes no '+'; the row reader does.
+          const char* q = p + (*p == '+' && p + 1 < e && p[1] != '-' && p[1] != '+');
+          const auto res = fast_float::from_chars(q, e, v);
           if (res.ec != std::errc() || !std::isfinite(v)) return npos;
           p = res.ptr;
         }
