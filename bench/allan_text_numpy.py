@@ -17,7 +17,9 @@ from allan_numpy import oadev_octave, oadev_octave_allantools_ops  # noqa: E402
 def main():
     path, tau0 = sys.argv[1], float(sys.argv[2])
     t0 = time.perf_counter()
-    y = np.loadtxt(path, delimiter=",", skiprows=1, usecols=1)
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    y = np.loadtxt(path, delimiter=",", skiprows=1, usecols=header.index("rate_dph"))
     t1 = time.perf_counter()
     taus, devs = oadev_octave(y, tau0)  # deg/h, the unit meridian reports for a rate_dph column
     t2 = time.perf_counter()
