@@ -103,7 +103,8 @@ inline std::uint64_t eight_digits_value(std::uint64_t v) {
 // bits and a power of ten p with |p| <= 22. Then m and 10^|p| are doubles exactly and one IEEE
 // multiply or divide rounds correctly (Clinger's fast path, as in fast_float): the result is the
 // correctly rounded value, the same as std::from_chars. Anything else (more digits, larger
-// exponents, inf/nan, hex) returns false and fast_float takes it.
+// exponents, inf/nan, hex) returns false and fast_float takes it. Runs of eight digits are
+// converted at once (eight_digits_value) where eight bytes remain before e.
 constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 inline bool parse_simple(const char*& p, const char* e, double& out) {

@@ -4,9 +4,10 @@
 ///
 /// Plain text (CSV or whitespace) is read with pread(2) in 256 KiB blocks into a buffer that stays
 /// in the core's cache (one copy from the page cache, where a mapping costs a page fault per 4 KiB)
-/// and parsed in parallel chunks split at line starts: newlines are counted first, so every column
-/// is allocated once at its exact size and each thread writes its rows in place (8 bytes per value,
-/// nothing else per row); numbers are converted by Clinger's exact fast path, else fast_float (the
+/// and parsed in parallel chunks split at line starts: each chunk's first row comes from the stamps
+/// of a uniform time column (checked by the parse) or else from newlines counted first, so every
+/// column is allocated once at its exact size and each thread writes its rows in place (8 bytes per
+/// value, nothing else per row); numbers are converted by Clinger's exact fast path, else fast_float (the
 /// algorithm of std::from_chars in recent C++ libraries: exact, locale-free). A chunk that holds
 /// anything but plain rows (a comment or blank line, a field that is not a finite number, a wrong
 /// field count, a last line without newline) sends the whole file through the row-by-row reader,
