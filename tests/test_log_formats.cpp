@@ -204,6 +204,16 @@ TEST(LogFormats, ParallelLoaderPlacesRowsByUniformStamps) {
   ASSERT_EQ(l.rows, 300000u);
   EXPECT_EQ(l.uniform.bad_row, static_cast<std::size_t>(-1));
   EXPECT_EQ(l.values[0], read_all(pd, {}, {"a"})[0]);
+  // A first step four times shorter than the rest: no guess (the stamps would claim four times the
+  // rows, more than twice what the line lengths allow), counted, and the second step named as bad.
+  std::string fast_start = text;
+  fast_start.replace(fast_start.find("\n0.010,") + 1, 5, "0.0025");
+  const std::string pf = write("fast_start.csv", fast_start);
+  load(pf, l);
+  EXPECT_TRUE(l.parallel);
+  EXPECT_FALSE(l.rows_from_stamps);
+  ASSERT_EQ(l.rows, 300000u);
+  EXPECT_EQ(l.uniform.bad_row, 2u);
   // A gap of one missing row at row 200000 (second chunk): counted, named at its row.
   std::string gap = text;
   const std::size_t at = [&] {

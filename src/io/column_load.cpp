@@ -350,6 +350,12 @@ bool rows_from_stamps(const File& file, const TextTableReader& reader, std::size
   std::size_t total = 0;
   if (!row_of_line(last, total)) return false;
   ++total;
+  // Within a factor of two of the rows the tail's line lengths suggest: stamps that mislead
+  // grossly (a first step far shorter than the rest) must not allocate columns for rows that
+  // do not exist before the parse finds out.
+  const double est = static_cast<double>(end - cut[0]) * static_cast<double>(std::count(t.begin(), t.end(), '\n')) /
+                     static_cast<double>(tail);
+  if (static_cast<double>(total) > 2 * est + 16 || static_cast<double>(total) < 0.5 * est - 16) return false;
   first.assign(threads, 0);
   rows.assign(threads, 0);
   for (std::size_t k = 1; k < threads; ++k)
