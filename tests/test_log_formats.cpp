@@ -87,6 +87,29 @@ std::string csv(std::size_t n, unsigned seed, const std::string& header = "time_
   return s;
 }
 
+// Reads the columns with the parallel loader (which must take the file) and checks every value,
+// bit for bit, against the row reader; returns the parallel loader's columns.
+std::vector<std::vector<double>> parallel_equals_row_reader(const std::string& path,
+                                                            const std::vector<std::string>& names) {
+  bool parallel = false;
+  auto fast = read_all(path, {}, names, &parallel);
+  EXPECT_TRUE(parallel);
+  TextTableReader r(path);
+  std::vector<std::size_t> cols;
+  for (const auto& n : names) cols.push_back(r.column_index(n));
+  std::vector<double> row(cols.size());
+  std::size_t i = 0;
+  while (r.next(cols, row)) {
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      EXPECT_EQ(fast[k][i], row[k]) << path << " row " << i << " column " << names[k];
+      if (fast[k][i] != row[k]) return fast;
+    }
+    ++i;
+  }
+  for (const auto& c : fast) EXPECT_EQ(c.size(), i);
+  return fast;
+}
+
 }  // namespace
 
 TEST(LogFormats, ParallelLoaderEqualsTheRowReader) {
@@ -147,19 +170,8 @@ TEST(LogFormats, ParallelLoaderConvertsEveryDigitCountExactly) {
                   static_cast<long long>(u(g) * 1e18));
     text += buf;
   }
-  const std::string p = write("digits.csv", text);
-  bool parallel = false;
-  const auto fast = read_all(p, {}, {"a", "b", "c"}, &parallel);
-  EXPECT_TRUE(parallel);
-  TextTableReader r(p);
-  std::vector<std::size_t> cols{r.column_index("a"), r.column_index("b"), r.column_index("c")};
-  std::vector<double> row(3);
-  std::size_t i = 0;
-  while (r.next(cols, row)) {
-    for (std::size_t k = 0; k < 3; ++k) ASSERT_EQ(fast[k][i], row[k]) << i << " " << k;
-    ++i;
-  }
-  EXPECT_EQ(i, 200000u);
+  const auto fast = parallel_equals_row_reader(write("digits.csv", text), {"a", "b", "c"});
+  EXPECT_EQ(fast[0].size(), 200000u);
 }
 
 TEST(LogFormats, ParallelLoaderPlacesRowsByUniformStamps) {
@@ -197,23 +209,22 @@ TEST(LogFormats, ParallelLoaderPlacesRowsByUniformStamps) {
     std::snprintf(buf, sizeof buf, "%.7f,%.17g,%.9g\n", t, a, -2 * a);
     drift += buf;
   }
-  const std::string pd = write("drift.csv", drift);
-  load(pd, l);
-  EXPECT_TRUE(l.parallel);
-  EXPECT_FALSE(l.rows_from_stamps);
-  ASSERT_EQ(l.rows, 300000u);
-  EXPECT_EQ(l.uniform.bad_row, static_cast<std::size_t>(-1));
-  EXPECT_EQ(l.values[0], read_all(pd, {}, {"a"})[0]);
+  // Read by counting: still the parallel path, the row reader's values, the first bad step's row.
+  auto counted = [&](const std::string& name, const std::string& body, std::size_t n, std::size_t bad_row) {
+    const std::string path = write(name, body);
+    load(path, l);
+    EXPECT_TRUE(l.parallel) << name;
+    EXPECT_FALSE(l.rows_from_stamps) << name;
+    ASSERT_EQ(l.rows, n) << name;
+    EXPECT_EQ(l.uniform.bad_row, bad_row) << name;
+    EXPECT_EQ(l.values[0], read_all(path, {}, {"a"})[0]) << name;
+  };
+  counted("drift.csv", drift, 300000, static_cast<std::size_t>(-1));
   // A first step four times shorter than the rest: no guess (the stamps would claim four times the
   // rows, more than twice what the line lengths allow), counted, and the second step named as bad.
   std::string fast_start = text;
   fast_start.replace(fast_start.find("\n0.010,") + 1, 5, "0.0025");
-  const std::string pf = write("fast_start.csv", fast_start);
-  load(pf, l);
-  EXPECT_TRUE(l.parallel);
-  EXPECT_FALSE(l.rows_from_stamps);
-  ASSERT_EQ(l.rows, 300000u);
-  EXPECT_EQ(l.uniform.bad_row, 2u);
+  counted("fast_start.csv", fast_start, 300000, 2);
   // A gap of one missing row at row 200000 (second chunk): counted, named at its row.
   std::string gap = text;
   const std::size_t at = [&] {
@@ -222,13 +233,7 @@ TEST(LogFormats, ParallelLoaderPlacesRowsByUniformStamps) {
     return q;
   }();
   gap.erase(at, gap.find('\n', at) + 1 - at);
-  const std::string pg = write("gap.csv", gap);
-  load(pg, l);
-  EXPECT_TRUE(l.parallel);
-  EXPECT_FALSE(l.rows_from_stamps);
-  ASSERT_EQ(l.rows, 299999u);
-  EXPECT_EQ(l.uniform.bad_row, 199999u);
-  EXPECT_EQ(l.values[0], read_all(pg, {}, {"a"})[0]);
+  counted("gap.csv", gap, 299999, 199999);
 }
 
 TEST(LogFormats, ParallelLoaderReadsLinesLongerThanItsBlock) {
@@ -249,19 +254,8 @@ TEST(LogFormats, ParallelLoaderReadsLinesLongerThanItsBlock) {
     text += '\n';
   }
   ASSERT_GT(text.size(), std::size_t{4} << 20);
-  const std::string p = write("long.csv", text);
-  bool parallel = false;
-  const auto fast = read_all(p, {}, {"c8999", "c0", "time_s"}, &parallel);
-  EXPECT_TRUE(parallel);
-  TextTableReader r(p);
-  std::vector<std::size_t> cols{r.column_index("c8999"), r.column_index("c0"), r.column_index("time_s")};
-  std::vector<double> row(3);
-  std::size_t i = 0;
-  while (r.next(cols, row)) {
-    for (std::size_t k = 0; k < 3; ++k) ASSERT_EQ(fast[k][i], row[k]) << i << " " << k;
-    ++i;
-  }
-  EXPECT_EQ(i, 14u);
+  const auto fast = parallel_equals_row_reader(write("long.csv", text), {"c8999", "c0", "time_s"});
+  ASSERT_EQ(fast[2].size(), 14u);
   EXPECT_EQ(fast[2][13], 13.0);
 }
 
