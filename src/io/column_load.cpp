@@ -304,14 +304,17 @@ class File {
   std::size_t size_ = 0;
 };
 
-// The line that holds byte offset `at` (a line start) of the file, whole: [b, e) in buf.
-bool line_at(const File& file, std::size_t at, std::vector<char>& buf, const char*& b, const char*& e) {
-  buf.resize(std::size_t{64} << 10);
-  const std::size_t got = file.read(buf.data(), buf.size(), at);
-  const void* nl = std::memchr(buf.data(), '\n', got);
-  if (!nl) return false;  // longer than 64 KiB: not worth it here
-  b = buf.data();
-  e = static_cast<const char*>(nl) + 1;
+// Field `col` of the plain row that starts at byte `at` (a line start): its value, and where the
+// next line starts; false when that line is not a plain row or is longer than 64 KiB.
+bool value_at_line(const File& file, const TextTableReader& reader, std::size_t at, std::size_t col, double& value,
+                   std::size_t& next) {
+  char buf[std::size_t{64} << 10];
+  const std::size_t got = file.read(buf, sizeof buf, at);
+  const char* nl = static_cast<const char*>(std::memchr(buf, '\n', got));
+  const Target target{col, &value};
+  if (!nl || parse_lines(buf, nl + 1, reader.delimiter(), reader.columns().size(), {&target, 1}, 0, 1) != 1)
+    return false;
+  next = at + static_cast<std::size_t>(nl + 1 - buf);
   return true;
 }
 
@@ -326,13 +329,10 @@ bool rows_from_stamps(const File& file, const TextTableReader& reader, std::size
   const double dt = t1 - t0;
   if (!(dt > 0) || !std::isfinite(dt)) return false;
   const std::size_t ncol = reader.columns().size(), threads = cut.size() - 1, end = cut.back();
-  std::vector<char> buf;
   auto row_of_line = [&](std::size_t at, std::size_t& row) {
-    const char *b, *e;
     double t = 0;
-    const Target target{time_col, &t};
-    if (!line_at(file, at, buf, b, e) || parse_lines(b, e, reader.delimiter(), ncol, {&target, 1}, 0, 1) != 1)
-      return false;
+    std::size_t next;
+    if (!value_at_line(file, reader, at, time_col, t, next)) return false;
     const double r = std::round((t - t0) / dt);
     // A sane row: not before the first, and not more rows than the bytes could hold (two a field).
     if (!(r >= 0) || r > static_cast<double>(end - cut[0]) / static_cast<double>(2 * ncol)) return false;
@@ -395,13 +395,15 @@ bool load_text_parallel(const TextTableReader& reader, std::span<const std::size
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cols[a] < cols[b]; });
   for (std::size_t i = 1; i < order.size(); ++i)
     if (cols[order[i]] == cols[order[i - 1]]) return false;
-  // The uniform column's first step, from the first two rows (the row reader, on its own copy).
+  // The uniform column's first step, from the first two rows (plain rows, or this path is not taken).
   const bool uniform = opt.uniform_column < cols.size();
   double v0 = 0, v1 = 0;
   if (uniform) {
-    TextTableReader head(reader.path(), reader.options());
     const std::size_t c = cols[opt.uniform_column];
-    if (!head.next({&c, 1}, {&v0, 1}) || !head.next({&c, 1}, {&v1, 1})) return false;
+    std::size_t second = 0, third = 0;
+    if (!value_at_line(file, reader, begin, c, v0, second) || second >= end ||
+        !value_at_line(file, reader, second, c, v1, third))
+      return false;
     out.uniform.first = v0;
     out.uniform.second = v1;
   }
