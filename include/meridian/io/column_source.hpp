@@ -25,6 +25,8 @@
 #include <string_view>
 #include <vector>
 
+#include "meridian/io/input_stream.hpp"
+
 namespace meridian::inline io {
 
 /// Text settings (io/text_table.hpp).
@@ -47,6 +49,7 @@ struct LogFormat {
   std::string format = "auto";  ///< auto, text, npy, binary
   TextTableOptions text;        ///< delimiter, comment prefixes, skip_lines, header, column names
   std::string binary_layout;    ///< binary records (see the file comment)
+  FollowOptions follow;         ///< wait for more at the end (io/input_stream.hpp); path "-" is standard input
 };
 
 class ColumnSource {

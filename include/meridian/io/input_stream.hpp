@@ -13,11 +13,22 @@
 /// Paths naming a directory, a device or a socket are refused by name (io/input_file.hpp).
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
 
 namespace meridian::inline io {
+
+/// Follow mode, for a log still being written (a logger's file, a pipe, a serial port behind
+/// `socat`): at the end of what is there, wait for more (poll, no busy-waiting) instead of ending,
+/// like `tail -f`. A pipe ends when its writer closes it; a regular file ends only by the idle
+/// timeout or the stop predicate.
+struct FollowOptions {
+  bool enabled = false;
+  double idle_timeout_s = 0;   ///< > 0: end when no new byte came for this long (s)
+  std::function<bool()> stop;  ///< polled while waiting (at least every 100 ms): true = end now
+};
 
 class InputStream {
  public:

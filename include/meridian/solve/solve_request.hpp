@@ -72,6 +72,10 @@ struct SolveRequest {
   /// instrument calibration to apply; empty = none (a scenario's [earth] polar motion still reduces
   /// to the conventional pole).
   ReductionRequest reduction;
+  /// A log still being written (solve_log_live, solve/online.hpp): wait for more at its end; log
+  /// "-" is standard input. idle_timeout_s > 0 ends when no new data came for that long.
+  bool follow = false;
+  double idle_timeout_s = 0.0;
   /// Called every 10^7 samples with the count so far (single-axis), e.g. for a progress line.
   std::function<void(long)> progress;
 };
