@@ -46,11 +46,17 @@ StrapdownConfig config() {
   c.accel_bias_sigma_m_s2 = 30e-6 * u::g0;
   return c;
 }
-void run(benchmark::State& state, AlignmentMethod m) {
+void run(benchmark::State& state, AlignmentMethod m, bool noise_model = true) {
   const ImuRecord& rec = record(static_cast<double>(state.range(0)));
   AlignmentOptions o;
   o.method = m;
-  const StrapdownConfig c = config();
+  StrapdownConfig c = config();
+  if (!noise_model) {  // the default command: every noise level from the record
+    c.gyro_noise_model.reset();
+    c.vrw_m_s_sqrt_s = 0;
+    c.gyro_bias_sigma_rad_s = 0;
+    c.accel_bias_sigma_m_s2 = 0;
+  }
   for (auto _ : state) {
     const AlignmentSolution s = align_record(rec, c, o);
     benchmark::DoNotOptimize(s.azimuth.azimuth_rad);
@@ -71,6 +77,13 @@ BENCHMARK(BM_KalmanFilterSmoother)->Arg(600)->Arg(3600)->Unit(benchmark::kMillis
 // sub-window fits and the filter (the record sways, so auto runs the filter). Target: <= 1.5x kalman.
 static void BM_AutoAlignment(benchmark::State& state) { run(state, AlignmentMethod::automatic); }
 BENCHMARK(BM_AutoAlignment)->Arg(600)->Arg(3600)->Unit(benchmark::kMillisecond);
+// The default command with no noise model, against kalman with no noise model: both measure the
+// noise on the record (second differences, the periodogram floor, the sub-window fits) and match
+// R to the innovations; auto adds the still-base tests and the static solver. Target: <= 1.5x.
+static void BM_AutoAlignmentNoNoiseModel(benchmark::State& state) { run(state, AlignmentMethod::automatic, false); }
+BENCHMARK(BM_AutoAlignmentNoNoiseModel)->Arg(600)->Arg(3600)->Unit(benchmark::kMillisecond);
+static void BM_KalmanNoNoiseModel(benchmark::State& state) { run(state, AlignmentMethod::kalman, false); }
+BENCHMARK(BM_KalmanNoNoiseModel)->Arg(600)->Arg(3600)->Unit(benchmark::kMillisecond);
 
 static void BM_SimulateImuMotion(benchmark::State& state) {
   ImuMotionConfig c;

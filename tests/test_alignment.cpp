@@ -4,6 +4,7 @@
 // and every bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "meridian/solve/alignment.hpp"
 #include "meridian/core/units.hpp"
 #include "solve/detail/alignment_detail.hpp"
+#include "solve/detail/white_floor.hpp"
 
 using namespace meridian;
 namespace u = meridian::units;
@@ -551,4 +553,65 @@ TEST(AlignmentStatistics, AutoWithoutNoiseModelIsCalibrated) {
   EXPECT_GT(rms, 0.75);
   EXPECT_LT(rms, 1.3);
   EXPECT_NEAR(share, 0.683, 0.24);
+}
+
+TEST(AlignmentNoise, PeriodogramFloorIsTheWhiteLevelUnderVibrationAndBumps) {
+  // White noise of variance 1 per sample, 64 groups of 16 segments of 256: each group's median
+  // over 127 bins of a 32-dof average has a relative sd of about 1.25 sqrt(2/32) / sqrt(127) = 2.8 %;
+  // the median over the groups 1.25 * 2.8 % / 8 = 0.5 %. Bounds at 6 of that.
+  Rng r(derive_seed(11, 3));
+  meridian::solve::detail::WhiteFloor<3> f(16);
+  const int n = 64 * 16 * 256;
+  for (int i = 0; i < n; ++i) {
+    const double t = 0.01 * i;  // 100 Hz
+    const double w0 = r.normal(), w1 = r.normal(), w2 = r.normal();
+    // Channel 1: a vibration 1e4 times the white power in 8 lines over 2-20 Hz (a third of the
+    // band, as an engine's); channel 2: a bump (an impulse of 1e3 sample sigmas) every 164 s, which
+    // lifts the bins of one group in four.
+    double vib = 0;
+    for (int k = 0; k < 8; ++k) vib += 100.0 * std::sin(2 * M_PI * (2.0 + 2.3 * k) * t + k);
+    const double bump = (i % (4 * 16 * 256)) == 2000 ? 1e3 : 0.0;
+    f.add({w0, w1 + vib, w2 + bump});
+  }
+  EXPECT_EQ(f.segments(), 64 * 16);
+  EXPECT_NEAR(f.variance(0), 1.0, 0.03);
+  // The lines stand 56 dB above a bin's floor; Hann leakage (-31 dB at 1.5 bins, then -18 dB an
+  // octave) lifts +-4 bins of each: 2-20 Hz becomes some 50 of the 127 bins (c = 0.39). The median
+  // then reads the clean bins' 0.5 / (1 - c) = 0.82 quantile, 1.23 for chi2(32)/32 (1.26 after the
+  // median correction): conservative, never below the white level. Bounds 0.97 and 1.35.
+  EXPECT_GT(f.variance(1), 0.97);
+  EXPECT_LT(f.variance(1), 1.35);
+  EXPECT_NEAR(f.variance(2), 1.0, 0.05);
+}
+
+TEST(AlignmentStatistics, VibrationWithoutNoiseModelIsAsTightAsTheTrueModel) {
+  // A navigation-grade IMU under angular vibration 1e-7 (rad/s)^2/Hz and linear 1e-5 (m/s^2)^2/Hz
+  // over 2-20 Hz (3e5 and 360 times the sensors' white power): the second differences read the
+  // vibration as noise (ARW 60x too large); the periodogram floor does not. The default command
+  // with no noise model must state a sigma within 1.5x of the filter's with the true model
+  // (median over 12 records; the floor reads a third of the band contaminated as ~1.13x) and be
+  // within 3 sigma of the truth on every record.
+  std::vector<double> ratio;
+  for (int k = 0; k < 12; ++k) {
+    ImuMotionConfig c = nav_config(5000 + k, false, 300);
+    c.sensor.gyro_bias_rad_s = {0, 0, 0};
+    c.sensor.accel_bias_m_s2 = {0, 0, 0};
+    c.angular_vibration = {1e-7, 2, 20, 8};
+    c.linear_vibration = {1e-5, 2, 20, 8};
+    const ImuRecord rec = simulate_imu_motion(c);
+    StrapdownConfig none = nav_strapdown(false);
+    none.gyro_noise_model.reset();
+    none.vrw_m_s_sqrt_s = 0;
+    const AlignmentSolution a = align_record(rec, none, method(AlignmentMethod::automatic));
+    const AlignmentSolution t = align_record(rec, nav_strapdown(false), method(AlignmentMethod::kalman));
+    const double z = heading_error(a, BaseMotion(c)) / total_sigma(a.azimuth);
+    EXPECT_LT(std::abs(z), 3.0) << "record " << k;
+    ratio.push_back(total_sigma(a.azimuth) / total_sigma(t.azimuth));
+  }
+  std::sort(ratio.begin(), ratio.end());
+  const double median = 0.5 * (ratio[5] + ratio[6]);
+  std::printf("[ vibration] sigma without a noise model / kalman with the true one: median %.3f (%.3f .. %.3f)\n",
+              median, ratio.front(), ratio.back());
+  EXPECT_LT(median, 1.5);
+  EXPECT_GT(median, 0.7);
 }

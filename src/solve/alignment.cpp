@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "solve/detail/alignment_detail.hpp"
+#include "solve/detail/white_floor.hpp"
 #include "meridian/model/earth.hpp"
 #include "meridian/core/enum_names.hpp"
 #include "meridian/core/error.hpp"
@@ -195,6 +196,10 @@ struct AlignmentSolver::Impl {
   std::vector<std::array<double, 6>> epoch_d2;  // per epoch: sum of squared second differences
   long cur_nd2 = 0;
   long ndiff = 0;
+  // The white-noise floor of each channel over frequency (detail/white_floor.hpp): the sensor's
+  // noise under a vibration, which the second differences read as noise. Only without a noise model.
+  std::unique_ptr<detail::WhiteFloor<6>> floor;
+  bool want_floor = false;
   // auto: the static solver, fed the same samples.
   std::unique_ptr<StrapdownSolver> still;
   // Stuck or saturated channels: runs of identical raw values (written axes, gyro x y z, accel x y z).
@@ -220,6 +225,8 @@ struct AlignmentSolver::Impl {
     if (!(opt.update_interval_s > 0) || !(opt.heading_interval_s > 0) || !(opt.min_duration_s >= 0))
       throw Error("alignment: update and heading intervals must be > 0");
     if (opt.method == AlignmentMethod::automatic) still = std::make_unique<StrapdownSolver>(cfg, source);
+    const bool gyro_model = cfg.gyro_noise_model && cfg.gyro_noise_model->arw_rad_sqrt_s > 0;
+    if (!gyro_model || !(cfg.vrw_m_s_sqrt_s > 0)) want_floor = true;
   }
 
   void close_run(int ch) {
@@ -261,6 +268,10 @@ struct AlignmentSolver::Impl {
       t_origin = t_end - dt;
       dt0 = dt;
       per = std::max(1L, std::lround(opt.update_interval_s / dt));
+      // Floor groups of about 40 s (32 degrees of freedom a bin at 100 Hz), at least 8 segments.
+      if (want_floor)
+        floor = std::make_unique<detail::WhiteFloor<6>>(
+            std::max(8, int(std::ceil(40.0 / (detail::WhiteFloor<6>::kSegment * dt)))));
       epochs.reserve(4096);
       Epoch e0;
       e0.line = line - 1;
@@ -300,6 +311,7 @@ struct AlignmentSolver::Impl {
       cur_sq[c] += x * x;
     }
     if (n > 1) ++ndiff, ++cur_nd2;
+    if (floor) floor->add({dth(0), dth(1), dth(2), dv(0), dv(1), dv(2)});
     ++n;
     dth_prev = dth;
     dv_prev = dv;
@@ -348,12 +360,15 @@ struct AlignmentSolver::Impl {
     }
   };
 
-  // White noise of one channel group from the sample-to-sample second differences (rad/sqrt(s) for the
-  // gyros c0 = 0, m/s/sqrt(s) for the accelerometers c0 = 3): an upper bound (a vibration fast against
-  // the sample rate adds to it), blind to a slow motion.
-  // The median over the epochs of each epoch's mean squared second difference: a bump or a spike
-  // in a few epochs does not move it; for white noise it is 6 sigma^2 times the median of
-  // chi-square(k)/k, k = per, (1 - 2/(9k))^3 (Wilson & Hilferty 1931).
+  // White noise of one channel group (rad/sqrt(s) for the gyros c0 = 0, m/s/sqrt(s) for the
+  // accelerometers c0 = 3): the smaller of two upper bounds, each blind to a motion slow against the
+  // sample rate.
+  //  - The second differences: the median over the epochs of each epoch's mean squared second
+  //    difference (a bump or a spike in a few epochs does not move it); for white noise 6 sigma^2
+  //    times the median of chi-square(k)/k, k = per, (1 - 2/(9k))^3 (Wilson & Hilferty 1931). A
+  //    vibration near the sample rate adds to it.
+  //  - The periodogram's floor (detail/white_floor.hpp, from 4 segments on): the median over
+  //    frequency, which a vibration in less than half the band does not move.
   double white_from_differences(int c0) const {
     if (epoch_d2.empty()) return 0.0;
     double v = 0;
@@ -361,6 +376,11 @@ struct AlignmentSolver::Impl {
     for (int c = c0; c < c0 + 3; ++c) {
       for (std::size_t e = 0; e < epoch_d2.size(); ++e) m[e] = epoch_d2[e][c];
       v += detail::median(m) / (6.0 * std::pow(1.0 - 2.0 / (9.0 * double(per)), 3));
+    }
+    if (floor && floor->segments() >= 4) {
+      double vf = 0;
+      for (int c = c0; c < c0 + 3; ++c) vf += floor->variance(c);
+      v = std::min(v, vf);
     }
     return std::sqrt(v / 3.0 / dt0);
   }
@@ -961,15 +981,16 @@ AlignmentSolution AlignmentSolver::Impl::finish(long rows_read, long last_line) 
   }
 
   // Sigma from the data. Without a noise model the working one is measured on the record: the
-  // gyros' and accelerometers' white noise from the samples' second differences (blind to a motion
-  // slow against the sample rate; a fast vibration only adds, so they are upper bounds), VRW the
+  // gyros' and accelerometers' white noise from the samples' second differences and the
+  // periodogram's floor (white_from_differences: upper bounds, blind to a motion slow against the
+  // sample rate; the floor also to a vibration in less than half the band), VRW the
   // smaller of that and the velocity steps' random-walk part. Either model is then tested against
   // the scatter of the sub-window fits (chi-square, K - 1 dof, p < 0.01): beyond it the stated sigma
   // is inflated by the ratio and by the Student-t factor of those K - 1 dof.
   const SubwindowScatter sc = subwindow_scatter(fit, mid);
   if (!model) {
-    // A vibration near the sample rate inflates the second differences far above the sensor's white
-    // noise; the sub-windows bound it from above: the ARW whose predicted scatter matches the
+    // A vibration over more than half the band still inflates both measures above the sensor's
+    // white noise; the sub-windows bound it from above: the ARW whose predicted scatter matches the
     // observed one's one-sided 84 % upper confidence limit (s^2 (K - 1) / chi-square_0.1587(K - 1)).
     used.arw = white_from_differences(0);
     if (sc.K > 0) {
@@ -989,10 +1010,12 @@ AlignmentSolution AlignmentSolver::Impl::finish(long rows_read, long last_line) 
   std::string basis = model ? "noise model"
                             : fmt::format(
                                   "data: white noise measured on the record (ARW {:.3g} deg/sqrt(h) from the "
-                                  "samples' second differences, at most the sub-windows' 84 % bound; VRW {:.3g} "
-                                  "m/s/sqrt(h) {})",
+                                  "samples' second differences and the periodogram floor, at most the "
+                                  "sub-windows' 84 % bound; VRW {:.3g} m/s/sqrt(h) {})",
                                   used.arw / u::deg_per_sqrt_h, used.vrw * 60.0,
-                                  given.vrw > 0 ? "given" : "from the second differences and the velocity steps");
+                                  given.vrw > 0 ? "given"
+                                                : "from the second differences, the periodogram floor and the "
+                                                  "velocity steps");
   if (sc.K == 0) {
     if (!model)
       throw Error(fmt::format(
