@@ -298,6 +298,10 @@ set_tests_properties(cli.simulate_imu_errors_and_streaming PROPERTIES ENVIRONMEN
 # export, a .npy and a gzip file (tests/cli/check_characterise_imu.py).
 add_test(NAME cli.characterise_imu COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_characterise_imu.py)
 set_tests_properties(cli.characterise_imu PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
+# The default strapdown command on a swaying, vibrating, bumped base: within 3 sigma of the truth, its
+# sigma from the data at most 2x the filter's with the true noise model (tests/cli/check_default_strapdown.py).
+add_test(NAME cli.default_strapdown_motion COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_default_strapdown.py)
+set_tests_properties(cli.default_strapdown_motion PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 300)
 # The second hostile corpus. A log read from a pipe (bash's <(cat f)) loses no byte: the format is sniffed from the reader's own buffer.
 add_test(NAME cli.allan_from_pipe COMMAND bash -c
   "a=$(\"$MERIDIAN\" allan <(tail -n +2 ${CLI_DATA}/allan_nbs14_1000.csv) --no-header --sample-rate-hz 10 --json) && b=$(\"$MERIDIAN\" allan <(cat ${CLI_DATA}/allan_nbs14_1000.csv) --sample-rate-hz 10 --json) && c=$(\"$MERIDIAN\" allan <(gzip -c ${CLI_DATA}/allan_nbs14_1000.csv) --sample-rate-hz 10 --json) && grep -q '\"samples\": 1000,' <<<\"$a\" && grep -q '\"samples\": 1000,' <<<\"$b\" && grep -q '\"samples\": 1000,' <<<\"$c\" && grep -q 'gzip text' <<<\"$c\"")
