@@ -69,7 +69,7 @@ set_tests_properties(hostile.signal_cleanup PROPERTIES ENVIRONMENT "MERIDIAN=${M
 
 # A bounded run of every libFuzzer harness (3 s each) when the clang fuzz build exists
 # (./dev fuzz-build; ./dev test builds it when clang-14 is installed). Skipped, saying so, otherwise.
-foreach(h scenario text_table allan_input eop utc_epoch cli log_formats parallel_load calibration)
+foreach(h scenario text_table allan_input eop utc_epoch cli log_formats parallel_load calibration alignment)
   add_test(NAME fuzz.${h} COMMAND bash ${PROJECT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}/build/fuzz ${h} 3)
   set_tests_properties(fuzz.${h} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 endforeach()
