@@ -193,14 +193,13 @@ def solve(t_s: ArrayLike, rate_rad_s: ArrayLike, position: Optional[ArrayLike] =
     [gyro.noise] come from ``scenario`` (as ``meridian solve --scenario``) or from ``latitude_deg``
     plus ``schedule`` ("four-position", "two-position", "eight-position") or ``triads``.
     """
-    t = np.ascontiguousarray(t_s, dtype=np.float64)
-    r = np.ascontiguousarray(rate_rad_s, dtype=np.float64)
-    p = None if position is None else np.ascontiguousarray(position, dtype=np.float64)
-    a = None if table_angle_deg is None else np.ascontiguousarray(table_angle_deg, dtype=np.float64)
-    return _meridian._solve_arrays(t, r, p, a, _opt_scenario(scenario), latitude_deg, float(height_m), schedule,
-                                   None if triads is None else list(triads), table_mount, bool(carousel), bool(fit_drift),
-                                   bool(fit_g_sensitivity), bool(detect_disturbance), float(window_s),
-                                   float(threshold_sigma), bool(exclude_disturbed))
+    q = _request(scenario, latitude_deg, height_m, schedule=schedule, triads=triads, carousel=carousel,
+                 fit_drift=fit_drift, fit_g_sensitivity=fit_g_sensitivity, detect_disturbance=detect_disturbance,
+                 window_s=window_s, threshold_sigma=threshold_sigma, exclude_disturbed=exclude_disturbed)
+    if table_mount is not None:
+        q.settings.table_mount = table_mount
+    return _meridian._solve_single_axis_arrays(_f64(t_s), _f64(rate_rad_s), None if position is None else _f64(position),
+                                               None if table_angle_deg is None else _f64(table_angle_deg), q)
 
 
 def solve_strapdown(t_s: ArrayLike, gyro_rad_s: ArrayLike, accel_m_s2: ArrayLike, *,
@@ -220,15 +219,12 @@ def solve_strapdown(t_s: ArrayLike, gyro_rad_s: ArrayLike, accel_m_s2: ArrayLike
     ``imu_grade``) the sigma comes from the data (``sigma_basis`` says how, ``method_reason`` why
     the method). The result has the heading history (``heading_t_s``, ``heading_deg``,
     ``heading_forward_sigma_deg``, ``time_to_target_s``; docs/alignment.md)."""
-    t = np.ascontiguousarray(t_s, dtype=np.float64)
-    g = np.ascontiguousarray(gyro_rad_s, dtype=np.float64)
-    f = np.ascontiguousarray(accel_m_s2, dtype=np.float64)
-    return _meridian._solve_strapdown_arrays(t, g, f, _opt_scenario(scenario), latitude_deg, float(height_m), axes,
-                                             bool(compensate_tilt_rate), float(vrw_m_s_sqrt_h), float(gyro_bias_sigma_dph),
-                                             float(accel_bias_sigma_ug), bool(detect_disturbance), float(window_s),
-                                             float(threshold_sigma), bool(exclude_disturbed), method, float(arw_dpsh),
-                                             imu_grade or "", float(heading_interval_s),
-                                             None if target_sigma_arcsec is None else float(target_sigma_arcsec))
+    q = _request(scenario, latitude_deg, height_m, compensate_tilt_rate=compensate_tilt_rate,
+                 detect_disturbance=detect_disturbance, window_s=window_s, threshold_sigma=threshold_sigma,
+                 exclude_disturbed=exclude_disturbed, method=method, method_given=True, imu_grade=imu_grade or "",
+                 heading_interval_s=heading_interval_s, target_sigma_arcsec=target_sigma_arcsec)
+    _strapdown_settings(q, axes, arw_dpsh, vrw_m_s_sqrt_h, gyro_bias_sigma_dph, accel_bias_sigma_ug)
+    return _meridian._solve_strapdown_arrays(_f64(t_s), _f64(gyro_rad_s), _f64(accel_m_s2), q)
 
 
 def solve_file(path: Union[str, os.PathLike], *, scenario: Optional[ScenarioLike] = None,
@@ -248,14 +244,69 @@ def solve_file(path: Union[str, os.PathLike], *, scenario: Optional[ScenarioLike
     Defaults follow the CLI: time column ``time_s`` or ``t_s`` if present, gyro column
     ``rate_rad_s`` (single-axis) or ``dtheta_{x,y,z}_rad`` / ``dv_{x,y,z}_m_s`` (strapdown), units
     from the column-name suffix unless ``gyro_unit`` / ``accel_unit`` are given."""
-    return _meridian._solve_file(os.fspath(path), _opt_scenario(scenario), latitude_deg, float(height_m), schedule,
-                                 None if triads is None else list(triads), bool(strapdown), time_column, sample_rate_hz,
-                                 None if gyro_columns is None else list(gyro_columns), gyro_unit,
-                                 None if accel_columns is None else list(accel_columns), accel_unit, position_column,
-                                 table_angle_column, table_angle_unit, table_mount, bool(carousel), axes, bool(fit_drift),
-                                 bool(fit_g_sensitivity), bool(compensate_tilt_rate), float(vrw_m_s_sqrt_h),
-                                 float(gyro_bias_sigma_dph), float(accel_bias_sigma_ug), bool(detect_disturbance),
-                                 float(window_s), float(threshold_sigma), bool(exclude_disturbed), float(max_gap_factor))
+    q = _request(scenario, latitude_deg, height_m, schedule=schedule, triads=triads, carousel=carousel,
+                 fit_drift=fit_drift, fit_g_sensitivity=fit_g_sensitivity, compensate_tilt_rate=compensate_tilt_rate,
+                 detect_disturbance=detect_disturbance, window_s=window_s, threshold_sigma=threshold_sigma,
+                 exclude_disturbed=exclude_disturbed)
+    q.log = os.fspath(path)
+    st = q.settings
+    if strapdown:
+        st.strapdown = True
+    st.time_column = time_column
+    st.sample_rate_hz = sample_rate_hz
+    if gyro_columns is not None:
+        st.gyro_columns = list(gyro_columns)
+    st.gyro_unit = gyro_unit
+    if accel_columns is not None:
+        st.accel_columns = list(accel_columns)
+    st.accel_unit = accel_unit
+    # Settings at their defaults stay unset, so that a scenario's [log] values apply.
+    if position_column != "position":
+        st.position_column = position_column
+    st.table_angle_column = table_angle_column
+    if table_angle_unit != "deg":
+        st.table_angle_unit = table_angle_unit
+    if table_mount != "+N +E +D":
+        st.table_mount = table_mount
+    if max_gap_factor != 1.5:
+        st.max_gap_factor = float(max_gap_factor)
+    _strapdown_settings(q, axes, 0.0, vrw_m_s_sqrt_h, gyro_bias_sigma_dph, accel_bias_sigma_ug)
+    return _meridian._solve_request(q)
+
+
+def _f64(a: ArrayLike) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _request(scenario: Optional[ScenarioLike], latitude_deg: Optional[float], height_m: float, *,
+             triads: Optional[Sequence[str]] = None, schedule: Optional[str] = None, **fields: Any) -> Any:
+    """The library's SolveRequest (solve_request.hpp) from keyword arguments of the same names."""
+    q = _meridian.SolveRequest()
+    q.scenario = _opt_scenario(scenario)
+    q.latitude_deg = None if latitude_deg is None else float(latitude_deg)
+    q.height_m = float(height_m)
+    q.schedule = schedule or ""
+    if triads is not None:
+        q.triads = list(triads)
+    for name, value in fields.items():
+        setattr(q, name, value)
+    return q
+
+
+def _strapdown_settings(q: Any, axes: str, arw_dpsh: float, vrw_m_s_sqrt_h: float, gyro_bias_sigma_dph: float,
+                        accel_bias_sigma_ug: float) -> None:
+    """The strapdown noise settings, unset at their defaults (0) so that a scenario's [log] values apply."""
+    st = q.settings
+    if axes != "RFU":
+        st.axes = axes
+    if arw_dpsh != 0:
+        q.set_arw_dpsh(float(arw_dpsh))
+    if vrw_m_s_sqrt_h != 0:
+        st.vrw_m_s_sqrt_h = float(vrw_m_s_sqrt_h)
+    if gyro_bias_sigma_dph != 0:
+        st.gyro_bias_sigma_dph = float(gyro_bias_sigma_dph)
+    if accel_bias_sigma_ug != 0:
+        st.accel_bias_sigma_ug = float(accel_bias_sigma_ug)
 
 
 # --------------------------------------------------------------------------------------------------

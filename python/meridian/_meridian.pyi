@@ -76,9 +76,57 @@ def _budget(scenario: Scenario) -> dict[str, Any]: ...
 def _montecarlo(scenario: Scenario, trials: int, seed: int, threads: int, method: str, confidence: float) -> dict[str, Any]: ...
 def _design(scenario: Scenario, target_arcsec: float, estimator: str, families: Sequence[str], min_total_s: float,
             max_total_s: float) -> dict[str, Any]: ...
-def _solve_arrays(*args: Any) -> dict[str, Any]: ...
-def _solve_strapdown_arrays(*args: Any) -> dict[str, Any]: ...
-def _solve_file(*args: Any) -> dict[str, Any]: ...
+class LogSettings:
+    time_column: Optional[str]
+    time_unit: Optional[str]
+    sample_rate_hz: Optional[float]
+    format: Optional[str]
+    from_s: Optional[float]
+    to_s: Optional[float]
+    gyro_columns: list[str]
+    accel_columns: list[str]
+    gyro_unit: Optional[str]
+    accel_unit: Optional[str]
+    position_column: Optional[str]
+    table_angle_column: Optional[str]
+    table_angle_unit: Optional[str]
+    table_mount: Optional[str]
+    max_gap_factor: Optional[float]
+    window_s: Optional[float]
+    strapdown: Optional[bool]
+    axes: Optional[str]
+    vrw_m_s_sqrt_h: Optional[float]
+    gyro_bias_sigma_dph: Optional[float]
+    accel_bias_sigma_ug: Optional[float]
+    def __init__(self) -> None: ...
+class SolveRequest:
+    log: str
+    scenario: Optional[Scenario]
+    schedule: str
+    triads: list[str]
+    latitude_deg: Optional[float]
+    longitude_deg: Optional[float]
+    height_m: float
+    settings: LogSettings
+    carousel: bool
+    fit_drift: bool
+    fit_g_sensitivity: bool
+    compensate_tilt_rate: bool
+    detect_disturbance: bool
+    window_s: float
+    threshold_sigma: float
+    exclude_disturbed: bool
+    method: str
+    method_given: bool
+    imu_grade: str
+    target_sigma_arcsec: Optional[float]
+    heading_interval_s: float
+    def __init__(self) -> None: ...
+    def set_arw_dpsh(self, arw_dpsh: float) -> None: ...
+def _solve_request(request: SolveRequest) -> dict[str, Any]: ...
+def _solve_single_axis_arrays(t_s: Any, rate_rad_s: Any, position: Any, table_angle_deg: Any,
+                              request: SolveRequest) -> dict[str, Any]: ...
+def _solve_strapdown_arrays(t_s: Any, gyro_rad_s: Any, accel_m_s2: Any, request: SolveRequest) -> dict[str, Any]: ...
 def _simulate_imu_log(path: str, latitude_deg: float, heading_deg: float, pitch_deg: float, roll_deg: float,
                       duration_s: float, sample_rate_hz: float, arw_dpsh: float, axes: str, seed: int) -> None: ...
 def _eop(file: str, at: str, bulletin: str) -> dict[str, Any]: ...

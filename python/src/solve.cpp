@@ -27,38 +27,6 @@ namespace {
 namespace u = units;
 constexpr double as = units::arcsec;
 
-/// Site, schedule and noise for a solve: from a scenario, overridden by explicit values.
-struct Site {
-  double lat = 0, g = 0, earth_rate = u::earth_rate;
-  std::vector<Triad> triads;
-  std::optional<NoiseModel> noise;
-};
-
-Site make_site(const std::optional<Scenario>& sc, std::optional<double> latitude_deg, double height_m,
-               const std::optional<std::string>& schedule, const std::optional<std::vector<std::string>>& triads) {
-  Site s;
-  if (sc) {
-    s.lat = sc->site.latitude_used_rad;
-    s.g = sc->site.gravity_m_s2;
-    s.earth_rate = sc->earth.rate_rad_s;
-    s.triads = sc->schedule.positions;
-    if (!sc->noise.empty()) s.noise = sc->noise;
-  }
-  if (!sc && !latitude_deg) throw Error("give the site latitude (latitude_deg) or a scenario");
-  if (latitude_deg) {
-    s.lat = *latitude_deg * u::deg;
-    s.g = normal_gravity(s.lat, height_m);
-  }
-  if (!(std::abs(s.lat) < kMaxLatitudeDeg * u::deg))
-    throw Error(fmt::format("latitude_deg {}: |latitude| must be < {}", s.lat / u::deg, kMaxLatitudeDeg));
-  if (schedule) s.triads = schedule_preset_triads(*schedule);
-  if (triads) {
-    s.triads.clear();
-    for (const auto& t : *triads) s.triads.push_back(parse_triad(t));
-  }
-  return s;
-}
-
 py::dict solution_dict(const AzimuthSolution& s) {
   py::dict d;
   auto o = [](const std::optional<double>& v, double scale) {
@@ -123,171 +91,11 @@ py::dict solution_dict(const AzimuthSolution& s) {
   return d;
 }
 
-SingleAxisConfig single_axis_config(const Site& site, bool fit_drift, bool fit_g, bool detect, double window_s,
-                                    double threshold, bool exclude) {
-  SingleAxisConfig c;
-  c.latitude_rad = site.lat;
-  c.earth_rate_rad_s = site.earth_rate;
-  c.gravity_m_s2 = site.g;
-  c.triads = site.triads;
-  c.fit_drift = fit_drift;
-  c.fit_g_sensitivity = fit_g;
-  c.noise_model = site.noise;
-  c.detect_disturbance = detect;
-  c.window_s = window_s;
-  c.threshold_sigma = threshold;
-  c.exclude_disturbed = exclude;
-  return c;
-}
-
-/// Mid-interval times -> each sample's interval (the spacing to its neighbour).
-double interval_at(const double* t, py::ssize_t n, py::ssize_t i) {
-  if (n < 2) return 1.0;
-  return i + 1 < n ? t[i + 1] - t[i] : t[i] - t[i - 1];
-}
-
-void check_times(const double* t, py::ssize_t n) {
-  for (py::ssize_t i = 0; i < n; ++i) {
-    if (!std::isfinite(t[i])) throw Error("t_s[" + std::to_string(i) + "] is not finite");
-    if (i > 0 && !(t[i] > t[i - 1]))
-      throw Error("t_s must increase strictly (t_s[" + std::to_string(i) + "] = " + std::to_string(t[i]) + ")");
-  }
-}
-
-py::dict solve_arrays(const DoubleArray& t_s, const DoubleArray& rate_rad_s, std::optional<DoubleArray> position,
-                      std::optional<DoubleArray> table_angle_deg, std::optional<Scenario> scenario,
-                      std::optional<double> latitude_deg, double height_m, std::optional<std::string> schedule,
-                      std::optional<std::vector<std::string>> triads, std::optional<std::string> table_mount,
-                      bool carousel, bool fit_drift, bool fit_g, bool detect, double window_s, double threshold,
-                      bool exclude) {
-  // forcecast views flatten nothing, but a 2-D array's buffer would be read as one long channel.
-  auto one_dim = [](const DoubleArray& a, const char* keyword) {
-    if (a.ndim() != 1) {
-      std::string shape;
-      for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
-      throw Error(fmt::format("{}: expected a 1-D array (one value per sample), got shape ({})", keyword, shape));
-    }
-  };
-  one_dim(t_s, "t_s");
-  one_dim(rate_rad_s, "rate_rad_s");
-  if (position) one_dim(*position, "position");
-  if (table_angle_deg) one_dim(*table_angle_deg, "table_angle_deg");
-  const py::ssize_t n = t_s.shape(0);
-  if (rate_rad_s.shape(0) != n) throw Error("rate_rad_s must have as many samples as t_s");
-  if (position && position->shape(0) != n) throw Error("position must have as many samples as t_s");
-  if (table_angle_deg && table_angle_deg->shape(0) != n)
-    throw Error("table_angle_deg must have as many samples as t_s");
-  if (!position && !table_angle_deg) throw Error("give position (1-based index per sample) or table_angle_deg");
-  const Site site = make_site(scenario, latitude_deg, height_m, schedule, triads);
-  SingleAxisConfig c = single_axis_config(site, fit_drift, fit_g, detect, window_s, threshold, exclude);
-  if (table_angle_deg) {
-    c.table_mount = parse_triad(table_mount.value_or("+N +E +D"));
-    c.carousel = carousel;
-  } else if (c.triads.empty()) {
-    throw Error(
-        "give the schedule: schedule='four-position'|'two-position'|'eight-position', triads=[...] or a scenario");
-  }
-  const double* t = t_s.data();
-  const double* w = rate_rad_s.data();
-  const double* p = position ? position->data() : nullptr;
-  const double* a = table_angle_deg ? table_angle_deg->data() : nullptr;
-  check_times(t, n);
-  AzimuthSolution sol;
-  {
-    py::gil_scoped_release release;
-    SingleAxisSolver solver(c, "<arrays>");
-    LogSample s;
-    for (py::ssize_t i = 0; i < n; ++i) {
-      s.t_s = s.t_mid_s = t[i];
-      s.dt_s = interval_at(t, n, i);
-      s.gyro_rad_s = {w[i], 0, 0};
-      if (p) s.position = p[i];
-      if (a) s.table_angle_rad = a[i] * u::deg;
-      s.line = static_cast<long>(i + 1);
-      solver.add(s);
-    }
-    sol = solver.finish(static_cast<long>(n), static_cast<long>(n));
-  }
-  return solution_dict(sol);
-}
-
-using Matrix3 = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-// The strapdown noise and detection settings that the file and array paths share (unset at 0, so
-// that a scenario's [log] values apply).
-void set_noise_and_detection(SolveRequest& q, double vrw, double gbs, double abs_, bool tilt_rate, bool detect,
-                             double window_s, double threshold, bool exclude) {
-  LogSettings& s = q.settings;
-  if (vrw != 0) s.vrw_m_s_sqrt_h = vrw;
-  if (gbs != 0) s.gyro_bias_sigma_dph = gbs;
-  if (abs_ != 0) s.accel_bias_sigma_ug = abs_;
-  q.compensate_tilt_rate = tilt_rate;
-  q.detect_disturbance = detect;
-  q.window_s = window_s;
-  q.threshold_sigma = threshold;
-  q.exclude_disturbed = exclude;
-}
-
-// Arrays go through the library's one entry point (solve_request.hpp) as a file would: an
-// in-memory column source (io/column_source.hpp open_arrays) read by the same LogReader, checks and
-// solvers, every strapdown method included.
-py::dict solve_strapdown_arrays(const DoubleArray& t_s, const Matrix3& gyro, const Matrix3& accel,
-                                std::optional<Scenario> scenario, std::optional<double> latitude_deg, double height_m,
-                                const std::string& axes, bool tilt_rate, double vrw, double gbs, double abs_,
-                                bool detect, double window_s, double threshold, bool exclude, const std::string& method,
-                                double arw_dpsh, const std::string& imu_grade, double heading_interval_s,
-                                std::optional<double> target_sigma_arcsec) {
-  const py::ssize_t n = t_s.shape(0);
-  if (gyro.ndim() != 2 || gyro.shape(0) != n || gyro.shape(1) != 3)
-    throw Error("gyro_rad_s must have shape (len(t_s), 3)");
-  if (accel.ndim() != 2 || accel.shape(0) != n || accel.shape(1) != 3)
-    throw Error("accel_m_s2 must have shape (len(t_s), 3)");
-  // Column-major copies for the source: six columns beside the time (the arrays are row-major).
-  std::vector<std::vector<double>> cols(6, std::vector<double>(static_cast<std::size_t>(n)));
-  const double* g = gyro.data();
-  const double* f = accel.data();
-  for (py::ssize_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) {
-      cols[k][static_cast<std::size_t>(i)] = g[3 * i + k];
-      cols[3 + k][static_cast<std::size_t>(i)] = f[3 * i + k];
-    }
-  const double* t = t_s.data();
-  SolveRequest q;
-  q.log = "<arrays>";
-  q.source = [&]() {
-    std::vector<std::span<const double>> data{std::span<const double>(t, static_cast<std::size_t>(n))};
-    for (const auto& c : cols) data.emplace_back(c);
-    return open_arrays("<arrays>", {"time_s", "gx", "gy", "gz", "ax", "ay", "az"}, std::move(data));
-  };
-  q.scenario_data = std::move(scenario);
-  q.latitude_deg = latitude_deg;
-  q.height_m = height_m;
-  LogSettings& s = q.settings;
-  s.strapdown = true;
-  s.time_column = "time_s";
-  s.gyro_columns = {"gx", "gy", "gz"};
-  s.accel_columns = {"ax", "ay", "az"};
-  s.gyro_unit = "rad/s";
-  s.accel_unit = "m/s^2";
-  if (axes != "RFU") s.axes = axes;
-  set_noise_and_detection(q, vrw, gbs, abs_, tilt_rate, detect, window_s, threshold, exclude);
-  if (arw_dpsh != 0) {
-    q.gyro_noise = white_gauss_markov_rrw_model(arw_dpsh * u::deg_per_sqrt_h, 0, 0, 0);
-    q.gyro_noise_source = "arguments";
-  }
-  q.method = method;
-  q.method_given = true;
-  q.imu_grade = imu_grade;
-  q.heading_interval_s = heading_interval_s;
-  q.target_sigma_arcsec = target_sigma_arcsec;
-  SolveOutcome out;
-  {
-    py::gil_scoped_release release;
-    out = solve_log(q);
-  }
+// The solution and, for strapdown, the heading history.
+py::dict outcome_dict(const SolveOutcome& out) {
   py::dict d = solution_dict(out.solution);
-  d["method_reason"] = out.solution.method_reason;
-  d["sigma_basis"] = out.solution.sigma_basis;
+  if (!out.solution.method_reason.empty() || out.heading) d["method_reason"] = out.solution.method_reason;
+  if (!out.solution.sigma_basis.empty() || out.heading) d["sigma_basis"] = out.solution.sigma_basis;
   if (out.heading) {
     const HeadingHistory& h = *out.heading;
     auto deg = [](const std::vector<double>& v) {
@@ -305,76 +113,162 @@ py::dict solve_strapdown_arrays(const DoubleArray& t_s, const Matrix3& gyro, con
   return d;
 }
 
-/// A log file through the library's one entry point (solve_request.hpp), as `meridian solve`.
-py::dict solve_file(const std::string& path, std::optional<Scenario> scenario, std::optional<double> latitude_deg,
-                    double height_m, std::optional<std::string> schedule,
-                    std::optional<std::vector<std::string>> triads, bool strapdown,
-                    std::optional<std::string> time_column, std::optional<double> sample_rate_hz,
-                    std::optional<std::vector<std::string>> gyro_columns, std::optional<std::string> gyro_unit,
-                    std::optional<std::vector<std::string>> accel_columns, std::optional<std::string> accel_unit,
-                    const std::string& position_column, std::optional<std::string> table_angle_column,
-                    const std::string& table_angle_unit, const std::string& table_mount, bool carousel,
-                    const std::string& axes, bool fit_drift, bool fit_g, bool tilt_rate, double vrw, double gbs,
-                    double abs_, bool detect, double window_s, double threshold, bool exclude, double max_gap_factor) {
-  SolveRequest q;
-  q.log = path;
-  q.scenario_data = std::move(scenario);
-  q.latitude_deg = latitude_deg;
-  q.height_m = height_m;
-  q.schedule = schedule.value_or("");
-  if (triads) q.triads = *triads;
-  LogSettings& s = q.settings;
-  if (strapdown) s.strapdown = true;
-  s.time_column = time_column;
-  s.sample_rate_hz = sample_rate_hz;
-  if (gyro_columns) s.gyro_columns = *gyro_columns;
-  s.gyro_unit = gyro_unit;
-  if (accel_columns) s.accel_columns = *accel_columns;
-  s.accel_unit = accel_unit;
-  // Settings at their defaults stay unset, so that a scenario's [log] values apply.
-  auto set = [](auto& field, const auto& value, const auto& default_value) {
-    if (value != default_value) field = value;
-  };
-  set(s.position_column, position_column, "position");
-  s.table_angle_column = table_angle_column;
-  set(s.table_angle_unit, table_angle_unit, "deg");
-  set(s.table_mount, table_mount, "+N +E +D");
-  set(s.axes, axes, "RFU");
-  set(s.max_gap_factor, max_gap_factor, 1.5);
-  set_noise_and_detection(q, vrw, gbs, abs_, tilt_rate, detect, window_s, threshold, exclude);
-  q.carousel = carousel;
-  q.fit_drift = fit_drift;
-  q.fit_g_sensitivity = fit_g;
-  SolveOutcome out;
-  {
-    py::gil_scoped_release release;
-    out = solve_log(q);
+SolveOutcome solve_released(const SolveRequest& q) {
+  py::gil_scoped_release release;
+  return solve_log(q);
+}
+
+using Matrix = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+std::string shape_of(const Matrix& a) {
+  std::string shape;
+  for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
+  return "(" + shape + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// Arrays go through the library's one entry point (solve_request.hpp) as a file would: an
+// in-memory column source (io/column_source.hpp open_arrays) read by the same LogReader, checks and
+// solvers. `channels` are (keyword, array, width): a width-1 array is one column, a width-3 array
+// (N, 3) three; the request's settings name the columns.
+struct Channel {
+  const char* keyword;
+  std::optional<Matrix> data;
+  int width;
+  std::vector<std::string> names;
+};
+
+py::dict solve_columns(const Matrix& t_s, std::vector<Channel> channels, SolveRequest q) {
+  if (t_s.ndim() != 1)
+    throw Error::about("t_s", "t_s: expected a 1-D array of sample times, got shape " + shape_of(t_s));
+  const auto n = static_cast<std::size_t>(t_s.shape(0));
+  std::vector<std::string> names{"time_s"};
+  std::vector<std::vector<double>> cols;
+  for (const Channel& c : channels) {
+    if (!c.data) continue;
+    const Matrix& a = *c.data;
+    std::string wrong;
+    if (c.width == 1 && a.ndim() != 1)
+      wrong = fmt::format("expected a 1-D array (one value per sample), got shape {}", shape_of(a));
+    else if (c.width == 1 && std::size_t(a.shape(0)) != n)
+      wrong = fmt::format("expected as many values as t_s ({}), got {}", n, a.shape(0));
+    else if (c.width > 1 && (a.ndim() != 2 || std::size_t(a.shape(0)) != n || a.shape(1) != c.width))
+      wrong = fmt::format("expected shape ({}, {}): one row per sample of t_s, got {}", n, c.width, shape_of(a));
+    if (!wrong.empty()) throw Error::about(c.keyword, std::string(c.keyword) + ": " + wrong);
+    const double* v = a.data();
+    for (int k = 0; k < c.width; ++k) {  // column-major copies (the arrays are row-major)
+      std::vector<double> col(n);
+      for (std::size_t i = 0; i < n; ++i) col[i] = v[c.width * i + k];
+      cols.push_back(std::move(col));
+      names.push_back(c.names[k]);
+    }
   }
-  return solution_dict(out.solution);
+  const double* t = t_s.data();
+  q.log = "<arrays>";
+  q.source = [&]() {
+    std::vector<std::span<const double>> data{std::span<const double>(t, n)};
+    for (const auto& c : cols) data.emplace_back(c);
+    return open_arrays("<arrays>", names, std::move(data));
+  };
+  q.settings.time_column = "time_s";
+  return outcome_dict(solve_released(q));
 }
 
 }  // namespace
 
 void bind_solve(py::module_& m) {
-  m.def("_solve_arrays", &solve_arrays, py::arg("t_s"), py::arg("rate_rad_s"), py::arg("position"),
-        py::arg("table_angle_deg"), py::arg("scenario"), py::arg("latitude_deg"), py::arg("height_m"),
-        py::arg("schedule"), py::arg("triads"), py::arg("table_mount"), py::arg("carousel"), py::arg("fit_drift"),
-        py::arg("fit_g_sensitivity"), py::arg("detect_disturbance"), py::arg("window_s"), py::arg("threshold_sigma"),
-        py::arg("exclude_disturbed"));
-  m.def("_solve_strapdown_arrays", &solve_strapdown_arrays, py::arg("t_s"), py::arg("gyro_rad_s"),
-        py::arg("accel_m_s2"), py::arg("scenario"), py::arg("latitude_deg"), py::arg("height_m"), py::arg("axes"),
-        py::arg("compensate_tilt_rate"), py::arg("vrw_m_s_sqrt_h"), py::arg("gyro_bias_sigma_dph"),
-        py::arg("accel_bias_sigma_ug"), py::arg("detect_disturbance"), py::arg("window_s"), py::arg("threshold_sigma"),
-        py::arg("exclude_disturbed"), py::arg("method"), py::arg("arw_dpsh"), py::arg("imu_grade"),
-        py::arg("heading_interval_s"), py::arg("target_sigma_arcsec"));
-  m.def("_solve_file", &solve_file, py::arg("path"), py::arg("scenario"), py::arg("latitude_deg"), py::arg("height_m"),
-        py::arg("schedule"), py::arg("triads"), py::arg("strapdown"), py::arg("time_column"), py::arg("sample_rate_hz"),
-        py::arg("gyro_columns"), py::arg("gyro_unit"), py::arg("accel_columns"), py::arg("accel_unit"),
-        py::arg("position_column"), py::arg("table_angle_column"), py::arg("table_angle_unit"), py::arg("table_mount"),
-        py::arg("carousel"), py::arg("axes"), py::arg("fit_drift"), py::arg("fit_g_sensitivity"),
-        py::arg("compensate_tilt_rate"), py::arg("vrw_m_s_sqrt_h"), py::arg("gyro_bias_sigma_dph"),
-        py::arg("accel_bias_sigma_ug"), py::arg("detect_disturbance"), py::arg("window_s"), py::arg("threshold_sigma"),
-        py::arg("exclude_disturbed"), py::arg("max_gap_factor"));
+  // The library's request (solve_request.hpp), field for field: python/meridian/_api.py maps the
+  // keyword arguments onto it, so that Python and `meridian solve` read a log the same way.
+  py::class_<LogSettings>(m, "LogSettings")
+      .def(py::init<>())
+      .def_readwrite("time_column", &LogSettings::time_column)
+      .def_readwrite("time_unit", &LogSettings::time_unit)
+      .def_readwrite("sample_rate_hz", &LogSettings::sample_rate_hz)
+      .def_readwrite("format", &LogSettings::format)
+      .def_readwrite("from_s", &LogSettings::from_s)
+      .def_readwrite("to_s", &LogSettings::to_s)
+      .def_readwrite("gyro_columns", &LogSettings::gyro_columns)
+      .def_readwrite("accel_columns", &LogSettings::accel_columns)
+      .def_readwrite("gyro_unit", &LogSettings::gyro_unit)
+      .def_readwrite("accel_unit", &LogSettings::accel_unit)
+      .def_readwrite("position_column", &LogSettings::position_column)
+      .def_readwrite("table_angle_column", &LogSettings::table_angle_column)
+      .def_readwrite("table_angle_unit", &LogSettings::table_angle_unit)
+      .def_readwrite("table_mount", &LogSettings::table_mount)
+      .def_readwrite("max_gap_factor", &LogSettings::max_gap_factor)
+      .def_readwrite("window_s", &LogSettings::window_s)
+      .def_readwrite("strapdown", &LogSettings::strapdown)
+      .def_readwrite("axes", &LogSettings::axes)
+      .def_readwrite("vrw_m_s_sqrt_h", &LogSettings::vrw_m_s_sqrt_h)
+      .def_readwrite("gyro_bias_sigma_dph", &LogSettings::gyro_bias_sigma_dph)
+      .def_readwrite("accel_bias_sigma_ug", &LogSettings::accel_bias_sigma_ug);
+  py::class_<SolveRequest>(m, "SolveRequest")
+      .def(py::init<>())
+      .def_readwrite("log", &SolveRequest::log)
+      .def_readwrite("scenario", &SolveRequest::scenario_data)
+      .def_readwrite("schedule", &SolveRequest::schedule)
+      .def_readwrite("triads", &SolveRequest::triads)
+      .def_readwrite("latitude_deg", &SolveRequest::latitude_deg)
+      .def_readwrite("longitude_deg", &SolveRequest::longitude_deg)
+      .def_readwrite("height_m", &SolveRequest::height_m)
+      .def_readwrite("settings", &SolveRequest::settings)
+      .def_readwrite("carousel", &SolveRequest::carousel)
+      .def_readwrite("fit_drift", &SolveRequest::fit_drift)
+      .def_readwrite("fit_g_sensitivity", &SolveRequest::fit_g_sensitivity)
+      .def_readwrite("compensate_tilt_rate", &SolveRequest::compensate_tilt_rate)
+      .def_readwrite("detect_disturbance", &SolveRequest::detect_disturbance)
+      .def_readwrite("window_s", &SolveRequest::window_s)
+      .def_readwrite("threshold_sigma", &SolveRequest::threshold_sigma)
+      .def_readwrite("exclude_disturbed", &SolveRequest::exclude_disturbed)
+      .def_readwrite("method", &SolveRequest::method)
+      .def_readwrite("method_given", &SolveRequest::method_given)
+      .def_readwrite("imu_grade", &SolveRequest::imu_grade)
+      .def_readwrite("target_sigma_arcsec", &SolveRequest::target_sigma_arcsec)
+      .def_readwrite("heading_interval_s", &SolveRequest::heading_interval_s)
+      .def(
+          "set_arw_dpsh",
+          [](SolveRequest& q, double arw_dpsh) {
+            q.gyro_noise = white_gauss_markov_rrw_model(arw_dpsh * u::deg_per_sqrt_h, 0, 0, 0);
+            q.gyro_noise_source = "arguments";
+          },
+          py::arg("arw_dpsh"), "A white gyro noise model (angle random walk, deg/sqrt(h)) as the request's noise.");
+  m.def(
+      "_solve_request", [](const SolveRequest& q) { return outcome_dict(solve_released(q)); }, py::arg("request"));
+  m.def(
+      "_solve_single_axis_arrays",
+      [](const Matrix& t_s, const Matrix& rate, std::optional<Matrix> position, std::optional<Matrix> table_angle_deg,
+         SolveRequest q) {
+        if (!position && !table_angle_deg)
+          throw Error::about("position", "give position (1-based index per sample) or table_angle_deg");
+        LogSettings& s = q.settings;
+        s.gyro_columns = {"rate_rad_s"};
+        s.gyro_unit = "rad/s";
+        if (table_angle_deg) {
+          s.table_angle_column = "table_angle_deg";
+          s.table_angle_unit = "deg";
+        } else {
+          s.position_column = "position";
+        }
+        return solve_columns(t_s,
+                             {{"rate_rad_s", rate, 1, {"rate_rad_s"}},
+                              {"position", std::move(position), 1, {"position"}},
+                              {"table_angle_deg", std::move(table_angle_deg), 1, {"table_angle_deg"}}},
+                             std::move(q));
+      },
+      py::arg("t_s"), py::arg("rate_rad_s"), py::arg("position"), py::arg("table_angle_deg"), py::arg("request"));
+  m.def(
+      "_solve_strapdown_arrays",
+      [](const Matrix& t_s, const Matrix& gyro, const Matrix& accel, SolveRequest q) {
+        LogSettings& s = q.settings;
+        s.strapdown = true;
+        s.gyro_columns = {"gx", "gy", "gz"};
+        s.accel_columns = {"ax", "ay", "az"};
+        s.gyro_unit = "rad/s";
+        s.accel_unit = "m/s^2";
+        return solve_columns(
+            t_s, {{"gyro_rad_s", gyro, 3, {"gx", "gy", "gz"}}, {"accel_m_s2", accel, 3, {"ax", "ay", "az"}}},
+            std::move(q));
+      },
+      py::arg("t_s"), py::arg("gyro_rad_s"), py::arg("accel_m_s2"), py::arg("request"));
   m.def(
       "_simulate_imu_log",
       [](const std::string& path, double lat_deg, double heading_deg, double pitch_deg, double roll_deg,
