@@ -11,6 +11,13 @@ sliced, as allantools does. The frequency-to-phase step is allantools' frequency
 (trim_data, the nanmean removed, cumsum times 1/rate, np.insert of the leading 0), inside the timing.
 
     PYTHONPATH=build/release/python /usr/bin/python3 bench/python_allan.py [N]    # default 10**6
+    PYTHONPATH=build/release/python /usr/bin/python3 bench/python_allan.py --all-tau [N]   # default 10**5
+
+--all-tau: every function with taus="all" (every integer m its estimator allows, as allantools).
+Meridian is timed on the whole set; the NumPy side, one Python-level pass per tau and O(N) each,
+on a systematic sample of 200 of those taus (every k-th, spread over the whole range), its time
+scaled by len(all) / len(sample): the sum over all taus estimated from an evenly spread sample
+(the NumPy cost per tau varies smoothly with m). The deviations are compared on the sample.
 
 Prints one line per function: N, taus, Meridian s, NumPy s, ratio, and the largest relative
 difference of the deviations (the numbers must agree).
@@ -157,7 +164,35 @@ def np_htotdev(x, m, r):
     return math.sqrt(tot / (n - 3 * m + 1))
 
 
+def main_all_tau(n):
+    rng = np.random.default_rng(1)
+    y = rng.standard_normal(n)
+    rate = 1.0
+    P = per_factor
+    cases = [("adev", P(np_adev)), ("oadev", P(np_oadev)), ("mdev", P(np_mdev)), ("tdev", P(np_tdev)),
+             ("hdev", P(np_hdev)), ("ohdev", P(np_ohdev)), ("totdev", np_totdev), ("tierms", P(np_tierms))]
+    print(f"{'function':9s} {'N':>8s} {'taus':>6s} {'meridian_s':>11s} {'numpy_s(est)':>12s} {'ratio':>7s} "
+          f"{'max_rel_diff':>12s}")
+    for name, ref in cases:
+        fn = getattr(at, name)
+        t_m, (t, d, _, _) = best(lambda: fn(y, rate=rate, data_type="freq", taus="all"), 3)
+        k = max(1, len(t) // 200)
+        pick = np.arange(0, len(t), k)
+
+        def numpy_run():
+            x = np_frequency2phase(y, rate)
+            return ref(x, [int(round(t[i] * rate)) for i in pick], rate)
+
+        t_s, dn = best(numpy_run, 1)
+        t_n = t_s * len(t) / len(pick)
+        diff = float(np.max(np.abs(np.array(dn) / d[pick] - 1)))
+        print(f"{name:9s} {y.size:8d} {len(t):6d} {t_m:11.3f} {t_n:12.2f} {t_n / t_m:7.1f} {diff:12.1e}", flush=True)
+
+
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--all-tau":
+        main_all_tau(int(float(sys.argv[2])) if len(sys.argv) > 2 else 10 ** 5)
+        return
     n_big = int(sys.argv[1]) if len(sys.argv) > 1 else 10 ** 6
     rng = np.random.default_rng(1)
     y_big = rng.standard_normal(n_big)

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <exception>
+#include <thread>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -801,8 +803,10 @@ std::vector<double> multi_factor_variances(Estimator e, std::span<const double> 
     default:
       break;
   }
-  std::vector<double> weights;
-  for (std::size_t k = 0; k < ms.size(); ++k) {
+  // Each factor is independent of the others: with many (taus "all") the factors are shared
+  // among threads, interleaved so that small and large m balance; every out[k] is computed by the
+  // same code whichever thread runs it, so the result does not depend on the thread count.
+  auto one = [&](std::size_t k, std::vector<double>& weights) {
     const std::size_t m = ms[k];
     const double md = static_cast<double>(m);
     switch (e) {
@@ -852,7 +856,26 @@ std::vector<double> multi_factor_variances(Estimator e, std::span<const double> 
       default:
         break;
     }
-  }
+  };
+  std::size_t work = 0;  // terms summed, about n per factor
+  for (std::size_t m : ms) work += n - std::min(n, m);
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads = ms.size() >= 64 && work >= (std::size_t(1) << 24) ? std::min<std::size_t>(hw, 8) : 1;
+  std::vector<std::exception_ptr> failed(threads);
+  auto run = [&](std::size_t t) {
+    try {
+      std::vector<double> weights;
+      for (std::size_t k = t; k < ms.size(); k += threads) one(k, weights);
+    } catch (...) {
+      failed[t] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(run, t);
+  run(0);
+  for (auto& th : pool) th.join();
+  for (const auto& f : failed)
+    if (f) std::rethrow_exception(f);
   return out;
 }
 
