@@ -58,7 +58,7 @@ meridian_module(sim DEPENDS core io model
 target_link_libraries(meridian_sim PRIVATE fmt::fmt)
 # estimate: the report's estimator and the exact variance of a linear estimator.
 meridian_module(estimate DEPENDS core model
-  SOURCES estimate/estimate.cpp estimate/least_squares.cpp)
+  SOURCES estimate/estimate.cpp estimate/least_squares.cpp estimate/single_axis_model.cpp)
 target_link_libraries(meridian_estimate PRIVATE fmt::fmt)
 # allan: NIST SP 1065 stability estimators, confidence intervals, IEEE 952 gyro fit.
 meridian_module(allan DEPENDS core io

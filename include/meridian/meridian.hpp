@@ -38,6 +38,8 @@
 #include "meridian/sim/stochastic_noise.hpp"
 // estimate
 #include "meridian/estimate/estimate.hpp"
+#include "meridian/estimate/least_squares.hpp"
+#include "meridian/estimate/single_axis_model.hpp"
 #include "meridian/design/noise_budget.hpp"
 // allan
 #include "meridian/allan/allan.hpp"

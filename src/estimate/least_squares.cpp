@@ -14,67 +14,39 @@ namespace meridian::inline estimate {
 
 namespace {
 
-// sin(d/2)/(d/2): the bin average of a sinusoid over a table-angle bin of width d (1 for d = 0).
-double bin_attenuation(double bin_width_rad) {
-  if (bin_width_rad <= 0) return 1.0;
-  const double half = 0.5 * bin_width_rad;
-  return std::sin(half) / half;
-}
-
-// (F)^-1 for the Fisher matrix F: the closed 2 x 2 inverse for (A, B), LU otherwise.
+// (F)^-1 for the Fisher matrix F: the closed 2 x 2 inverse for (A, B) (symmetric as it stands),
+// otherwise from F's LDLT, symmetrised (a covariance).
 Eigen::MatrixXd small_inverse(const Eigen::MatrixXd& F) {
   if (F.rows() == 2) return Eigen::Matrix2d(F).inverse();
-  return F.inverse();
+  const Eigen::MatrixXd X = F.ldlt().solve(Eigen::MatrixXd::Identity(F.rows(), F.cols()));
+  return 0.5 * (X + X.transpose());
+}
+
+// The one GLS (least_squares.hpp): with the factored covariance S, S^-1 H and the inverse Fisher
+// information (H' S^-1 H)^-1; the gain is their product.
+struct Gls {
+  Eigen::MatrixXd SiH, cov;
+};
+Gls gls(const Eigen::MatrixXd& H, const Eigen::LDLT<Eigen::MatrixXd>& S) {
+  Gls g;
+  g.SiH = S.solve(H);
+  g.cov = small_inverse(H.transpose() * g.SiH);  // inverse Fisher information on theta
+  return g;
 }
 
 }  // namespace
 
-int azimuth_model_size(const AzimuthModelOptions& o) {
-  return 2 + (o.fit_drift ? 1 : 0) + (o.fit_g_sensitivity ? 2 : 0);
-}
-
-std::vector<std::string> azimuth_model_names(const AzimuthModelOptions& o) {
-  std::vector<std::string> v{"azimuth_rad", "bias_rad_s"};
-  if (o.fit_drift) v.push_back("drift_rad_s2");
-  if (o.fit_g_sensitivity) {
-    v.push_back("k_sra");
-    v.push_back("k_ira");
-  }
-  return v;
-}
-
 Eigen::MatrixXd azimuth_design_matrix(std::span<const Triad> triads, double L, double W, double A,
                                       const AzimuthModelOptions& o, std::span<const double> t_mid_s) {
-  const std::size_t n = triads.size();
-  if (o.fit_drift && t_mid_s.size() != n)
-    throw Error(
-        fmt::format("azimuth_design_matrix: {} dwells but {} mean times for the drift column", n, t_mid_s.size()));
-  const Vec3 w_n(W * std::cos(L), 0.0, -W * std::sin(L));                // w_ie_n, polar motion neglected
-  const Vec3 dw_p(-std::sin(A) * w_n.x(), -std::cos(A) * w_n.x(), 0.0);  // d/dA of R3(A) w_ie_n (Eq. 4)
-  const double sinc = bin_attenuation(o.bin_width_rad);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), azimuth_model_size(o));
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto r = static_cast<Eigen::Index>(k);
-    H(r, 0) = sinc * triads[k].ira.dot(dw_p);
-    H(r, 1) = 1.0;
-    int c = 2;
-    if (o.fit_drift) H(r, c++) = t_mid_s[k] - o.t_ref_s;
-    if (o.fit_g_sensitivity) {
-      H(r, c++) = -o.gravity_m_s2 * triads[k].ira.z();  // k_SRA f_IRA, f_p = (0, 0, -g)  (Eq. 1)
-      H(r, c++) = o.gravity_m_s2 * triads[k].sra.z();   // -k_IRA f_SRA
-    }
-  }
-  return H;
+  return SingleAxisModel(L, W, o).design_matrix(triads, A, t_mid_s);
 }
 
 Eigen::VectorXd azimuth_model_means(std::span<const Triad> triads, double L, double W, double A, double bin_width_rad) {
-  const double sinc = bin_attenuation(bin_width_rad);
-  const double h = W * std::cos(L), v = -W * std::sin(L);
+  AzimuthModelOptions o;
+  o.bin_width_rad = bin_width_rad;
+  const SingleAxisModel model(L, W, o);
   Eigen::VectorXd m(static_cast<Eigen::Index>(triads.size()));
-  for (std::size_t k = 0; k < triads.size(); ++k) {
-    const Vec3& a = triads[k].ira;
-    m(static_cast<Eigen::Index>(k)) = sinc * h * (a.x() * std::cos(A) - a.y() * std::sin(A)) + v * a.z();  // Eqs. 1, 4
-  }
+  for (std::size_t k = 0; k < triads.size(); ++k) m(static_cast<Eigen::Index>(k)) = model.mean_rate_rad_s(triads[k], A);
   return m;
 }
 
@@ -92,13 +64,12 @@ Eigen::MatrixXd ols_gain(const Eigen::MatrixXd& H) {
 }
 
 Eigen::MatrixXd cramer_rao_bound(const Eigen::MatrixXd& H, const Eigen::MatrixXd& S) {
-  const Eigen::MatrixXd SiH = Eigen::LDLT<Eigen::MatrixXd>(S).solve(H);
-  return small_inverse(H.transpose() * SiH);  // inverse Fisher information on theta
+  return gls(H, Eigen::LDLT<Eigen::MatrixXd>(S)).cov;
 }
 
 Eigen::MatrixXd gls_gain(const Eigen::MatrixXd& H, const Eigen::MatrixXd& S) {
-  const Eigen::MatrixXd SiH = Eigen::LDLT<Eigen::MatrixXd>(S).solve(H);
-  return small_inverse(H.transpose() * SiH) * SiH.transpose();
+  const Gls g = gls(H, Eigen::LDLT<Eigen::MatrixXd>(S));
+  return g.cov * g.SiH.transpose();
 }
 
 Eigen::MatrixXd sandwich_covariance(const Eigen::MatrixXd& G, const Eigen::MatrixXd& S) {
@@ -197,11 +168,9 @@ AzimuthWeights azimuth_weights(const Scenario& sc, AzimuthEstimator estimator, c
 
 // Gauss–Newton with step halving on S(beta) = c(beta)' M c(beta) (least_squares.hpp).
 namespace {
+// c = (X, Y, lin..., -1) of beta: the model's coefficients with the data entry (single_axis_model.hpp).
 Eigen::VectorXd c_of(const Eigen::VectorXd& beta, double H, int nz) {
-  Eigen::VectorXd c(nz);
-  c(0) = H * std::cos(beta(0));
-  c(1) = H * std::sin(beta(0));
-  for (int j = 1; j < beta.size(); ++j) c(j + 1) = beta(j);
+  Eigen::VectorXd c = earth_rate_coefficients(H, beta, nz - 1 - static_cast<int>(beta.size()));
   c(nz - 1) = -1.0;
   return c;
 }
@@ -220,12 +189,10 @@ ConstrainedAzimuthFit constrained_azimuth_fit(const Eigen::MatrixXd& M, double H
   };
   ConstrainedAzimuthFit r;
   double S = S_of(beta);
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(nz, nb);
+  Eigen::MatrixXd D;
   for (int it = 0; it < 100; ++it) {
     r.iterations = it + 1;
-    D(0, 0) = -H * std::sin(beta(0));
-    D(1, 0) = H * std::cos(beta(0));
-    for (int j = 1; j < nb; ++j) D(j + 1, j) = 1.0;
+    D = earth_rate_jacobian(H, beta(0), nb, nz - 1 - nb);
     const Eigen::VectorXd c = c_of(beta, H, nz);
     const Eigen::MatrixXd N = D.transpose() * M * D;
     const Eigen::VectorXd g = D.transpose() * (M * c);
@@ -246,13 +213,27 @@ ConstrainedAzimuthFit constrained_azimuth_fit(const Eigen::MatrixXd& M, double H
     }
     if (small) break;
   }
-  D(0, 0) = -H * std::sin(beta(0));
-  D(1, 0) = H * std::cos(beta(0));
-  for (int j = 1; j < nb; ++j) D(j + 1, j) = 1.0;
+  D = earth_rate_jacobian(H, beta(0), nb, nz - 1 - nb);
   r.beta = beta;
   r.normal = D.transpose() * M * D;
   r.S = std::max(0.0, S);
   return r;
+}
+
+ConstrainedAzimuthGls constrained_azimuth_gls(const Eigen::MatrixXd& Z, const Eigen::MatrixXd& S, double H, double A0,
+                                              const Eigen::VectorXd& lin0) {
+  if (S.rows() != Z.rows() || S.cols() != Z.rows())
+    throw Error(
+        fmt::format("constrained_azimuth_gls: {} means but a {} x {} covariance", Z.rows(), S.rows(), S.cols()));
+  const Eigen::LDLT<Eigen::MatrixXd> ldl(S);
+  ConstrainedAzimuthGls out;
+  out.fit = constrained_azimuth_fit(Z.transpose() * ldl.solve(Z), H, A0, lin0);
+  const int nb = static_cast<int>(out.fit.beta.size());
+  out.design = Z * earth_rate_jacobian(H, out.fit.beta(0), nb, static_cast<int>(Z.cols()) - 1 - nb);
+  const Gls g = gls(out.design, ldl);
+  out.covariance = g.cov;
+  out.gain = g.cov * g.SiH.transpose();
+  return out;
 }
 
 }  // namespace meridian::inline estimate

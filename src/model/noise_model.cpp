@@ -110,7 +110,41 @@ double exp_kernel_integral(double a, double b, double c, double d, double k) {
 // (1/T) integral of e^{-u/k} over [a, b].
 double exp_mean(double a, double b, double k) { return k * std::exp(-a / k) * (-std::expm1(-(b - a) / k)) / (b - a); }
 
+// The components' covariances of the means over [a, b] and [c, d] (times from the start of the
+// sequence), each divided by Ti Tj = (b - a)(d - c).
+
+// White rate noise: E[n(u) n(v)] = arw^2 delta(u - v) -> arw^2 |overlap| / (Ti Tj).
+double white_mean_covariance(double arw2, double a, double b, double c, double d) {
+  return arw2 * std::max(0.0, std::min(b, d) - std::max(a, c)) / ((b - a) * (d - c));
+}
+
+// Gauss-Markov: R(u, v) = (N k/2) (e^{-|u-v|/k} - [zero start] e^{-(u+v)/k}).
+double gauss_markov_mean_covariance(const GaussMarkovTerm& g, double a, double b, double c, double d) {
+  double c_ij = stationary_gauss_markov_mean_covariance(g, a, b, c, d);
+  if (g.start == GaussMarkovStart::zero) {
+    const double k = g.correlation_time_s;
+    c_ij -= g.stationary_variance() * exp_mean(a, b, k) * exp_mean(c, d, k);
+  }
+  return c_ij;
+}
+
+// Rate random walk: R(u, v) = K^2 min(u, v), started at t = 0.
+double rrw_mean_covariance(double K2, double a, double b, double c, double d) {
+  return K2 * (min_integral(b, d) - min_integral(a, d) - min_integral(b, c) + min_integral(a, c)) / ((b - a) * (d - c));
+}
+
+// Quantisation: mean error (e(t0) - e(t1)) / T, independent read-out errors of variance q^2/12.
+double quantization_mean_covariance(double q2_12, double a, double b, double c, double d) {
+  const double shared = same_instant(a, c) - same_instant(a, d) - same_instant(b, c) + same_instant(b, d);
+  return q2_12 * shared / ((b - a) * (d - c));
+}
+
 }  // namespace
+
+double stationary_gauss_markov_mean_covariance(const GaussMarkovTerm& g, double a, double b, double c, double d) {
+  if (!(g.psd_rad2_s3 > 0)) return 0.0;
+  return g.stationary_variance() * exp_kernel_integral(a, b, c, d, g.correlation_time_s) / ((b - a) * (d - c));
+}
 
 Eigen::MatrixXd interval_mean_covariance(const NoiseModel& m, std::span<const double> t0_s,
                                          std::span<const double> t1_s, std::span<const int> position) {
@@ -130,31 +164,49 @@ Eigen::MatrixXd interval_mean_covariance(const NoiseModel& m, std::span<const do
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j <= i; ++j) {
       const double a = t0_s[i], b = t1_s[i], c = t0_s[j], d = t1_s[j];
-      const double TiTj = (b - a) * (d - c);
       double s = 0.0;
-      // White rate noise: E[n(u) n(v)] = arw^2 delta(u - v) -> arw^2 |overlap| / (Ti Tj).
-      if (arw2 > 0) s += arw2 * std::max(0.0, std::min(b, d) - std::max(a, c)) / TiTj;
-      // Gauss-Markov: R(u, v) = (N k/2) (e^{-|u-v|/k} - [zero start] e^{-(u+v)/k}).
-      for (const auto& g : m.gauss_markov) {
-        if (!(g.psd_rad2_s3 > 0)) continue;
-        const double k = g.correlation_time_s;
-        const double var = g.stationary_variance();
-        double c_ij = var * exp_kernel_integral(a, b, c, d, k) / TiTj;
-        if (g.start == GaussMarkovStart::zero) c_ij -= var * exp_mean(a, b, k) * exp_mean(c, d, k);
-        s += c_ij;
-      }
-      // Rate random walk: R(u, v) = K^2 min(u, v), started at t = 0.
-      if (K2 > 0) s += K2 * (min_integral(b, d) - min_integral(a, d) - min_integral(b, c) + min_integral(a, c)) / TiTj;
-      // Quantisation: mean error (e(t0) - e(t1)) / T, independent read-out errors of variance q^2/12.
-      if (q2_12 > 0) {
-        const double shared = same_instant(a, c) - same_instant(a, d) - same_instant(b, c) + same_instant(b, d);
-        s += q2_12 * shared / TiTj;
-      }
+      if (arw2 > 0) s += white_mean_covariance(arw2, a, b, c, d);
+      for (const auto& g : m.gauss_markov)
+        if (g.psd_rad2_s3 > 0) s += gauss_markov_mean_covariance(g, a, b, c, d);
+      if (K2 > 0) s += rrw_mean_covariance(K2, a, b, c, d);
+      if (q2_12 > 0) s += quantization_mean_covariance(q2_12, a, b, c, d);
       if (b2 > 0 && position[i] == position[j]) s += b2;
       S(i, j) = S(j, i) = s;
     }
   }
   return S;
+}
+
+SampledMeanCovariance sampled_mean_covariance_terms(const NoiseModel& m, double dt) {
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw Error(fmt::format("sampled_mean_covariance_terms: sample interval {} s; need a finite dt > 0", dt));
+  // The first two sample intervals [0, dt], [dt, 2 dt]: lag 0 is (0, 0), lag 1 is (0, 1).
+  const double a = 0.0, b = dt, c = dt, d = 2.0 * dt;
+  SampledMeanCovariance out;
+  const double arw2 = m.arw_rad_sqrt_s * m.arw_rad_sqrt_s;
+  const double q2_12 = m.quantization_rad * m.quantization_rad / 12.0;
+  if (arw2 > 0) out.lag0_rad2_s2 += white_mean_covariance(arw2, a, b, a, b);
+  if (q2_12 > 0) {
+    out.lag0_rad2_s2 += quantization_mean_covariance(q2_12, a, b, a, b);
+    out.lag1_rad2_s2 += quantization_mean_covariance(q2_12, a, b, c, d);
+  }
+  for (const auto& g : m.gauss_markov) {
+    SampledMeanCovariance::GaussMarkovLags l;
+    if (g.psd_rad2_s3 > 0) {
+      l.c0_rad2_s2 = stationary_gauss_markov_mean_covariance(g, a, b, a, b);
+      l.c1_rad2_s2 = stationary_gauss_markov_mean_covariance(g, a, b, c, d);
+      l.q = std::exp(-dt / g.correlation_time_s);
+    }
+    out.gauss_markov.push_back(l);
+  }
+  if (const double K2 = m.rrw_rad_s32 * m.rrw_rad_s32; K2 > 0) {
+    // Disjoint intervals: K^2 times the earlier one's mid-time (dt/2 here); the same interval: K^2
+    // (tau - dt/6). The slope is K^2 itself; the diagonal's excess is lag 0 less lag 1.
+    out.rrw_slope_rad2_s3 = K2;
+    out.rrw_lag0_rad2_s2 = rrw_mean_covariance(K2, a, b, a, b) - rrw_mean_covariance(K2, a, b, c, d);
+  }
+  out.turn_on_bias_rad2_s2 = m.turn_on_bias_rad_s * m.turn_on_bias_rad_s;
+  return out;
 }
 
 Eigen::MatrixXd interval_mean_covariance(const NoiseModel& m, std::span<const double> t0_s,

@@ -13,7 +13,6 @@
 namespace meridian::inline solve {
 
 using detail::Assembled;
-using detail::constraint_jacobian;
 using detail::LMat;
 using detail::shift_time;
 namespace u = units;
@@ -31,15 +30,16 @@ struct CarouselSolver::State : detail::SingleAxisCore {
   std::vector<Eigen::VectorXd> bins;  // per table-angle bin: sum of z (nz), count
   double prev_angle = 0, prev_t = 0;
   // Carousel under a correlated noise model: the ordinary least-squares estimate's exact variance
-  // needs X' Sigma X over all sample pairs. Each component's sample covariance has a structure that
-  // a running recursion sums exactly in one pass (docs/solve.md, "Carouseling"): per GM term
-  // (stationary, interval means: lag-m covariance C1 q^(m-1)) r = sum_{j<i} q^(i-j-1) x_j and
-  // A = sum_i (x_i r_i' + r_i x_i'); for the rate random walk (covariance K^2 (min(tau_i, tau_j) -
-  // delta_ij dt/6), tau from the first sample's start) u = sum_{j<i} tau_j x_j and
+  // needs X' Sigma X over all sample pairs. The noise model gives the sample covariance in terms
+  // (sampled_mean_covariance_terms) that a running recursion sums exactly in one pass (docs/solve.md,
+  // "Carouseling"): per GM term (lag-m covariance c1 q^(m-1)) r = sum_{j<i} q^(i-j-1) x_j and
+  // A = sum_i (x_i r_i' + r_i x_i'); for the rate random walk (covariance K^2 min(tau_i, tau_j) plus
+  // a diagonal term, tau from the first sample's start) u = sum_{j<i} tau_j x_j and
   // R = sum_i (tau_i x_i x_i' + u_i x_i' + x_i u_i'); for quantisation (lag-1 covariance) the
   // products of neighbours. x is the regressor without the data.
   std::optional<NoiseModel> carousel_model;
-  std::vector<double> gm_q;  // per GM term: e^{-dt/k}
+  SampledMeanCovariance sample_cov;  // the model's coefficients at the log's sample interval
+  std::vector<double> gm_q;          // per GM term: e^{-dt/k}
   std::vector<Eigen::VectorXd> gm_r;
   std::vector<Eigen::MatrixXd> gm_A;
   Eigen::VectorXd rrw_u, x_prev;
@@ -50,8 +50,9 @@ struct CarouselSolver::State : detail::SingleAxisCore {
     if (!carousel_model) return;
     if (gm_r.empty() && gm_A.empty() && rrw_R.size() == 0) {  // first sample: set up
       tc_start = t - 0.5 * dt;
-      for (const auto& g : carousel_model->gauss_markov) {
-        gm_q.push_back(std::exp(-dt / g.correlation_time_s));
+      sample_cov = sampled_mean_covariance_terms(*carousel_model, dt);
+      for (const auto& g : sample_cov.gauss_markov) {
+        gm_q.push_back(g.q);
         gm_r.push_back(Eigen::VectorXd::Zero(nz));
         gm_A.push_back(Eigen::MatrixXd::Zero(nz, nz));
       }
@@ -78,20 +79,12 @@ struct CarouselSolver::State : detail::SingleAxisCore {
   // X' Sigma X (nz x nz, data row and column zero) for the carousel's samples; Mreg = X'X.
   Eigen::MatrixXd carousel_noise_moment(const Eigen::MatrixXd& Mreg) const {
     const NoiseModel& m = *carousel_model;
-    Eigen::MatrixXd G = (m.arw_rad_sqrt_s * m.arw_rad_sqrt_s / dt) * Mreg;
-    for (std::size_t g = 0; g < gm_q.size(); ++g) {
-      // Interval means of a stationary GM over equal, adjacent intervals (noise_model.hpp):
-      // C0 = N k^2 (dt - k(1 - q)) / dt^2, C1 = N k^3 (1 - q)^2 / (2 dt^2).
-      const double N = m.gauss_markov[g].psd_rad2_s3, k = m.gauss_markov[g].correlation_time_s;
-      const double one_q = -std::expm1(-dt / k);
-      const double c0 = N * k * k * (dt - k * one_q) / (dt * dt), c1 = N * k * k * k * one_q * one_q / (2 * dt * dt);
-      G += c0 * Mreg + c1 * gm_A[g];
-    }
-    if (m.rrw_rad_s32 > 0) G += m.rrw_rad_s32 * m.rrw_rad_s32 * (rrw_R - (dt / 6.0) * Mreg);
-    if (m.quantization_rad > 0) {
-      const double e2 = m.quantization_rad * m.quantization_rad / 12.0 / (dt * dt);  // angle error var / dt^2
-      G += e2 * (2.0 * Mreg - quant_Q1);
-    }
+    const SampledMeanCovariance& c = sample_cov;
+    Eigen::MatrixXd G = c.lag0_rad2_s2 * Mreg;  // white and quantisation at lag 0
+    for (std::size_t g = 0; g < gm_q.size(); ++g)
+      G += c.gauss_markov[g].c0_rad2_s2 * Mreg + c.gauss_markov[g].c1_rad2_s2 * gm_A[g];
+    if (m.rrw_rad_s32 > 0) G += c.rrw_slope_rad2_s3 * rrw_R + c.rrw_lag0_rad2_s2 * Mreg;
+    if (m.quantization_rad > 0) G += c.lag1_rad2_s2 * quant_Q1;
     // Turn-on bias (one constant over the record) is absorbed by the bias parameter; a scale-factor
     // error scales the sinusoid without turning it. Neither changes the azimuth.
     return G;
@@ -165,7 +158,7 @@ Eigen::MatrixXd carousel_sandwich(const CarouselSolver::State& I, const Constrai
   Mreg.row(I.iy).setZero();
   Mreg.col(I.iy).setZero();
   const Eigen::MatrixXd G = shift_time(I.carousel_noise_moment(Mreg).cast<long double>(), I.i_d, t_ref);
-  const Eigen::MatrixXd D = constraint_jacobian(I.H, ols.beta(0), nz, nb);
+  const Eigen::MatrixXd D = earth_rate_jacobian(I.H, ols.beta(0), nb, 1);
   const Eigen::MatrixXd Ninv = ols.normal.ldlt().solve(Eigen::MatrixXd::Identity(nb, nb));
   const Eigen::MatrixXd cov = Ninv * (D.transpose() * G * D) * Ninv;
   sol.sigma_model_rad = std::sqrt(std::max(0.0, cov(0, 0)));
@@ -224,7 +217,7 @@ AzimuthSolution CarouselSolver::finish(long rows_read, long last_line) {
   }
   sol.azimuth_rad = wrap_2pi(sol.parameters(0));
   sol.reductions.azimuth_astronomic_instantaneous_rad = sol.azimuth_rad;
-  const Eigen::VectorXd c = detail::model_vector(I.H, sol.parameters, I.nz);
+  const Eigen::VectorXd c = detail::model_vector(I.H, sol.parameters);
   summarise_bins(I, c, f.t_ref, sol);
   detail::add_diagnostics(I, f.o, {}, 0, {}, false, sol);
   return sol;

@@ -290,7 +290,8 @@ DwellMeans dwell_means(const IndexedSolver::State& I, const std::vector<double>&
 }
 
 // Step 4b, indexed schedule under a noise model: generalised least squares on the dwell means
-// with their exact covariance C; Cov = (J' C^-1 J)^-1, the Cramér–Rao bound for Gaussian means.
+// with their exact covariance C (estimate's constrained_azimuth_gls: the fit on Z' C^-1 Z, then the
+// one GLS gain and covariance); Cov = (J' C^-1 J)^-1, the Cramér–Rao bound for Gaussian means.
 ConstrainedAzimuthFit dwell_gls(const IndexedSolver::State& I, const ConstrainedAzimuthFit& ols, const DwellMeans& dm,
                                 Eigen::MatrixXd& C, AzimuthSolution& sol, std::vector<double>& residual_sigma) {
   const std::size_t nd = I.dwells.size();
@@ -298,24 +299,22 @@ ConstrainedAzimuthFit dwell_gls(const IndexedSolver::State& I, const Constrained
   std::vector<int> pos(nd);
   for (std::size_t k = 0; k < nd; ++k) pos[k] = static_cast<int>(k);
   C = I.cov_means(dm.t0, dm.t1, pos);
-  const Eigen::LDLT<Eigen::MatrixXd> ldl(C);
-  const Eigen::MatrixXd Mw = dm.Z.transpose() * ldl.solve(dm.Z);
-  ConstrainedAzimuthFit gls = constrained_azimuth_fit(Mw, I.H, ols.beta(0), ols.beta.tail(nb - 1));
-  gls.normal = gls.normal.ldlt().solve(Eigen::MatrixXd::Identity(nb, nb));  // now the covariance
+  const ConstrainedAzimuthGls g = constrained_azimuth_gls(dm.Z, C, I.H, ols.beta(0), ols.beta.tail(nb - 1));
+  ConstrainedAzimuthFit gls = g.fit;
+  gls.normal = g.covariance;  // now the covariance
   sol.sigma_model_rad = std::sqrt(std::max(0.0, gls.normal(0, 0)));
   sol.crb_rad = sol.sigma_model_rad;  // Fisher information J' C^-1 J at the estimate
   sol.chi2 = gls.S;
   sol.dof = static_cast<int>(nd) - nb;
   sol.chi2_basis = "dwell-mean residuals against the noise model's covariance";
   sol.method = "generalised-least-squares";
-  // The azimuth's gain on each dwell mean, dA/dm_k: row 0 of Cov J' C^-1, J = Z D the linearised
-  // design at the estimate (D = dc/dbeta; its data row is zero). Sum_k g_k J_kA = 1, and the gains
-  // are orthogonal to the bias column (a common offset of every mean leaves A unchanged).
-  const Eigen::MatrixXd J = dm.Z * detail::constraint_jacobian(I.H, gls.beta(0), I.nz, nb);
-  const Eigen::VectorXd g = (gls.normal * ldl.solve(J).transpose()).row(0).transpose();
-  sol.azimuth_weights_rad_per_rad_s.assign(g.data(), g.data() + g.size());
+  // The azimuth's gain on each dwell mean, dA/dm_k: row 0 of the GLS gain Cov J' C^-1 (J = Z D the
+  // linearised design at the estimate). Sum_k g_k J_kA = 1, and the gains are orthogonal to the
+  // bias column (a common offset of every mean leaves A unchanged).
+  const Eigen::VectorXd w = g.gain.row(0).transpose();
+  sol.azimuth_weights_rad_per_rad_s.assign(w.data(), w.data() + w.size());
   // The residuals r = m - J beta of a GLS fit have Cov r = C - J Cov J' (the hat matrix of C^-1).
-  const Eigen::VectorXd rv = (C - J * gls.normal * J.transpose()).diagonal();
+  const Eigen::VectorXd rv = (C - g.design * gls.normal * g.design.transpose()).diagonal();
   for (Eigen::Index k = 0; k < rv.size(); ++k) residual_sigma.push_back(std::sqrt(std::max(0.0, rv(k))));
   return gls;
 }
@@ -396,7 +395,7 @@ AzimuthSolution IndexedSolver::finish(long rows_read, long last_line) {
   }
   sol.azimuth_rad = wrap_2pi(sol.parameters(0));
   sol.reductions.azimuth_astronomic_instantaneous_rad = sol.azimuth_rad;
-  const Eigen::VectorXd c = detail::model_vector(I.H, sol.parameters, I.nz);
+  const Eigen::VectorXd c = detail::model_vector(I.H, sol.parameters);
   summarise_dwells(I, dm, a.tilt_corr, c, f.t_ref, sol);
   for (std::size_t k = 0; k < residual_sigma.size() && k < sol.dwells.size(); ++k)
     sol.dwells[k].residual_sigma_model_rad_s = residual_sigma[k];

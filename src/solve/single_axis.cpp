@@ -16,17 +16,28 @@ namespace u = units;
 
 namespace detail {
 
-SingleAxisCore::SingleAxisCore(SingleAxisConfig c, std::string s) : cfg(std::move(c)), source(std::move(s)) {
-  int k = 3;
-  if (cfg.fit_drift) i_d = k++;
-  if (cfg.fit_g_sensitivity) {
-    i_ks = k++;
-    i_ki = k++;
+namespace {
+AzimuthModelOptions model_options(const SingleAxisConfig& c) {
+  AzimuthModelOptions o;
+  o.fit_drift = c.fit_drift;  // t_ref 0: the regressor's time is from the log origin (shift_time)
+  o.fit_g_sensitivity = c.fit_g_sensitivity;
+  o.gravity_m_s2 = c.gravity_m_s2;
+  return o;
+}
+}  // namespace
+
+SingleAxisCore::SingleAxisCore(SingleAxisConfig c, std::string s)
+    : cfg(std::move(c)), source(std::move(s)), model(cfg.latitude_rad, cfg.earth_rate_rad_s, model_options(cfg)) {
+  // Linear-form entries are one past the azimuth form's columns (X, Y for A).
+  if (model.drift_column() >= 0) i_d = model.drift_column() + 1;
+  if (model.k_sra_column() >= 0) {
+    i_ks = model.k_sra_column() + 1;
+    i_ki = model.k_ira_column() + 1;
   }
-  iy = k++;
-  nz = k;
-  Omega_s = cfg.earth_rate_rad_s * std::sin(cfg.latitude_rad);
-  H = cfg.earth_rate_rad_s * std::cos(cfg.latitude_rad);
+  nz = model.linear_size() + 1;
+  iy = nz - 1;
+  Omega_s = model.vertical_rate_rad_s();
+  H = model.horizontal_rate_rad_s();
   if (!(std::abs(cfg.latitude_rad) < kMaxLatitudeDeg * u::deg))
     throw Error(fmt::format("latitude {} deg: |latitude| must be < {} deg (azimuth is unobservable at the poles)",
                             cfg.latitude_rad / u::deg, kMaxLatitudeDeg));
@@ -50,30 +61,9 @@ double SingleAxisCore::begin(const LogSample& s) {
 
 Eigen::VectorXd SingleAxisCore::regressor(const Triad& tr, double t, double& offset) const {
   Eigen::VectorXd z = Eigen::VectorXd::Zero(nz);
-  z(0) = tr.ira.x();
-  z(1) = -tr.ira.y();
-  z(2) = 1.0;
-  if (i_d >= 0) z(i_d) = t;
-  if (i_ks >= 0) {
-    const double g = cfg.gravity_m_s2;
-    z(i_ks) = -g * tr.ira.z();  // k_SRA f_IRA, f_p = (0, 0, -g)   (Eq. 1)
-    z(i_ki) = g * tr.sra.z();   // -k_IRA f_SRA
-  }
-  offset = Omega_s * tr.ira.z();  // the known vertical Earth-rate term -Omega sin L z moved to the data
+  z.head(nz - 1) = model.linear_row(tr, t);  // Eq. 1, the data entry z(iy) left 0
+  offset = -model.known_rate_rad_s(tr);      // the known vertical Earth-rate term -Omega sin L z moved to the data
   return z;
-}
-
-std::vector<std::string> param_names(int nz, int i_d, int i_ks) {
-  std::vector<std::string> v{"azimuth_rad", "bias_rad_s"};
-  for (int k = 3; k < nz - 1; ++k) {
-    if (k == i_d)
-      v.push_back("drift_rad_s2");
-    else if (k == i_ks)
-      v.push_back("k_sra_rad_s_per_m_s2");
-    else
-      v.push_back("k_ira_rad_s_per_m_s2");
-  }
-  return v;
 }
 
 Eigen::MatrixXd shift_time(const LMat& M, int i_d, double t_ref) {
@@ -86,7 +76,7 @@ namespace {
 
 void check_separable(const SingleAxisCore& I, const Eigen::MatrixXd& Mll, const Observable& o, double tiny,
                      long last_line, std::size_t positions) {
-  const auto names = param_names(I.nz, I.i_d, I.i_ks);
+  const auto names = I.model.names();
   const int nl = static_cast<int>(o.cols.size());
   std::string zero;
   for (int a = 0; a < nl; ++a)
@@ -172,26 +162,8 @@ OrdinaryFit fit_ordinary(const SingleAxisCore& I, const Assembled& a, long rows_
   sol.covariance = s2 * f.ols.normal.ldlt().solve(Eigen::MatrixXd::Identity(nb, nb));
   sol.sigma_residual_rad = std::sqrt(std::max(0.0, sol.covariance(0, 0)));
   sol.parameters = f.ols.beta;
-  sol.parameter_names = param_names(nz, I.i_d, I.i_ks);
+  sol.parameter_names = I.model.names();
   return f;
-}
-
-Eigen::MatrixXd constraint_jacobian(double H, double A, int nz, int nb) {
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(nz, nb);
-  D(0, 0) = -H * std::sin(A);
-  D(1, 0) = H * std::cos(A);
-  for (int j = 1; j < nb; ++j) D(j + 1, j) = 1.0;
-  return D;
-}
-
-// The fitted model's coefficient vector c (data entry 0): predicted rate = z' c - offset.
-Eigen::VectorXd model_vector(double H, const Eigen::VectorXd& beta, int nz) {
-  Eigen::VectorXd c(nz);
-  c(0) = H * std::cos(beta(0));
-  c(1) = H * std::sin(beta(0));
-  for (int j = 1; j < nz - 2; ++j) c(j + 1) = beta(j);
-  c(nz - 1) = 0;
-  return c;
 }
 
 void add_diagnostics(const SingleAxisCore& I, const Observable& o, const std::vector<DisturbedSegment>& disturbances,

@@ -53,11 +53,6 @@ struct Window {
   }
 };
 
-double gm_mean_var(double sigma, double tau, double T) {
-  if (!(sigma > 0)) return 0.0;
-  const double x = T / tau;
-  return sigma * sigma * 2.0 * (x + std::expm1(-x)) / (x * x);  // R(u) = s^2 e^{-|u|/tau}, mean over T
-}
 }  // namespace
 
 struct StrapdownSolver::Impl {
@@ -78,13 +73,13 @@ struct StrapdownSolver::Impl {
   }
   bool has_gyro_model() const { return cfg.gyro_noise_model && !cfg.gyro_noise_model->empty(); }
   double gyro_arw() const { return has_gyro_model() ? cfg.gyro_noise_model->arw_rad_sqrt_s : 0.0; }
-  // Variance of a T-second mean of the model's stationary Gauss-Markov terms (for the detection
-  // threshold): sigma^2 2 (x + e^-x - 1) / x^2, x = T / k, per term.
+  // Variance of a T-second mean of the model's Gauss-Markov terms taken as stationary (for the
+  // detection threshold; noise_model.hpp): sigma^2 2 (x + e^-x - 1) / x^2, x = T / k, per term.
   double gyro_gm_mean_var(double T) const {
     double v = 0;
     if (has_gyro_model())
       for (const auto& g : cfg.gyro_noise_model->gauss_markov)
-        v += gm_mean_var(std::sqrt(g.stationary_variance()), g.correlation_time_s, T);
+        v += stationary_gauss_markov_mean_covariance(g, 0, T, 0, T);
     return v;
   }
   void add(const LogSample& s) {

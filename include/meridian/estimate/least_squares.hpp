@@ -3,16 +3,10 @@
 /// Linear estimation of the azimuth from dwell (or window) means: one measurement model, one set of
 /// estimators, one variance formula. Used by design, the noise budget, the Monte Carlo and solve.
 ///
-/// Measurement model (Rhoades 1972 Eqs. 1 and 4, level platform at rest on the Earth; frames as in
-/// docs/theory.md §1). In dwell k the gyro's input axis is ira_k = (x, y, z) in the platform frame
-/// p, whose x axis lies at azimuth A clockwise from North. The Earth rate in p is
-/// R3(A) w_ie_n with w_ie_n = W (cos L, 0, -sin L), so the mean indicated rate is
-///   m_k = W cos L (x cos A - y sin A) - W sin L z + B [+ d (t_k - t_ref)]
-///         [+ k_SRA f_IRA - k_IRA f_SRA] + noise_k,              f_p = (0, 0, -g)      (Eq. 1)
-/// with unknowns theta = (A, B [, d] [, k_SRA, k_IRA]). Linearised at A0 it is m = h(A0) + H (theta -
-/// theta0) + noise with the rows of H given by azimuth_design_matrix (exact derivatives; the model
-/// is linear in every parameter but A). For continuous rotation binned by table angle, the regressor
-/// of a bin of width d is the bin average of the sinusoid: it is multiplied by sin(d/2)/(d/2).
+/// Measurement model: Rhoades 1972 Eqs. 1 and 4, written once in single_axis_model.hpp
+/// (SingleAxisModel: the regressor row, the parameter names, the design matrix). Linearised at A0
+/// the dwell means are m = h(A0) + H (theta - theta0) + noise with the rows of H its design rows
+/// (exact derivatives; the model is linear in every parameter but A).
 ///
 /// Estimators (a gain row g on the dwell means: A_hat = A0 + g (m - h(A0)), or, for the report's
 /// difference, A_hat = scale * w^T m):
@@ -36,34 +30,21 @@
 
 #include "meridian/core/frames.hpp"
 #include "meridian/core/units.hpp"
+#include "meridian/estimate/single_axis_model.hpp"
 #include "meridian/model/scenario.hpp"
 
 namespace meridian::inline estimate {
 
-/// Which extra unknowns (beyond azimuth A and bias B) the measurement model carries.
-struct AzimuthModelOptions {
-  bool fit_drift = false;           ///< a linear bias drift d (rad/s^2) about t_ref_s
-  double t_ref_s = 0.0;             ///< reference epoch of the drift, s
-  bool fit_g_sensitivity = false;   ///< k_SRA and k_IRA ((rad/s)/(m/s^2)), Eq. 1
-  double gravity_m_s2 = units::g0;  ///< |g| at the site, m/s^2 (only with fit_g_sensitivity)
-  double bin_width_rad = 0.0;       ///< > 0: each dwell is a carousel bin of this table-angle width
-};
-
-/// Number of unknowns of the model: 2 (A, B) + 1 (drift) + 2 (g-sensitivity).
-int azimuth_model_size(const AzimuthModelOptions& options);
-
-/// Parameter names in the order of the columns: "azimuth_rad", "bias_rad_s", "drift_rad_s2",
-/// "k_sra", "k_ira".
-std::vector<std::string> azimuth_model_names(const AzimuthModelOptions& options);
-
-/// H (n x azimuth_model_size) of the measurement model above at azimuth A0 (rad), latitude L (rad,
-/// |L| < kMaxLatitudeDeg), Earth rate W (rad/s). Row k uses triads[k] and, with a drift, the dwell's
-/// mean time t_mid_s[k] (s; may be empty otherwise). Column 0 is dm/dA (rad/s per rad); exact.
+/// H (n x SingleAxisModel::size()) of the measurement model at azimuth A0 (rad), latitude L (rad,
+/// |L| < kMaxLatitudeDeg), Earth rate W (rad/s): SingleAxisModel(L, W, options).design_matrix. Row k
+/// uses triads[k] and, with a drift, the dwell's mean time t_mid_s[k] (s; may be empty otherwise).
+/// Column 0 is dm/dA (rad/s per rad); exact.
 Eigen::MatrixXd azimuth_design_matrix(std::span<const Triad> triads, double latitude_rad, double earth_rate_rad_s,
                                       double azimuth_rad, const AzimuthModelOptions& options = {},
                                       std::span<const double> t_mid_s = {});
 
-/// h(A0): the model's noise-free dwell means at azimuth A0 with B = d = k = 0 (rad/s); Eqs. 1, 4.
+/// h(A0): the model's noise-free dwell means at azimuth A0 with B = d = k = 0 (rad/s); Eqs. 1, 4
+/// (SingleAxisModel::mean_rate_rad_s).
 Eigen::VectorXd azimuth_model_means(std::span<const Triad> triads, double latitude_rad, double earth_rate_rad_s,
                                     double azimuth_rad, double bin_width_rad = 0.0);
 
@@ -135,6 +116,22 @@ struct ConstrainedAzimuthFit {
   int iterations = 0;
 };
 ConstrainedAzimuthFit constrained_azimuth_fit(const Eigen::MatrixXd& M, double H, double A0,
+                                              const Eigen::VectorXd& lin0);
+
+/// Generalised least squares of the same constrained model on n rows of means: Z (n x nz) holds
+/// each mean's linear regressor and, in its last column, the mean (the data, known rate removed);
+/// S (n x n) is the means' covariance. The fit is constrained_azimuth_fit on M = Z' S^-1 Z (so fit.S
+/// is the chi-square r' S^-1 r); at its solution J = Z D (D = earth_rate_jacobian, data row zero) is
+/// the linearised design and the linear GLS of gls_gain and cramer_rao_bound applies: covariance
+/// (J' S^-1 J)^-1 and gain G = (J' S^-1 J)^-1 J' S^-1 (a step G r from the solution is zero). S is
+/// factored once.
+struct ConstrainedAzimuthGls {
+  ConstrainedAzimuthFit fit;
+  Eigen::MatrixXd design;      ///< J (n x nb)
+  Eigen::MatrixXd covariance;  ///< (J' S^-1 J)^-1 (nb x nb)
+  Eigen::MatrixXd gain;        ///< G (nb x n); row 0 the azimuth's weight on each mean
+};
+ConstrainedAzimuthGls constrained_azimuth_gls(const Eigen::MatrixXd& Z, const Eigen::MatrixXd& S, double H, double A0,
                                               const Eigen::VectorXd& lin0);
 
 }  // namespace meridian::inline estimate

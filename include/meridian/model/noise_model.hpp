@@ -110,6 +110,37 @@ Eigen::MatrixXd interval_mean_covariance(const NoiseModel&, std::span<const doub
 /// The same, with a position id per interval: intervals with the same id share the turn-on bias.
 Eigen::MatrixXd interval_mean_covariance(const NoiseModel&, std::span<const double> t0_s, std::span<const double> t1_s,
                                          std::span<const int> position);
+/// Covariance (rad^2/s^2) of the means of one Gauss-Markov term over [a0, a1] and [b0, b1] (s) taken
+/// as stationary, whatever its start: (N k/2) / (Ta Tb) times the integral of e^{-|u-v|/k}, with
+/// noise_math's series where e^{-x} cancels (the stationary part of interval_mean_covariance; a
+/// zero start only subtracts a positive semi-definite term, so this is the conservative side).
+/// 0 for a term without power.
+double stationary_gauss_markov_mean_covariance(const GaussMarkovTerm& g, double a0_s, double a1_s, double b0_s,
+                                               double b1_s);
+
+/// The covariance of the means over consecutive sample intervals of one length dt (a gyro read at
+/// a fixed rate, each sample the mean rate over its interval), in the terms that a one-pass sum
+/// over all sample pairs needs (the carousel solve, docs/solve.md "Carouseling"). For samples i, j,
+/// m = |i - j|, with mid-times tau_i, tau_j from the start of the sequence:
+///   Cov_ij = lag0 [m = 0] + lag1 [m = 1]                              (white, quantisation)
+///          + sum_g (c0_g [m = 0] + c1_g q_g^(m-1) [m >= 1])           (Gauss-Markov, as stationary)
+///          + rrw_slope min(tau_i, tau_j) + rrw_lag0 [m = 0]            (rate random walk)
+///          + turn_on_bias                                              (one position)
+/// Every coefficient is interval_mean_covariance's of its component for the intervals [0, dt] and
+/// [dt, 2 dt]: white arw^2/dt at lag 0; quantisation q^2/12 (2, -1)/dt^2; per GM term the lag-0 and
+/// lag-1 covariances (the lag-m one is the lag-1 one times q^(m-1), q = e^{-dt/k}); the rate random
+/// walk K^2 tau_i for i < j, less K^2 dt/6 on the diagonal.
+struct SampledMeanCovariance {
+  struct GaussMarkovLags {
+    double c0_rad2_s2 = 0, c1_rad2_s2 = 0, q = 0;
+  };
+  double lag0_rad2_s2 = 0, lag1_rad2_s2 = 0;
+  std::vector<GaussMarkovLags> gauss_markov;  ///< one per NoiseModel::gauss_markov term, same order
+  double rrw_slope_rad2_s3 = 0, rrw_lag0_rad2_s2 = 0;
+  double turn_on_bias_rad2_s2 = 0;
+};
+SampledMeanCovariance sampled_mean_covariance_terms(const NoiseModel&, double dt_s);
+
 /// Covariance of the dwell means of n_k samples at rate f, each sample the mean rate over its
 /// sample interval (a rate-integrating gyro outputs angle increments). The sample intervals tile
 /// each dwell, so this equals the continuous dwell-mean covariance exactly (tests check it against

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to the solve module: what the indexed and the carousel single-axis solvers share — the
-// configuration resolved to unknowns and regressors (Eq. 1 and 4 of the report), the condensed
+// configuration resolved to unknowns and regressors (Eq. 1 and 4 of the report, from the one
+// SingleAxisModel of estimate/single_axis_model.hpp), the condensed
 // quadratic form and the ordinary (Earth-rate-constrained) fit, the model vector and the
 // diagnostics (solve.hpp; docs/solve.md).
 #include <Eigen/Core>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "meridian/estimate/least_squares.hpp"
+#include "meridian/estimate/single_axis_model.hpp"
 #include "meridian/solve/solve.hpp"
 
 namespace meridian::inline solve::detail {
@@ -17,10 +19,14 @@ namespace meridian::inline solve::detail {
 using LMat = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
 using LVec = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
 
-/// The unknowns and regressors of a single-axis solve, and the log's time origin.
+/// The unknowns and regressors of a single-axis solve, and the log's time origin. The regressor z
+/// is the model's linear row (drift time from the log origin) with the data appended: nz =
+/// model.linear_size() + 1 entries, the data at iy = nz - 1, the drift and g-sensitivity entries at
+/// i_d, i_ks, i_ki (-1 when not fitted).
 struct SingleAxisCore {
   SingleAxisConfig cfg;
   std::string source;
+  SingleAxisModel model;
   bool started = false;
   double t_origin = 0, dt = 0;
   int nz = 0, i_d = -1, i_ks = -1, i_ki = -1, iy = 0;
@@ -67,12 +73,12 @@ struct OrdinaryFit {
 /// positions: the number of dwells (0 for a carousel), for the separability message.
 OrdinaryFit fit_ordinary(const SingleAxisCore& I, const Assembled& a, long rows_read, long last_line,
                          std::size_t positions, AzimuthSolution& sol);
-std::vector<std::string> param_names(int nz, int i_d, int i_ks);
 /// Shift the time origin of the drift column to t_ref: z_d' = z_d - t_ref z_B.
 Eigen::MatrixXd shift_time(const LMat& M, int i_d, double t_ref);
-Eigen::MatrixXd constraint_jacobian(double H, double A, int nz, int nb);
 /// The fitted model's coefficient vector c (data entry 0): predicted rate = z' c - offset.
-Eigen::VectorXd model_vector(double H, const Eigen::VectorXd& beta, int nz);
+inline Eigen::VectorXd model_vector(double H, const Eigen::VectorXd& beta) {
+  return earth_rate_coefficients(H, beta, 1);
+}
 /// Step 6, diagnostics: disturbances, the pole, short dwells (per-dwell sigma of the mean; empty
 /// for a carousel), the +-E ambiguity, chi-square, and the unconstrained horizontal rate.
 void add_diagnostics(const SingleAxisCore& I, const Observable& o, const std::vector<DisturbedSegment>& disturbances,
