@@ -41,7 +41,7 @@ set_tests_properties(install.find_package PROPERTIES TIMEOUT 300)
 meridian_gtest(test_solve test_solve.cpp)
 meridian_gtest(test_disturbance test_disturbance.cpp)
 meridian_gtest(test_imu_sim test_imu_sim.cpp)
-meridian_gtest(test_estimate test_estimator_consistency.cpp)
+meridian_gtest(test_estimate test_estimator_consistency.cpp test_single_axis_model.cpp)
 meridian_gtest(test_noise noise/test_noise_covariance.cpp noise/test_noise_simulation.cpp noise/test_noise_config.cpp)
 meridian_gtest(test_geodesy test_eop.cpp test_reduction.cpp test_reduction_sigma.cpp test_errors.cpp)
 

@@ -7,7 +7,8 @@
 /// position k, ira = (x, y, z) in the platform frame p (North-East-Down when level, azimuth A of the
 /// platform x axis clockwise from North), senses (Rhoades 1972 Eqs. 1, 4; level platform)
 ///   w_i = Omega cos L (x cos A - y sin A) - Omega sin L z + B [+ d (t_i - t_ref)]
-///         [+ k_SRA f_IRA - k_IRA f_SRA] + noise,     f_p = (0, 0, -g).
+///         [+ k_SRA f_IRA - k_IRA f_SRA] + noise,     f_p = (0, 0, -g)
+/// (written once in estimate/single_axis_model.hpp: the regressor, the design matrix, the names).
 /// Writing X = Omega cos L cos A, Y = Omega cos L sin A, the model is linear in (X, Y, B, d, k):
 /// the sum of squared residuals is an exact quadratic form c' M c in c = (X, Y, B, d, k.., -1), where
 /// M = sum z z' of the regressor-and-data vectors z. M is accumulated while streaming (constant
@@ -153,7 +154,7 @@ struct AzimuthSolution {
   std::optional<double> crb_rad;                        ///< Cramér–Rao bound (noise model)
   std::optional<double> report_difference_azimuth_rad;  ///< report's asin(-W/(Omega cos L)), four positions
   std::optional<double> report_difference_sigma_rad;    ///< its exact sigma under the noise model
-  std::vector<std::string> parameter_names;             ///< azimuth_rad, bias_rad_s, drift_rad_s2, k_sra, k_ira
+  std::vector<std::string> parameter_names;             ///< SingleAxisModel::names() (or azimuth, pitch, roll)
   Eigen::VectorXd parameters;
   Eigen::MatrixXd covariance;  ///< of the parameters (residual-scaled for OLS, model for GLS)
   /// GLS on dwell means: the azimuth's weight on each dwell mean, dA/dm_k (rad per rad/s).
