@@ -94,3 +94,5 @@ set_tests_properties(architecture.format PROPERTIES SKIP_RETURN_CODE 77)
 # No doc, header, source or test refers to a path outside the repository or to an issue number.
 add_test(NAME architecture.no_outside_references
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_references.py ${PROJECT_SOURCE_DIR})
+# The live solver (solve/online.hpp): final == batch on random chunkings, solve_log_live == solve_log.
+meridian_gtest(test_online test_online.cpp)

@@ -1153,20 +1153,22 @@ AlignmentSolution align_record(const ImuRecord& rec, const StrapdownConfig& conf
   return s.finish(i, i);
 }
 
+AlignmentSolution alignment_detail::static_alignment_solution(AzimuthSolution azimuth) {
+  AlignmentSolution out;
+  out.azimuth = std::move(azimuth);
+  out.heading.t_s = {out.azimuth.epoch_s};
+  out.heading.heading_rad = {out.azimuth.azimuth_rad};
+  out.heading.heading_sigma_rad = {total_sigma(out.azimuth)};
+  if (!out.azimuth.disturbances.empty())
+    out.azimuth.warnings.push_back(
+        "the static solver assumes a still base: on a base that moves use the auto or kalman method "
+        "(docs/alignment.md)");
+  return out;
+}
+
 AlignmentSolution solve_alignment(LogReader& reader, const StrapdownConfig& config, const AlignmentOptions& options) {
   LogSample s;
-  if (options.method == AlignmentMethod::static_base) {
-    AlignmentSolution out;
-    out.azimuth = solve_strapdown(reader, config);
-    out.heading.t_s = {out.azimuth.epoch_s};
-    out.heading.heading_rad = {out.azimuth.azimuth_rad};
-    out.heading.heading_sigma_rad = {total_sigma(out.azimuth)};
-    if (!out.azimuth.disturbances.empty())
-      out.azimuth.warnings.push_back(
-          "the static solver assumes a still base: on a base that moves use the auto or kalman method "
-          "(docs/alignment.md)");
-    return out;
-  }
+  if (options.method == AlignmentMethod::static_base) return static_alignment_solution(solve_strapdown(reader, config));
   AlignmentSolver solver(config, options, reader.path());
   while (reader.next(s)) {
     solver.add(s);

@@ -133,6 +133,7 @@ CarouselSolver::CarouselSolver(SingleAxisConfig config, std::string source) {
   s_ = std::make_unique<State>(std::move(config), std::move(source));
 }
 CarouselSolver::~CarouselSolver() = default;
+CarouselSolver::CarouselSolver(const CarouselSolver& other) : s_(std::make_unique<State>(*other.s_)) {}
 
 void CarouselSolver::add(const LogSample& s) {
   State& I = *s_;

@@ -224,6 +224,33 @@ IndexedSolver::IndexedSolver(SingleAxisConfig config, std::string source) {
 IndexedSolver::~IndexedSolver() = default;
 void IndexedSolver::add(const LogSample& s) { s_->add_indexed(s, s_->begin(s)); }
 
+// The dwell in progress is moved aside while the rest of the state is copied (its windows are
+// the only large part: up to 4096), then put back; finish() runs on the copy.
+AzimuthSolution IndexedSolver::solve_finished_dwells(long rows_read, long last_line) const {
+  State& S = *s_;
+  IndexedSolver copy(S.cfg, S.source);
+  State::Dwell cur = std::move(S.cur);
+  const bool have_cur = S.have_cur;
+  const State::PendingTilt pending = S.pending;
+  S.cur = State::Dwell{};
+  S.have_cur = false;
+  S.pending = State::PendingTilt{};
+  try {
+    *copy.s_ = S;
+  } catch (...) {
+    S.cur = std::move(cur);
+    S.have_cur = have_cur;
+    S.pending = pending;
+    throw;
+  }
+  S.cur = std::move(cur);
+  S.have_cur = have_cur;
+  S.pending = pending;
+  return copy.finish(rows_read, last_line);
+}
+int IndexedSolver::finished_dwells() const { return static_cast<int>(s_->dwells.size()) + s_->dropped_dwells; }
+int IndexedSolver::current_position() const { return s_->have_cur ? s_->cur.index : 0; }
+
 namespace {
 
 Assembled assemble_dwells(IndexedSolver::State& I, long last_line) {

@@ -12,6 +12,7 @@
 #include "meridian/model/earth.hpp"
 #include "meridian/solve/strapdown.hpp"
 #include "meridian/model/imu_grade.hpp"
+#include "solve/detail/request_detail.hpp"
 
 namespace meridian::inline solve {
 
@@ -205,7 +206,13 @@ ChannelUnit channel_unit(const Resolved& r, const std::string& column, bool acce
                : parse_gyro_unit(name, r.s.gyro_scale_rad.value_or(0));
 }
 
-AzimuthSolution run_strapdown(Resolved& r) {
+std::unique_ptr<LogReader> open_reader(Resolved& r) {
+  return r.req.source ? std::make_unique<LogReader>(r.req.source(), r.columns)
+                      : std::make_unique<LogReader>(r.req.log, r.table, r.columns);
+}
+
+// Strapdown: the columns, the configuration and the method's options.
+void setup_strapdown(Resolved& r, detail::PreparedSolve& p) {
   LogColumns& c = r.columns;
   c.gyro = r.s.gyro_columns.empty() ? std::vector<std::string>{"dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad"}
                                     : split_comma_list(r.s.gyro_columns);
@@ -240,12 +247,13 @@ AzimuthSolution run_strapdown(Resolved& r) {
       throw Error(fmt::format("target_sigma_arcsec {}: expected a sigma > 0", *q.target_sigma_arcsec));
     ao.target_sigma_rad = *q.target_sigma_arcsec * u::arcsec;
   }
-  LogReader reader = q.source ? LogReader(q.source(), c) : LogReader(q.log, r.table, c);
+  p.reader = open_reader(r);
   r.out.schedule = fmt::format("strapdown{}, axes {} (azimuth of the forward axis)",
                                q.method == "static" || q.method == "auto" ? "" : " " + q.method, sc.axes);
-  AlignmentSolution al = solve_alignment(reader, sc, ao);
-  r.out.heading = std::move(al.heading);
-  return std::move(al.azimuth);
+  p.strapdown = true;
+  p.strap = std::move(sc);
+  p.alignment = ao;
+  p.solver_source = p.reader->path();
 }
 
 // Single-axis: where the gyro axes come from (a table angle column, or a position index into the
@@ -290,7 +298,8 @@ void single_axis_geometry(Resolved& r, SingleAxisConfig& sa) {
   }
 }
 
-AzimuthSolution run_single_axis(Resolved& r) {
+// Single-axis: the gyro column and the configuration.
+void setup_single_axis(Resolved& r, detail::PreparedSolve& p) {
   LogColumns& c = r.columns;
   const SolveRequest& q = r.req;
   c.gyro = r.s.gyro_columns.empty() ? std::vector<std::string>{"rate_rad_s"} : split_comma_list(r.s.gyro_columns);
@@ -316,18 +325,39 @@ AzimuthSolution run_single_axis(Resolved& r) {
       throw Error::about("tilt_rate", "tilt_rate: expected \"slope\" or \"integrated\", got '" + *r.s.tilt_rate + "'");
   }
   single_axis_geometry(r, sa);
-  LogReader reader = q.source ? LogReader(q.source(), c) : LogReader(q.log, r.table, c);
-  SingleAxisSolver solver(sa, q.log);
-  LogSample s;
-  long k = 0;
-  while (reader.next(s)) {
-    solver.add(s);
-    if (q.progress && (++k % 10000000) == 0) q.progress(k);
-  }
-  return solver.finish(reader.rows_read(), reader.line());
+  p.reader = open_reader(r);
+  p.strapdown = false;
+  p.single_axis = std::move(sa);
+  p.solver_source = q.log;
 }
 
 }  // namespace
+
+namespace detail {
+
+PreparedSolve prepare_solve(const SolveRequest& request, const FollowOptions& follow) {
+  Resolved r(request);
+  if (request.scenario_data)
+    r.scenario = request.scenario_data;
+  else if (!request.scenario.empty())
+    r.scenario = load_scenario(request.scenario);
+  if (r.scenario) merge_log_settings(r.s, r.scenario->log);
+  split_sensor_columns(r.s, request.log);
+  r.table = table_options(r.s);
+  resolve_site(r);
+  resolve_time(r);
+  resolve_noise(r);
+  r.table.follow = follow;  // the reader's; resolve_time's look at the header does not wait
+  PreparedSolve p;
+  if (r.s.strapdown.value_or(false))
+    setup_strapdown(r, p);
+  else
+    setup_single_axis(r, p);
+  p.out = std::move(r.out);
+  return p;
+}
+
+}  // namespace detail
 
 // The reduction chain (conventional pole, geodetic, grid) when its inputs are given.
 void reduce_solution(const ReductionRequest& opts, SolveOutcome& out) {
@@ -370,20 +400,24 @@ void reduce_solution(const ReductionRequest& opts, SolveOutcome& out) {
 }
 
 SolveOutcome solve_log(const SolveRequest& request) {
-  Resolved r(request);
-  if (request.scenario_data)
-    r.scenario = request.scenario_data;
-  else if (!request.scenario.empty())
-    r.scenario = load_scenario(request.scenario);
-  if (r.scenario) merge_log_settings(r.s, r.scenario->log);
-  split_sensor_columns(r.s, request.log);
-  r.table = table_options(r.s);
-  resolve_site(r);
-  resolve_time(r);
-  resolve_noise(r);
-  r.out.solution = r.s.strapdown.value_or(false) ? run_strapdown(r) : run_single_axis(r);
-  reduce_solution(request.reduction, r.out);
-  return std::move(r.out);
+  detail::PreparedSolve p = detail::prepare_solve(request, FollowOptions{});
+  LogReader& reader = *p.reader;
+  if (p.strapdown) {
+    AlignmentSolution al = solve_alignment(reader, p.strap, p.alignment);
+    p.out.heading = std::move(al.heading);
+    p.out.solution = std::move(al.azimuth);
+  } else {
+    SingleAxisSolver solver(p.single_axis, p.solver_source);
+    LogSample s;
+    long k = 0;
+    while (reader.next(s)) {
+      solver.add(s);
+      if (request.progress && (++k % 10000000) == 0) request.progress(k);
+    }
+    p.out.solution = solver.finish(reader.rows_read(), reader.line());
+  }
+  reduce_solution(request.reduction, p.out);
+  return std::move(p.out);
 }
 
 }  // namespace meridian::inline solve

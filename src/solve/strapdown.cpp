@@ -125,6 +125,7 @@ struct StrapdownSolver::Impl {
 StrapdownSolver::StrapdownSolver(StrapdownConfig config, std::string source)
     : impl_(std::make_unique<Impl>(std::move(config), std::move(source))) {}
 StrapdownSolver::~StrapdownSolver() = default;
+StrapdownSolver::StrapdownSolver(const StrapdownSolver& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
 void StrapdownSolver::add(const LogSample& s) { impl_->add(s); }
 
 namespace {

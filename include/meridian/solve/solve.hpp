@@ -203,6 +203,12 @@ class IndexedSolver {
   /// Solves; throws meridian::Error (naming the source and last line) when the data cannot
   /// determine the unknowns (too few positions, unobservable parameters).
   AzimuthSolution finish(long rows_read, long last_line);
+  /// The live view (online.hpp): finish() of the dwells finished so far, on a copy of their state
+  /// (the dwell in progress left out); the solver itself is unchanged. Throws as finish() does.
+  AzimuthSolution solve_finished_dwells(long rows_read, long last_line) const;
+  /// Dwells finished so far (kept or dropped), and the position index of the dwell in progress (0: none).
+  int finished_dwells() const;
+  int current_position() const;
   struct State;  ///< opaque: the accumulated dwells (src/solve/indexed_solver.cpp)
 
  private:
@@ -217,6 +223,8 @@ class CarouselSolver {
  public:
   CarouselSolver(SingleAxisConfig config, std::string source);
   ~CarouselSolver();
+  /// A copy of the accumulated state (online.hpp: the live estimate is finish() on a copy).
+  CarouselSolver(const CarouselSolver& other);
   void add(const LogSample& s);
   AzimuthSolution finish(long rows_read, long last_line);
   struct State;  ///< opaque: the quadratic form and recursions (src/solve/carousel_solver.cpp)
@@ -232,6 +240,9 @@ class SingleAxisSolver {
   ~SingleAxisSolver();
   void add(const LogSample& s);
   AzimuthSolution finish(long rows_read, long last_line);
+  /// The solver in use (the other is null), for the live view (online.hpp).
+  const IndexedSolver* indexed() const { return indexed_.get(); }
+  const CarouselSolver* carousel() const { return carousel_.get(); }
 
  private:
   std::unique_ptr<IndexedSolver> indexed_;

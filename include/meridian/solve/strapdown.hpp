@@ -67,6 +67,9 @@ class StrapdownSolver {
  public:
   StrapdownSolver(StrapdownConfig config, std::string source);
   ~StrapdownSolver();
+  /// A copy of the accumulated state (online.hpp: the live estimate is finish() on a copy; the
+  /// window store is bounded at 4096 windows, so the copy is too).
+  StrapdownSolver(const StrapdownSolver& other);
   void add(const LogSample& s);
   AzimuthSolution finish(long rows_read, long last_line);
   struct Impl;  ///< opaque: the accumulated state (src/solve/strapdown.cpp)

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "meridian/core/frames.hpp"
+#include "meridian/solve/alignment.hpp"
 
 namespace meridian::inline solve::alignment_detail {
 
@@ -25,6 +26,10 @@ Vec3 alpha_n0(const Vec3& w_ie_n, double g, double t);
 /// Linear map from the attitude error phi_n (estimate = (I + [phi x]) truth) to the Z-Y-X heading error.
 Vec3 heading_gradient(const Mat3& n_R_b);
 inline double heading_of(const Mat3& n_R_b) { return std::atan2(n_R_b(1, 0), n_R_b(0, 0)); }
+
+/// The static method's AlignmentSolution of the static solver's result, as solve_alignment gives
+/// it for a log: a one-point heading history, and a warning when windows were disturbed.
+AlignmentSolution static_alignment_solution(AzimuthSolution azimuth);
 
 struct KalmanModel {
   double arw = 0, vrw = 0;            ///< white gyro (rad/sqrt(s)) and accelerometer (m/s/sqrt(s)) noise

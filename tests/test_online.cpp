@@ -1,0 +1,403 @@
+// The live solver (solve/online.hpp): samples pushed in any chunking give, at the end, the batch
+// solve of the same samples; the live estimates along the way are time-ordered and their states
+// sensible; solve_log_live on a file equals solve_log on it, and stops at a target or a duration.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <random>
+
+#include "meridian/core/error.hpp"
+#include "meridian/core/units.hpp"
+#include "meridian/model/earth.hpp"
+#include "meridian/model/scenario.hpp"
+#include "meridian/sim/carousel.hpp"
+#include "meridian/sim/imu_motion.hpp"
+#include "meridian/sim/simulate.hpp"
+#include "meridian/sim/stochastic_noise.hpp"
+#include "meridian/solve/online.hpp"
+#include "meridian/solve/solve_request.hpp"
+
+using namespace meridian;
+namespace u = meridian::units;
+
+namespace {
+
+struct TempDir {
+  std::filesystem::path path = std::filesystem::temp_directory_path() / fmt::format("meridian_online.{}", ::getpid());
+  TempDir() { std::filesystem::create_directories(path); }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+std::string tmp(const std::string& name) {
+  static TempDir dir;
+  return (dir.path / name).string();
+}
+
+// White rate noise of density arw (rad/sqrt(s)): per-sample std arw / sqrt(dt).
+class WhiteNoise : public GyroNoise {
+ public:
+  WhiteNoise(double arw, unsigned seed) : arw_(arw), rng_(seed) {}
+  void begin_sequence(std::size_t) override {}
+  void add(std::size_t, std::span<const double>, double dt, std::span<double> out) override {
+    for (double& x : out) x += arw_ / std::sqrt(dt) * n_(rng_);
+  }
+
+ private:
+  double arw_;
+  std::mt19937 rng_;
+  std::normal_distribution<double> n_{0.0, 1.0};
+};
+
+Scenario four_position(double dwell_s, double rate_hz, double azimuth_deg) {
+  return parse_scenario(fmt::format(R"(
+[site]
+latitude_deg = 45.0
+longitude_deg = 10.0
+[platform]
+azimuth_deg = {}
+[gyro]
+bias_dph = 0.05
+[schedule]
+positions = "four-position"
+dwell_s = {}
+sample_rate_hz = {}
+)",
+                                    azimuth_deg, dwell_s, rate_hz),
+                        "<test>");
+}
+
+std::vector<LogSample> read_all(LogReader& r) {
+  std::vector<LogSample> out;
+  LogSample s;
+  while (r.next(s)) out.push_back(s);
+  return out;
+}
+
+// A noisy four-position record, repeated three times, through the log reader.
+std::vector<LogSample> indexed_record(unsigned seed, SingleAxisConfig& cfg, const std::string& path) {
+  const Scenario sc = four_position(30, 20, 33.0);
+  WhiteNoise noise(0.05 * u::deg_per_sqrt_h, seed);
+  SimulationOptions opt;
+  opt.keep_samples = true;
+  opt.noise = &noise;
+  {
+    std::ofstream f(path);
+    f << "t_s,position,rate_rad_s\n";
+    double t_offset = 0;
+    for (int round = 0; round < 3; ++round) {  // three rounds, a 1-s slew (unsampled) between them
+      const SimulationResult sim = simulate(sc, opt);
+      const auto& s = sim.samples;
+      for (std::size_t i = 0; i < s.t_s.size(); ++i)
+        f << fmt::format("{:.6f},{},{:.17g}\n", s.t_s[i] + t_offset, s.position[i], s.rate_rad_s[i]);
+      t_offset += s.t_s.back() + 1.0;
+    }
+  }
+  cfg = SingleAxisConfig{};
+  cfg.latitude_rad = sc.site.latitude_rad;
+  cfg.earth_rate_rad_s = sc.earth.rate_rad_s;
+  cfg.gravity_m_s2 = sc.site.gravity_m_s2;
+  cfg.triads = sc.schedule.positions;
+  LogColumns c;
+  c.time = "t_s";
+  c.gyro = {"rate_rad_s"};
+  c.position = "position";
+  LogReader r(path, {}, c);
+  return read_all(r);
+}
+
+std::vector<LogSample> carousel_record(unsigned seed, SingleAxisConfig& cfg) {
+  CarouselSpec spec;
+  spec.table_rate_rad_s = 1.0 * u::deg;
+  spec.duration_s = 400;
+  spec.sample_rate_hz = 10;
+  spec.mount = make_triad("+N", "+E", "+D");
+  const Scenario sc = four_position(10, 10, 140.0);
+  WhiteNoise noise(0.05 * u::deg_per_sqrt_h, seed);
+  const std::string path = tmp("carousel.csv");
+  simulate_carousel_log(sc, spec, &noise, path);
+  cfg = SingleAxisConfig{};
+  cfg.latitude_rad = sc.site.latitude_rad;
+  cfg.gravity_m_s2 = sc.site.gravity_m_s2;
+  cfg.table_mount = spec.mount;
+  cfg.carousel = true;
+  LogColumns col;
+  col.time = "t_s";
+  col.gyro = {"rate_rad_s"};
+  col.table_angle = "table_angle_deg";
+  col.table_angle_to_rad = u::deg;
+  col.gaps_allowed_at_position_change = false;
+  LogReader r(path, {}, col);
+  return read_all(r);
+}
+
+constexpr double kLat = 34.0 * u::deg;
+constexpr double kArw = 0.002 * u::deg_per_sqrt_h;  // navigation grade
+constexpr double kVrw = 0.01 / 60.0;
+
+// A still navigation-grade IMU record as the log reader gives it (rates in the declared axes).
+std::vector<LogSample> strapdown_record(unsigned seed, double duration_s, double& heading_rad, bool sway = false) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  ImuMotionConfig c;
+  ImuSimConfig& s = c.sensor;
+  s.latitude_rad = kLat;
+  s.gravity_m_s2 = normal_gravity(kLat, 0);
+  s.heading_rad = heading_rad = 2 * u::pi * uni(rng);
+  s.pitch_rad = 2 * u::deg * (2 * uni(rng) - 1);
+  s.roll_rad = 2 * u::deg * (2 * uni(rng) - 1);
+  s.axes = "RFU";
+  s.duration_s = duration_s;
+  s.sample_rate_hz = 100;
+  s.arw_rad_sqrt_s = kArw;
+  s.vrw_m_s_sqrt_s = kVrw;
+  s.seed = seed;
+  if (sway) {
+    c.sway.amplitude_rad = {1 * u::deg, 1 * u::deg, 1 * u::deg};
+    c.sway.period_s = {5, 5, 5};
+  }
+  const ImuRecord rec = simulate_imu_motion(c);
+  std::vector<LogSample> out;
+  long i = 0;
+  for (const auto& r : rec.increments) {
+    LogSample ls;
+    ls.dt_s = rec.dt_s;
+    ls.t_mid_s = rec.t0_s + (i + 0.5) * rec.dt_s;
+    ls.t_s = ls.t_mid_s + 0.5 * rec.dt_s;
+    for (int k = 0; k < 3; ++k) {
+      ls.gyro_rad_s[k] = r[k] / rec.dt_s;
+      ls.accel_m_s2[k] = r[3 + k] / rec.dt_s;
+    }
+    ls.line = ++i;
+    out.push_back(ls);
+  }
+  return out;
+}
+
+StrapdownConfig nav_strapdown(bool noise_model = true) {
+  StrapdownConfig c;
+  c.latitude_rad = kLat;
+  c.gravity_m_s2 = normal_gravity(kLat, 0);
+  c.axes = "RFU";
+  if (noise_model) {
+    c.gyro_noise_model = white_gauss_markov_rrw_model(kArw, 0, 0, 0);
+    c.vrw_m_s_sqrt_s = kVrw;
+  }
+  return c;
+}
+
+// Equal, or within 1e-12 relative (the brief's bound where the arithmetic differs).
+::testing::AssertionResult same(double a, double b) {
+  if (a == b || (std::isnan(a) && std::isnan(b)) || std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b)))
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << fmt::format("{:.17g} != {:.17g}", a, b);
+}
+
+void expect_same_solution(const AzimuthSolution& a, const AzimuthSolution& b, const std::string& what) {
+  EXPECT_EQ(a.method, b.method) << what;
+  EXPECT_TRUE(same(a.azimuth_rad, b.azimuth_rad)) << what;
+  EXPECT_TRUE(same(total_sigma(a), total_sigma(b))) << what;
+  EXPECT_TRUE(same(a.sigma_residual_rad, b.sigma_residual_rad)) << what;
+  EXPECT_EQ(a.sigma_model_rad.has_value(), b.sigma_model_rad.has_value()) << what;
+  if (a.sigma_model_rad && b.sigma_model_rad) EXPECT_TRUE(same(*a.sigma_model_rad, *b.sigma_model_rad)) << what;
+  EXPECT_TRUE(same(a.chi2, b.chi2)) << what;
+  EXPECT_EQ(a.dof, b.dof) << what;
+  EXPECT_TRUE(same(a.sigma_inflation, b.sigma_inflation)) << what;
+  ASSERT_EQ(a.parameters.size(), b.parameters.size()) << what;
+  for (Eigen::Index i = 0; i < a.parameters.size(); ++i) EXPECT_TRUE(same(a.parameters(i), b.parameters(i))) << what;
+  ASSERT_EQ(a.covariance.size(), b.covariance.size()) << what;
+  for (Eigen::Index i = 0; i < a.covariance.size(); ++i)
+    EXPECT_TRUE(same(a.covariance.data()[i], b.covariance.data()[i])) << what;
+  EXPECT_EQ(a.samples_used, b.samples_used) << what;
+  EXPECT_EQ(a.dwells.size(), b.dwells.size()) << what;
+  EXPECT_EQ(a.windows.size(), b.windows.size()) << what;
+  EXPECT_EQ(a.disturbances.size(), b.disturbances.size()) << what;
+  EXPECT_EQ(a.warnings, b.warnings) << what;
+  EXPECT_TRUE(same(a.epoch_s, b.epoch_s)) << what;
+}
+
+// Pushes the record in random chunks of 1..10000 samples (log-uniform, so that both single samples
+// and long runs occur), taking an estimate after every chunk.
+struct Pushed {
+  AzimuthSolution final;
+  std::vector<OnlineEstimate> estimates;
+};
+Pushed push_chunked(OnlineSolver& online, const std::vector<LogSample>& rec, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> lg(0.0, 4.0);
+  Pushed p;
+  p.estimates.push_back(online.estimate());  // nothing pushed yet
+  for (std::size_t i = 0; i < rec.size();) {
+    const std::size_t n = std::min(rec.size() - i, static_cast<std::size_t>(std::pow(10.0, lg(rng))));
+    if (n == 1)
+      online.push(rec[i]);
+    else
+      online.push(std::span<const LogSample>(rec.data() + i, n));
+    i += n;
+    p.estimates.push_back(online.estimate());
+  }
+  p.final = online.finish(static_cast<long>(rec.size()), rec.back().line);
+  return p;
+}
+
+void expect_time_ordered(const std::vector<OnlineEstimate>& es, const std::string& what) {
+  ASSERT_FALSE(es.empty());
+  EXPECT_EQ(es.front().state, OnlineState::warming_up) << what;
+  for (std::size_t k = 1; k < es.size(); ++k) EXPECT_GE(es[k].t_s, es[k - 1].t_s) << what;
+  for (const auto& e : es) {
+    EXPECT_EQ(e.valid, e.state != OnlineState::warming_up) << what;
+    if (e.valid) {
+      EXPECT_TRUE(std::isfinite(e.azimuth_rad) && e.azimuth_rad >= 0 && e.azimuth_rad < 2 * u::pi) << what;
+      EXPECT_GT(e.sigma_rad, 0) << what;
+      EXPECT_GT(e.samples, 0) << what;
+    }
+  }
+}
+
+}  // namespace
+
+// Indexed four positions (three rounds), white noise, with and without a noise model: the final
+// estimate is the batch solve bit for bit; the live estimate is the batch solve of the finished
+// dwells (checked at one point), its position cycles 1..4 and the target is met at the end.
+TEST(Online, IndexedFinalEqualsBatch) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    SingleAxisConfig cfg;
+    const std::vector<LogSample> rec = indexed_record(seed, cfg, tmp("indexed.csv"));
+    for (bool model : {false, true}) {
+      if (model) cfg.noise_model = white_gauss_markov_rrw_model(0.05 * u::deg_per_sqrt_h, 0, 0, 0);
+      SingleAxisSolver batch(cfg, "log");
+      for (const auto& s : rec) batch.add(s);
+      const AzimuthSolution b = batch.finish(static_cast<long>(rec.size()), rec.back().line);
+      OnlineSolver online(cfg, "log");
+      online.set_target_sigma(1.01 * total_sigma(b));
+      const Pushed p = push_chunked(online, rec, 100 + seed);
+      const std::string what = fmt::format("seed {} model {}", seed, model);
+      expect_same_solution(p.final, b, what);
+      expect_time_ordered(p.estimates, what);
+      for (std::size_t k = 1; k < p.estimates.size(); ++k) {
+        const OnlineEstimate& e = p.estimates[k];
+        ASSERT_TRUE(e.current_position && e.next_position) << what;
+        EXPECT_EQ(*e.next_position, *e.current_position % 4 + 1) << what;
+      }
+      EXPECT_EQ(p.estimates.back().state, OnlineState::converging) << what;  // the last dwell is still open
+    }
+  }
+  // The live estimate after the first round is the batch solve of those four dwells, and the
+  // next position cycles through 1, 2, 3, 4.
+  SingleAxisConfig cfg;
+  const std::vector<LogSample> rec = indexed_record(9, cfg, tmp("indexed.csv"));
+  OnlineSolver online(cfg, "log");
+  SingleAxisSolver first_round(cfg, "log");
+  std::vector<int> seen;
+  for (const LogSample& s : rec) {
+    online.push(s);
+    const OnlineEstimate e = online.estimate();
+    if (seen.empty() || seen.back() != *e.current_position) seen.push_back(*e.current_position);
+    if (seen.size() == 5) break;
+    first_round.add(s);
+  }
+  EXPECT_EQ(seen, (std::vector<int>{1, 2, 3, 4, 1}));
+  const OnlineEstimate e = online.estimate();  // the fifth dwell has started: four finished
+  const AzimuthSolution fr = first_round.finish(0, 0);
+  EXPECT_TRUE(e.valid);
+  EXPECT_DOUBLE_EQ(e.azimuth_rad, fr.azimuth_rad);
+  EXPECT_DOUBLE_EQ(e.sigma_rad, total_sigma(fr));
+  EXPECT_EQ(e.samples, fr.samples_used);
+}
+
+TEST(Online, CarouselFinalEqualsBatch) {
+  for (unsigned seed : {4u, 5u}) {
+    SingleAxisConfig cfg;
+    const std::vector<LogSample> rec = carousel_record(seed, cfg);
+    SingleAxisSolver batch(cfg, "log");
+    for (const auto& s : rec) batch.add(s);
+    const AzimuthSolution b = batch.finish(static_cast<long>(rec.size()), rec.back().line);
+    OnlineSolver online(cfg, "log");
+    online.set_target_sigma(1.5 * total_sigma(b));
+    const Pushed p = push_chunked(online, rec, 200 + seed);
+    expect_same_solution(p.final, b, fmt::format("seed {}", seed));
+    expect_time_ordered(p.estimates, fmt::format("seed {}", seed));
+    EXPECT_EQ(p.estimates.back().state, OnlineState::target_met);
+    EXPECT_FALSE(p.estimates.back().next_position);
+  }
+}
+
+TEST(Online, StrapdownStaticFinalEqualsBatch) {
+  for (unsigned seed : {6u, 7u, 8u}) {
+    double heading = 0;
+    const std::vector<LogSample> rec = strapdown_record(seed, 300, heading);
+    for (bool model : {false, true}) {
+      const StrapdownConfig cfg = nav_strapdown(model);
+      StrapdownSolver batch(cfg, "log");
+      for (const auto& s : rec) batch.add(s);
+      const AzimuthSolution b = batch.finish(static_cast<long>(rec.size()), rec.back().line);
+      AlignmentOptions ao;
+      ao.method = AlignmentMethod::static_base;
+      OnlineSolver online(cfg, ao, "log");
+      online.set_target_sigma(1.01 * total_sigma(b));
+      const Pushed p = push_chunked(online, rec, 300 + seed);
+      const std::string what = fmt::format("seed {} model {}", seed, model);
+      expect_same_solution(p.final, b, what);
+      expect_time_ordered(p.estimates, what);
+      EXPECT_EQ(p.estimates.back().state, OnlineState::target_met) << what;
+      ASSERT_TRUE(online.heading()) << what;
+      EXPECT_EQ(online.heading()->heading_rad.size(), 1u) << what;
+      EXPECT_THROW(online.push(rec.back()), Error) << what;  // finished
+    }
+  }
+}
+
+// solve_log_live on a file equals solve_log on it; until_sigma_arcsec stops at the first update
+// whose sigma is below it, max_duration_s at that much log time.
+TEST(Online, SolveLogLiveEqualsSolveLog) {
+  SingleAxisConfig cfg;
+  const std::string path = tmp("live.csv");
+  indexed_record(11, cfg, path);
+  SolveRequest q;
+  q.log = path;
+  q.latitude_deg = 45.0;
+  q.schedule = "four-position";
+  q.gyro_noise = white_gauss_markov_rrw_model(0.05 * u::deg_per_sqrt_h, 0, 0, 0);
+  const SolveOutcome batch = solve_log(q);
+  LiveOptions lo;
+  std::vector<OnlineEstimate> updates;
+  lo.on_update = [&](const OnlineEstimate& e) { updates.push_back(e); };
+  const LiveOutcome live = solve_log_live(q, lo);
+  EXPECT_EQ(live.end, LiveEnd::input_end);
+  expect_same_solution(live.outcome.solution, batch.solution, "file");
+  EXPECT_EQ(live.outcome.solution.rows_read, batch.solution.rows_read);
+  EXPECT_EQ(live.outcome.schedule, batch.schedule);
+  EXPECT_EQ(live.outcome.noise_source, batch.noise_source);
+  EXPECT_EQ(live.outcome.latitude_rad, batch.latitude_rad);
+  // 1-s updates on the grid from the first sample: one per second of log time (the slews' gaps too).
+  const double span = batch.solution.t_last_s - batch.solution.t_first_s;
+  EXPECT_NEAR(double(updates.size()), span, 2.0);
+  for (std::size_t k = 1; k < updates.size(); ++k) EXPECT_GT(updates[k].t_s, updates[k - 1].t_s);
+
+  // A target at the sigma of the middle update: met at the first update with a sigma below it.
+  const double target = updates[updates.size() / 2].sigma_rad * (1 + 1e-9);
+  std::size_t j = 0;
+  while (!(updates[j].valid && updates[j].sigma_rad <= target)) ++j;
+  ASSERT_LT(j, updates.size() - 1);
+  LiveOptions until;
+  until.until_sigma_arcsec = target / u::arcsec;
+  const LiveOutcome early = solve_log_live(q, until);
+  EXPECT_EQ(early.end, LiveEnd::target_met);
+  EXPECT_NEAR(early.outcome.solution.t_last_s, updates[j].t_s, 0.06);  // 20 Hz samples, stamped mid-interval
+
+  LiveOptions upto;
+  upto.max_duration_s = 100.0;
+  const LiveOutcome cut = solve_log_live(q, upto);
+  EXPECT_EQ(cut.end, LiveEnd::max_duration);
+  EXPECT_NEAR(cut.outcome.solution.t_last_s - batch.solution.t_first_s, 100.0, 0.1);
+
+  int polls = 0;
+  LiveOptions stop;
+  stop.stop = [&] { return ++polls > 1000; };
+  EXPECT_EQ(solve_log_live(q, stop).end, LiveEnd::stopped);
+}
