@@ -68,7 +68,7 @@ target_link_libraries(meridian_allan PRIVATE fmt::fmt)
 # solve: recorded logs to an azimuth (indexed schedules, carousel, strapdown).
 meridian_module(solve DEPENDS core io geodesy model estimate
   SOURCES solve/single_axis.cpp solve/indexed_solver.cpp solve/carousel_solver.cpp solve/strapdown.cpp solve/solve_request.cpp solve/detail/solve_detail.cpp solve/detail/disturbance.cpp
-          solve/alignment.cpp solve/alignment_kalman.cpp solve/online.cpp)
+          solve/alignment.cpp solve/alignment_kalman.cpp solve/alignment_live.cpp solve/online.cpp)
 target_link_libraries(meridian_solve PRIVATE fmt::fmt)
 # design: the report's budget e1..e5, the noise budget (noise-free means from the simulator), the
 # whole error budget, runs, Monte Carlo, sweeps, design.

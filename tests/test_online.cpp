@@ -11,6 +11,7 @@
 #include <random>
 
 #include "meridian/core/error.hpp"
+#include "meridian/core/statistics.hpp"
 #include "meridian/core/units.hpp"
 #include "meridian/model/earth.hpp"
 #include "meridian/model/scenario.hpp"
@@ -400,4 +401,68 @@ TEST(Online, SolveLogLiveEqualsSolveLog) {
   LiveOptions stop;
   stop.stop = [&] { return ++polls > 1000; };
   EXPECT_EQ(solve_log_live(q, stop).end, LiveEnd::stopped);
+}
+
+// Strapdown inertial, kalman and auto: the final estimate is the batch solve (the same
+// AlignmentSolver runs its finish); the live estimate is the forward filter after its warm-up of
+// min_duration_s (60 s).
+TEST(Online, StrapdownAlignmentFinalEqualsBatch) {
+  double heading = 0;
+  const std::vector<LogSample> rec = strapdown_record(12, 240, heading);
+  for (AlignmentMethod m : {AlignmentMethod::inertial, AlignmentMethod::kalman, AlignmentMethod::automatic}) {
+    for (bool model : {false, true}) {
+      const StrapdownConfig cfg = nav_strapdown(model);
+      AlignmentOptions ao;
+      ao.method = m;
+      AlignmentSolver batch(cfg, ao, "log");
+      for (const auto& s : rec) batch.add(s);
+      const AlignmentSolution b = batch.finish(static_cast<long>(rec.size()), rec.back().line);
+      OnlineSolver online(cfg, ao, "log");
+      const Pushed p = push_chunked(online, rec, 400 + static_cast<unsigned>(m));
+      const std::string what = fmt::format("{} model {}", alignment_method_name(m), model);
+      expect_same_solution(p.final, b.azimuth, what);
+      expect_time_ordered(p.estimates, what);
+      ASSERT_TRUE(online.heading()) << what;
+      EXPECT_EQ(online.heading()->t_s, b.heading.t_s) << what;
+      EXPECT_EQ(online.heading()->heading_rad, b.heading.heading_rad) << what;
+      for (const auto& e : p.estimates) {
+        if (e.t_s < 59.0) EXPECT_EQ(e.state, OnlineState::warming_up) << what << " t " << e.t_s;
+        if (e.t_s > 62.0) {
+          EXPECT_TRUE(e.valid) << what << " t " << e.t_s;
+          EXPECT_EQ(e.method, "kalman-forward") << what;
+        }
+      }
+    }
+  }
+}
+
+// The forward filter on still navigation-grade records (noise model given): at the end its sigma is
+// within a factor 2 of the batch Kalman sigma (both see the same record and noise; the smoother's
+// is the smaller), and its error is consistent with its sigma over the seeds: each |error| / sigma
+// below 4 (p ~ 6e-5 per seed) and the mean of (error / sigma)^2 over S seeds inside the chi-square
+// 0.001 and 0.999 quantiles of S dof over S.
+TEST(Online, ForwardFilterSigmaIsHonest) {
+  const int S = 8;
+  double z2 = 0;
+  for (int seed = 0; seed < S; ++seed) {
+    double heading = 0;
+    const std::vector<LogSample> rec = strapdown_record(700 + seed, 600, heading);
+    const StrapdownConfig cfg = nav_strapdown(true);
+    AlignmentOptions ao;
+    ao.method = AlignmentMethod::kalman;
+    OnlineSolver online(cfg, ao, "log");
+    online.push(std::span<const LogSample>(rec));
+    const OnlineEstimate e = online.estimate();
+    const AzimuthSolution b = online.finish(static_cast<long>(rec.size()), rec.back().line);
+    ASSERT_TRUE(e.valid);
+    EXPECT_EQ(e.state, OnlineState::converging) << seed;
+    const double batch_sigma = b.sigma_model_rad.value_or(b.sigma_residual_rad);
+    EXPECT_GT(e.sigma_rad, 0.5 * batch_sigma) << seed;
+    EXPECT_LT(e.sigma_rad, 2.0 * batch_sigma) << seed;
+    const double z = wrap_pi(e.azimuth_rad - heading) / e.sigma_rad;
+    EXPECT_LT(std::abs(z), 4.0) << seed;
+    z2 += z * z;
+  }
+  EXPECT_GT(z2 / S, chi_square_quantile(0.001, S) / S);
+  EXPECT_LT(z2 / S, chi_square_quantile(0.999, S) / S);
 }

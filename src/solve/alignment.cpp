@@ -55,16 +55,15 @@ Vec3 heading_gradient(const Mat3& C) {
   const double rho = C(0, 0) * C(0, 0) + C(1, 0) * C(1, 0);
   return Vec3(-C(2, 0) * C(0, 0) / rho, -C(2, 0) * C(1, 0) / rho, 1.0);
 }
-}  // namespace alignment_detail
-
-namespace {
-
 // Wahba's problem by SVD (Markley 1988): C = argmax tr(C' B), B = sum alpha beta'.
 Mat3 wahba(const Mat3& B) {
   const Eigen::JacobiSVD<Mat3> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const double d = (svd.matrixU() * svd.matrixV().transpose()).determinant() > 0 ? 1.0 : -1.0;
   return svd.matrixU() * Eigen::Vector3d(1, 1, d).asDiagonal() * svd.matrixV().transpose();
 }
+}  // namespace alignment_detail
+
+namespace {
 double wahba_gain(const Mat3& B) {  // max tr(C' B) over rotations
   const Eigen::JacobiSVD<Mat3> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const double d = (svd.matrixU() * svd.matrixV().transpose()).determinant() > 0 ? 1.0 : -1.0;
@@ -409,6 +408,14 @@ void AlignmentSolver::add_increments(double t_end_s, double dt_s, const Vec3& dt
 AlignmentSolution AlignmentSolver::finish(long rows_read, long last_line) {
   return impl_->finish(rows_read, last_line);
 }
+const std::vector<Epoch>& AlignmentSolver::epochs() const { return impl_->epochs; }
+std::array<double, 6> AlignmentSolver::mean_second_differences() const {
+  std::array<double, 6> m{};
+  if (impl_->ndiff > 0)
+    for (int c = 0; c < 6; ++c) m[c] = impl_->diff2[c] / double(impl_->ndiff);
+  return m;
+}
+double AlignmentSolver::sample_interval_s() const { return impl_->dt0; }
 
 // Step 1: enough record, no dead channel, the specific force is gravity.
 void AlignmentSolver::Impl::check_record() const {

@@ -27,9 +27,6 @@
 namespace meridian::inline solve::alignment_detail {
 
 namespace {
-using Vec12 = Eigen::Matrix<double, 12, 1>;
-using Mat12 = Eigen::Matrix<double, 12, 12>;
-
 Mat12 transition(const Epoch& cur, const Vec3& dalpha, const Mat3& C0) {
   Mat12 F = Mat12::Identity();
   const Mat3 CJ = C0 * cur.J;
@@ -41,11 +38,7 @@ Mat12 transition(const Epoch& cur, const Vec3& dalpha, const Mat3& C0) {
 }
 }  // namespace
 
-KalmanOutput kalman_rts(const std::vector<Epoch>& e, const std::vector<Vec3>& u, const std::vector<Vec3>& alpha,
-                        const Mat3& C0, const KalmanModel& m) {
-  const std::size_t N = e.size() - 1;
-  std::vector<Vec12> xp(N + 1), xf(N + 1);
-  std::vector<Mat12> Pp(N + 1), Pf(N + 1);
+Mat12 kalman_prior(const KalmanModel& m) {
   Mat12 P0 = Mat12::Zero();
   for (int i = 0; i < 3; ++i) {
     P0(i, i) = m.sigma_att0 * m.sigma_att0;
@@ -53,35 +46,56 @@ KalmanOutput kalman_rts(const std::vector<Epoch>& e, const std::vector<Vec3>& u,
     P0(6 + i, 6 + i) = m.sigma_bg * m.sigma_bg;
     P0(9 + i, 9 + i) = m.sigma_ba * m.sigma_ba;
   }
-  xf[0].setZero();
-  xp[0].setZero();
-  Pf[0] = P0;
-  Pp[0] = P0;
+  return P0;
+}
+
+Mat12 kalman_process_density(const KalmanModel& m) {
   Mat12 Qc = Mat12::Zero();
   for (int i = 0; i < 3; ++i) {
     Qc(i, i) = m.arw * m.arw;
     Qc(3 + i, 3 + i) = m.vrw * m.vrw;
   }
+  return Qc;
+}
+
+double kalman_step(const Epoch& cur, const Vec3& dalpha, double h, const Mat3& C0, const Mat12& Qc, const Mat3& R,
+                   const Vec3& u, const Vec12& xf_prev, const Mat12& Pf_prev, Vec12& xp, Mat12& Pp, Vec12& xf,
+                   Mat12& Pf) {
+  const Mat12 F = transition(cur, dalpha, C0);
+  const Mat12 Q = 0.5 * (F * Qc * F.transpose() + Qc) * h;
+  xp = F * xf_prev;
+  Pp = F * Pf_prev * F.transpose() + Q;
+  // Update with z = u_k, H = [0 I 0 0].
+  const Vec3 nu = u - xp.segment<3>(3);
+  const Mat3 S = Pp.block<3, 3>(3, 3) + R;
+  const Eigen::LLT<Mat3> Sl(S);
+  const Eigen::Matrix<double, 12, 3> PHt = Pp.block<12, 3>(0, 3);
+  const Eigen::Matrix<double, 12, 3> K = Sl.solve(PHt.transpose()).transpose();
+  xf = xp + K * nu;
+  Mat12 IKH = Mat12::Identity();
+  IKH.block<12, 3>(0, 3) -= K;
+  Pf = IKH * Pp * IKH.transpose() + K * R * K.transpose();  // Joseph form
+  return nu.dot(Sl.solve(nu));
+}
+
+KalmanOutput kalman_rts(const std::vector<Epoch>& e, const std::vector<Vec3>& u, const std::vector<Vec3>& alpha,
+                        const Mat3& C0, const KalmanModel& m) {
+  const std::size_t N = e.size() - 1;
+  std::vector<Vec12> xp(N + 1), xf(N + 1);
+  std::vector<Mat12> Pp(N + 1), Pf(N + 1);
+  const Mat12 P0 = kalman_prior(m);
+  xf[0].setZero();
+  xp[0].setZero();
+  Pf[0] = P0;
+  Pp[0] = P0;
+  const Mat12 Qc = kalman_process_density(m);
   const Mat3 R = Mat3::Identity() * (m.sigma_v * m.sigma_v);
   KalmanOutput out;
   out.nis.assign(N + 1, 0.0);
   for (std::size_t k = 1; k <= N; ++k) {
-    const Mat12 F = transition(e[k], alpha[k] - alpha[k - 1], C0);
     const double h = e[k].t - e[k - 1].t;
-    const Mat12 Q = 0.5 * (F * Qc * F.transpose() + Qc) * h;
-    xp[k] = F * xf[k - 1];
-    Pp[k] = F * Pf[k - 1] * F.transpose() + Q;
-    // Update with z = u_k, H = [0 I 0 0].
-    const Vec3 nu = u[k] - xp[k].segment<3>(3);
-    const Mat3 S = Pp[k].block<3, 3>(3, 3) + R;
-    const Eigen::LLT<Mat3> Sl(S);
-    const Eigen::Matrix<double, 12, 3> PHt = Pp[k].block<12, 3>(0, 3);
-    const Eigen::Matrix<double, 12, 3> K = Sl.solve(PHt.transpose()).transpose();
-    xf[k] = xp[k] + K * nu;
-    Mat12 IKH = Mat12::Identity();
-    IKH.block<12, 3>(0, 3) -= K;
-    Pf[k] = IKH * Pp[k] * IKH.transpose() + K * R * K.transpose();  // Joseph form
-    out.nis[k] = nu.dot(Sl.solve(nu));
+    out.nis[k] = kalman_step(e[k], alpha[k] - alpha[k - 1], h, C0, Qc, R, u[k], xf[k - 1], Pf[k - 1], xp[k], Pp[k],
+                             xf[k], Pf[k]);
     out.nis_sum += out.nis[k];
     out.nis_dof += 3;
   }

@@ -10,6 +10,7 @@
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
 #include "solve/detail/alignment_detail.hpp"
+#include "solve/detail/live_filter.hpp"
 #include "solve/detail/request_detail.hpp"
 
 namespace meridian::inline solve {
@@ -42,6 +43,9 @@ struct OnlineSolver::Impl {
   std::unique_ptr<SingleAxisSolver> single;
   std::unique_ptr<StrapdownSolver> still;
   std::unique_ptr<AlignmentSolver> align;
+  std::unique_ptr<alignment_detail::LiveFilter> forward;  // inertial, kalman, auto: the live estimate
+  std::size_t epochs_seen = 1;
+  long samples_at_epoch = 0;
   std::optional<HeadingHistory> heading;
   // indexed: the estimate changes only when a dwell finishes; it is kept until then.
   mutable int cached_dwells = -1;
@@ -58,6 +62,11 @@ struct OnlineSolver::Impl {
     else
       align->add(s);
     ++n;
+    if (align && align->epochs().size() != epochs_seen) {  // an epoch was made: one filter step
+      epochs_seen = align->epochs().size();
+      samples_at_epoch = n;
+      forward->advance(align->epochs(), align->mean_second_differences(), align->sample_interval_s());
+    }
     t_last = s.t_s;
     last_line = s.line;
   }
@@ -94,6 +103,17 @@ struct OnlineSolver::Impl {
       }
       if (single) return from_solution(CarouselSolver(*single->carousel()).finish(n, last_line));
       if (still) return from_solution(StrapdownSolver(*still).finish(n, last_line));
+      if (forward && forward->ready()) {
+        OnlineEstimate e;
+        e.method = "kalman-forward";
+        e.azimuth_rad = forward->heading_rad();
+        e.sigma_rad = forward->sigma_rad();
+        e.samples = samples_at_epoch;
+        e.valid = std::isfinite(e.azimuth_rad) && std::isfinite(e.sigma_rad) && e.sigma_rad > 0;
+        if (!e.valid) return OnlineEstimate{};
+        e.state = forward->disturbed() ? OnlineState::disturbed : OnlineState::converging;
+        return e;
+      }
     } catch (const Error&) {
       // Not solvable yet (too few positions or samples, an unobservable parameter): warming up.
     }
@@ -120,6 +140,7 @@ OnlineSolver::OnlineSolver(StrapdownConfig config, AlignmentOptions options, std
     I.still = std::make_unique<StrapdownSolver>(std::move(config), std::move(source));
   } else {
     I.kind = Impl::Kind::alignment;
+    I.forward = std::make_unique<alignment_detail::LiveFilter>(config, options);
     I.align = std::make_unique<AlignmentSolver>(std::move(config), options, std::move(source));
   }
 }

@@ -30,6 +30,7 @@
 /// whatever the sample rate. Valid for |latitude| < 89.9 deg (the heading sigma grows as sec L),
 /// |pitch| < 80 deg, a quasi-static base (rms velocity << 1 m/s about a fixed point).
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -105,6 +106,10 @@ struct AlignmentSolution {
 /// them), then finish(). Checks (meridian::Error naming the time and line): a changing sample
 /// interval, a record shorter than min_duration_s, a channel constant over the whole record, a
 /// specific force off gravity by > 5 %, gyros that do not see the Earth rate (ratio outside 0.5..2).
+namespace alignment_detail {
+struct Epoch;  ///< one decimated epoch (internal to the solve module: src/solve/detail/alignment_detail.hpp)
+}
+
 class AlignmentSolver {
  public:
   AlignmentSolver(StrapdownConfig config, AlignmentOptions options, std::string source);
@@ -113,6 +118,13 @@ class AlignmentSolver {
   /// Increments in FRD over [t_end - dt, t_end] (the in-memory path).
   void add_increments(double t_end_s, double dt_s, const Vec3& dtheta_frd, const Vec3& dv_frd, long line);
   AlignmentSolution finish(long rows_read, long last_line);
+  /// For the live forward filter (online.hpp), which reads the epochs as they are made: the
+  /// decimated epochs so far (epoch 0 at the start), the mean squared second difference of the
+  /// increments per channel (FRD gyro x y z, accelerometer x y z; 6 sigma^2 for white noise) and
+  /// the sample interval (0 before the first sample).
+  const std::vector<alignment_detail::Epoch>& epochs() const;
+  std::array<double, 6> mean_second_differences() const;
+  double sample_interval_s() const;
 
  private:
   struct Impl;

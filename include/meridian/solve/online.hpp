@@ -38,13 +38,13 @@ enum class OnlineState { warming_up, converging, disturbed, target_met };
 const char* online_state_name(OnlineState s);
 
 struct OnlineEstimate {
-  double t_s = 0;       ///< log time of the last sample pushed (s)
-  bool valid = false;   ///< a heading exists (false while warming up)
+  double t_s = 0;                                                 ///< log time of the last sample pushed (s)
+  bool valid = false;                                             ///< a heading exists (false while warming up)
   double azimuth_rad = std::numeric_limits<double>::quiet_NaN();  ///< [0, 2 pi)
   double sigma_rad = std::numeric_limits<double>::quiet_NaN();    ///< stated 1 sigma (total_sigma form)
-  long samples = 0;     ///< samples that entered the estimate
+  long samples = 0;                                               ///< samples that entered the estimate
   OnlineState state = OnlineState::warming_up;
-  std::string method;   ///< the estimator behind this estimate ("least-squares", "kalman-forward", ...)
+  std::string method;                   ///< the estimator behind this estimate ("least-squares", "kalman-forward", ...)
   std::optional<int> current_position;  ///< indexed: the position of the dwell in progress (1-based)
   std::optional<int> next_position;     ///< indexed: the position expected next (1-based)
 };
@@ -82,9 +82,9 @@ class OnlineSolver {
 enum class LiveEnd { input_end, target_met, max_duration, idle_timeout, stopped, input_error };
 
 struct LiveOptions {
-  double every_s = 1.0;                       ///< log time between updates (s)
-  std::optional<double> until_sigma_arcsec;   ///< finish when sigma <= this
-  std::optional<double> max_duration_s;       ///< finish at this much log time (from the first sample)
+  double every_s = 1.0;                                  ///< log time between updates (s)
+  std::optional<double> until_sigma_arcsec;              ///< finish when sigma <= this
+  std::optional<double> max_duration_s;                  ///< finish at this much log time (from the first sample)
   std::function<void(const OnlineEstimate&)> on_update;  ///< called every every_s of log time
   /// Polled between samples and while waiting for input: true = finish now (a signal).
   std::function<bool()> stop;

@@ -25,6 +25,8 @@ Mat3 n_R_n0(const Vec3& w_ie_n, double t);
 Vec3 alpha_n0(const Vec3& w_ie_n, double g, double t);
 /// Linear map from the attitude error phi_n (estimate = (I + [phi x]) truth) to the Z-Y-X heading error.
 Vec3 heading_gradient(const Mat3& n_R_b);
+/// Wahba's problem by SVD (Markley 1988): the rotation C maximising tr(C' B), B = sum alpha beta'.
+Mat3 wahba(const Mat3& B);
 inline double heading_of(const Mat3& n_R_b) { return std::atan2(n_R_b(1, 0), n_R_b(0, 0)); }
 
 /// The static method's AlignmentSolution of the static solver's result, as solve_alignment gives
@@ -47,6 +49,19 @@ struct KalmanOutput {
   int nis_dof = 0;
   std::size_t stored_bytes = 0;
 };
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+using Mat12 = Eigen::Matrix<double, 12, 12>;
+/// The initial covariance of the 12 states (diagonal from the model's prior sigmas) and the
+/// continuous white-noise density Qc (gyro and accelerometer white noise).
+Mat12 kalman_prior(const KalmanModel& m);
+Mat12 kalman_process_density(const KalmanModel& m);
+/// One epoch of the filter (kalman_rts's forward pass; the live filter of online.hpp runs it step
+/// by step): predict from (xf_prev, Pf_prev) over epoch `cur` (dalpha = alpha_k - alpha_k-1, h its
+/// length), then update with z = u_k. Returns the normalised innovation squared (3 dof).
+double kalman_step(const Epoch& cur, const Vec3& dalpha, double h, const Mat3& n0_R_b0, const Mat12& Qc, const Mat3& R,
+                   const Vec3& u, const Vec12& xf_prev, const Mat12& Pf_prev, Vec12& xp, Mat12& Pp, Vec12& xf,
+                   Mat12& Pf);
+
 /// Filter (forward) and RTS smoother (backward) over the epochs, u[k] = n0_R_b0 beta_k - alpha_k.
 KalmanOutput kalman_rts(const std::vector<Epoch>& epochs, const std::vector<Vec3>& u, const std::vector<Vec3>& alpha,
                         const Mat3& n0_R_b0, const KalmanModel& m);
