@@ -12,6 +12,7 @@ Entry points
     montecarlo(scenario, trials, seed)   Monte Carlo of the azimuth error beside the exact sigma
     design(scenario, target_arcsec)      2-, 4-, 8-position and carousel schedules against a target
     solve(t_s, rate_rad_s, ...), solve_strapdown(t_s, gyro, accel, ...), solve_file(path, ...)
+    OnlineSolver.strapdown(...) / .single_axis(...)   live: push(t_s, gyro, accel), estimate(), finish()
     allan(data, rate_hz, ...)     SP 1065 deviations, confidence bounds, EDF, noise type, IEEE 952 fit
     reduce(azimuth_deg, ...)      instantaneous -> conventional pole -> geodetic -> grid azimuth
     eop(file, at)                 IERS polar motion and UT1-UTC at a UTC epoch
@@ -32,6 +33,7 @@ if not _os.environ.get("MERIDIAN_DATA_DIR") and _os.path.isdir(_os.path.join(_he
 from . import _meridian  # noqa: E402
 from ._api import (  # noqa: E402
     AllanResult,
+    OnlineSolver,
     Scenario,
     allan,
     budget,
@@ -53,6 +55,7 @@ __version__ = "0.1.0"
 __all__ = [
     "AllanResult",
     "MeridianError",
+    "OnlineSolver",
     "Scenario",
     "allan",
     "budget",

@@ -231,6 +231,74 @@ def solve_strapdown(t_s: ArrayLike, gyro_rad_s: ArrayLike, accel_m_s2: ArrayLike
                                              None if target_sigma_arcsec is None else float(target_sigma_arcsec))
 
 
+class OnlineSolver:
+    """The live solver (docs/live-api.md): push samples in any chunking, ``estimate()`` at any moment,
+    ``finish()`` for the batch result of every sample pushed (the dict :func:`solve` or
+    :func:`solve_strapdown` returns for the same arrays and settings).
+
+    Build one with :meth:`strapdown` or :meth:`single_axis` (the keywords of :func:`solve_strapdown`
+    and :func:`solve`). ``push(t_s, gyro, accel=None, position=None, table_angle_deg=None)`` takes
+    NumPy arrays as the array functions do: mid-interval times (s), rates (rad/s; strapdown shape
+    (n, 3) in the declared ``axes``, with ``accel`` (n, 3) m/s^2; single-axis shape (n,), with
+    ``position`` or, for a table (``table_mount`` or ``carousel``), ``table_angle_deg``).
+    ``estimate()`` is a dict: ``t_s``, ``valid``, ``azimuth_deg``, ``sigma_deg``, ``sigma_arcsec``,
+    ``samples``, ``state`` ("warming_up", "converging", "disturbed", "target_met"), ``method``,
+    ``current_position`` and ``next_position`` (indexed schedules)."""
+
+    def __init__(self, solver: "_meridian._OnlineSolver"):
+        self._s = solver
+
+    @classmethod
+    def strapdown(cls, *, latitude_deg: Optional[float] = None, scenario: Optional[ScenarioLike] = None,
+                  height_m: float = 0.0, axes: str = "RFU", method: str = "auto", imu_grade: Optional[str] = None,
+                  arw_dpsh: float = 0.0, vrw_m_s_sqrt_h: float = 0.0, gyro_bias_sigma_dph: float = 0.0,
+                  accel_bias_sigma_ug: float = 0.0, compensate_tilt_rate: bool = False,
+                  detect_disturbance: bool = True, window_s: float = 10.0, threshold_sigma: float = 5.0,
+                  exclude_disturbed: bool = False, heading_interval_s: float = 1.0,
+                  target_sigma_arcsec: Optional[float] = None) -> "OnlineSolver":
+        """A strapdown IMU (method "auto", "static", "inertial" or "kalman"); ``target_sigma_arcsec``
+        makes the state "target_met" once the live sigma is below it."""
+        return cls(_meridian._OnlineSolver.strapdown(
+            latitude_deg=latitude_deg, scenario=_opt_scenario(scenario), height_m=float(height_m), axes=axes,
+            method=method, imu_grade=imu_grade or "", arw_dpsh=float(arw_dpsh), vrw_m_s_sqrt_h=float(vrw_m_s_sqrt_h),
+            gyro_bias_sigma_dph=float(gyro_bias_sigma_dph), accel_bias_sigma_ug=float(accel_bias_sigma_ug),
+            compensate_tilt_rate=bool(compensate_tilt_rate), detect_disturbance=bool(detect_disturbance),
+            window_s=float(window_s), threshold_sigma=float(threshold_sigma), exclude_disturbed=bool(exclude_disturbed),
+            heading_interval_s=float(heading_interval_s),
+            target_sigma_arcsec=None if target_sigma_arcsec is None else float(target_sigma_arcsec)))
+
+    @classmethod
+    def single_axis(cls, *, latitude_deg: Optional[float] = None, scenario: Optional[ScenarioLike] = None,
+                    height_m: float = 0.0, schedule: Optional[str] = None, triads: Optional[Sequence[str]] = None,
+                    table_mount: Optional[str] = None, carousel: bool = False, fit_drift: bool = False,
+                    fit_g_sensitivity: bool = False, detect_disturbance: bool = True, window_s: float = 10.0,
+                    threshold_sigma: float = 5.0, exclude_disturbed: bool = False,
+                    target_sigma_arcsec: Optional[float] = None) -> "OnlineSolver":
+        """A single-axis gyro: an indexed schedule (``schedule``, ``triads`` or a scenario's) by position
+        index, or a table (``table_mount``, e.g. "+N +E +D"; ``carousel=True`` for continuous rotation)."""
+        return cls(_meridian._OnlineSolver.single_axis(
+            latitude_deg=latitude_deg, scenario=_opt_scenario(scenario), height_m=float(height_m), schedule=schedule,
+            triads=None if triads is None else list(triads), table_mount=table_mount, carousel=bool(carousel),
+            fit_drift=bool(fit_drift), fit_g_sensitivity=bool(fit_g_sensitivity),
+            detect_disturbance=bool(detect_disturbance), window_s=float(window_s),
+            threshold_sigma=float(threshold_sigma), exclude_disturbed=bool(exclude_disturbed),
+            target_sigma_arcsec=None if target_sigma_arcsec is None else float(target_sigma_arcsec)))
+
+    def push(self, t_s: ArrayLike, gyro: ArrayLike, accel: Optional[ArrayLike] = None,
+             position: Optional[ArrayLike] = None, table_angle_deg: Optional[ArrayLike] = None) -> None:
+        """Samples in time order (any chunking; see the class)."""
+        f64 = lambda a: None if a is None else np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+        self._s.push(f64(np.atleast_1d(t_s)), f64(gyro), f64(accel), f64(position), f64(table_angle_deg))
+
+    def estimate(self) -> dict:
+        """The live estimate of what was pushed so far (cheap: no pass over the record)."""
+        return self._s.estimate()
+
+    def finish(self) -> dict:
+        """The batch solution of every sample pushed; the solver takes no more samples."""
+        return self._s.finish()
+
+
 def solve_file(path: Union[str, os.PathLike], *, scenario: Optional[ScenarioLike] = None,
                latitude_deg: Optional[float] = None, height_m: float = 0.0, schedule: Optional[str] = None,
                triads: Optional[Sequence[str]] = None, strapdown: bool = False, time_column: Optional[str] = None,

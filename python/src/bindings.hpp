@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,22 @@ inline std::vector<double> to_vector(const DoubleArray& a) {
   return v;
 }
 
+}  // namespace meridian::python
+
+namespace meridian::inline solve {
+struct AzimuthSolution;
+struct HeadingHistory;
+}  // namespace meridian::inline solve
+
+namespace meridian::python {
+
+/// A solution as the Python solve functions return it (solve.cpp); strapdown adds the method's
+/// reason, the sigma basis and the heading history.
+py::dict solution_dict(const AzimuthSolution& s);
+py::dict strapdown_solution_dict(const AzimuthSolution& s, const std::optional<HeadingHistory>& heading);
+
 void bind_allan(py::module_& m);
+void bind_online(py::module_& m);
 void bind_gyrocompass(py::module_& m);
 void bind_solve(py::module_& m);
 void bind_geodesy(py::module_& m);

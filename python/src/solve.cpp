@@ -59,6 +59,8 @@ Site make_site(const std::optional<Scenario>& sc, std::optional<double> latitude
   return s;
 }
 
+}  // namespace
+
 py::dict solution_dict(const AzimuthSolution& s) {
   py::dict d;
   auto o = [](const std::optional<double>& v, double scale) {
@@ -122,6 +124,29 @@ py::dict solution_dict(const AzimuthSolution& s) {
   d["t_last_s"] = s.t_last_s;
   return d;
 }
+
+py::dict strapdown_solution_dict(const AzimuthSolution& sol, const std::optional<HeadingHistory>& heading) {
+  py::dict d = solution_dict(sol);
+  d["method_reason"] = sol.method_reason;
+  d["sigma_basis"] = sol.sigma_basis;
+  if (heading) {
+    const HeadingHistory& h = *heading;
+    auto deg = [](const std::vector<double>& v) {
+      std::vector<double> x;
+      for (double a : v) x.push_back(a / u::deg);
+      return to_numpy(std::move(x));
+    };
+    d["heading_t_s"] = to_numpy(std::vector<double>(h.t_s));
+    d["heading_deg"] = deg(h.heading_rad);
+    d["heading_sigma_deg"] = deg(h.heading_sigma_rad);
+    d["heading_forward_deg"] = deg(h.forward_heading_rad);
+    d["heading_forward_sigma_deg"] = deg(h.forward_sigma_rad);
+    d["time_to_target_s"] = h.time_to_target_s ? py::object(py::float_(*h.time_to_target_s)) : py::object(py::none());
+  }
+  return d;
+}
+
+namespace {
 
 SingleAxisConfig single_axis_config(const Site& site, bool fit_drift, bool fit_g, bool detect, double window_s,
                                     double threshold, bool exclude) {
@@ -285,24 +310,7 @@ py::dict solve_strapdown_arrays(const DoubleArray& t_s, const Matrix3& gyro, con
     py::gil_scoped_release release;
     out = solve_log(q);
   }
-  py::dict d = solution_dict(out.solution);
-  d["method_reason"] = out.solution.method_reason;
-  d["sigma_basis"] = out.solution.sigma_basis;
-  if (out.heading) {
-    const HeadingHistory& h = *out.heading;
-    auto deg = [](const std::vector<double>& v) {
-      std::vector<double> x;
-      for (double a : v) x.push_back(a / u::deg);
-      return to_numpy(std::move(x));
-    };
-    d["heading_t_s"] = to_numpy(std::vector<double>(h.t_s));
-    d["heading_deg"] = deg(h.heading_rad);
-    d["heading_sigma_deg"] = deg(h.heading_sigma_rad);
-    d["heading_forward_deg"] = deg(h.forward_heading_rad);
-    d["heading_forward_sigma_deg"] = deg(h.forward_sigma_rad);
-    d["time_to_target_s"] = h.time_to_target_s ? py::object(py::float_(*h.time_to_target_s)) : py::object(py::none());
-  }
-  return d;
+  return strapdown_solution_dict(out.solution, out.heading);
 }
 
 /// A log file through the library's one entry point (solve_request.hpp), as `meridian solve`.

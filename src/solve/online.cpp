@@ -205,6 +205,13 @@ AzimuthSolution OnlineSolver::finish(long rows_read, long last_line) {
 
 const std::optional<HeadingHistory>& OnlineSolver::heading() const { return impl_->heading; }
 
+OnlineSolver online_solver_for(const SolveRequest& request, const std::string& source) {
+  const detail::PreparedSolve p = detail::prepare_solve(request, FollowOptions{}, false);
+  OnlineSolver solver = p.strapdown ? OnlineSolver(p.strap, p.alignment, source) : OnlineSolver(p.single_axis, source);
+  if (request.target_sigma_arcsec) solver.set_target_sigma(*request.target_sigma_arcsec * u::arcsec);
+  return solver;
+}
+
 LiveOutcome solve_log_live(const SolveRequest& request, const LiveOptions& live) {
   if (!(live.every_s > 0) || !std::isfinite(live.every_s))
     throw Error::about("every_s", fmt::format("every_s {}: expected an update interval > 0 s", live.every_s));

@@ -68,6 +68,7 @@ namespace {
 struct Resolved {
   explicit Resolved(const SolveRequest& q) : req(q), s(q.settings) {}
   const SolveRequest& req;
+  bool open_log = true;  // false: the configuration only (online_solver_for); the log is not read
   LogSettings s;
   std::optional<Scenario> scenario;
   LogFormat table;
@@ -186,6 +187,7 @@ void resolve_time(Resolved& r) {
     return;
   }
   if (r.s.time_unit) r.columns.time_unit = *r.s.time_unit;
+  if (!r.open_log) return;
   const auto peek = r.req.source ? r.req.source() : open_log(r.req.log, r.table);
   for (const char* n : {"time_s", "t_s", "time"})
     if (peek->has_column(n)) {
@@ -207,6 +209,7 @@ ChannelUnit channel_unit(const Resolved& r, const std::string& column, bool acce
 }
 
 std::unique_ptr<LogReader> open_reader(Resolved& r) {
+  if (!r.open_log) return nullptr;
   return r.req.source ? std::make_unique<LogReader>(r.req.source(), r.columns)
                       : std::make_unique<LogReader>(r.req.log, r.table, r.columns);
 }
@@ -253,7 +256,7 @@ void setup_strapdown(Resolved& r, detail::PreparedSolve& p) {
   p.strapdown = true;
   p.strap = std::move(sc);
   p.alignment = ao;
-  p.solver_source = p.reader->path();
+  p.solver_source = p.reader ? p.reader->path() : q.log;
 }
 
 // Single-axis: where the gyro axes come from (a table angle column, or a position index into the
@@ -335,8 +338,9 @@ void setup_single_axis(Resolved& r, detail::PreparedSolve& p) {
 
 namespace detail {
 
-PreparedSolve prepare_solve(const SolveRequest& request, const FollowOptions& follow) {
+PreparedSolve prepare_solve(const SolveRequest& request, const FollowOptions& follow, bool open_log) {
   Resolved r(request);
+  r.open_log = open_log;
   if (request.scenario_data)
     r.scenario = request.scenario_data;
   else if (!request.scenario.empty())

@@ -78,6 +78,14 @@ class OnlineSolver {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The online solver a request describes: the site, schedule, noise, method and settings resolved
+/// as solve_log resolves them, without reading the request's log (added beside solve_log_live for
+/// front ends that feed the samples themselves, e.g. Python's OnlineSolver, so that their final
+/// result is the batch solve of the same request). Set the log's columns' units in the request as
+/// for a file (time_column must be given or the log is not looked at for one). `source` names the
+/// samples in messages.
+OnlineSolver online_solver_for(const SolveRequest& request, const std::string& source);
+
 /// How a live solve ends.
 enum class LiveEnd { input_end, target_met, max_duration, idle_timeout, stopped, input_error };
 
