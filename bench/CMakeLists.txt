@@ -24,3 +24,8 @@ target_link_libraries(bench_writers PRIVATE meridian::meridian benchmark::benchm
 add_executable(make_text_log make_text_log.cpp)
 add_executable(ingest_text ingest_text.cpp)
 target_link_libraries(ingest_text PRIVATE meridian::meridian)
+# bench_online: the live solver (solve/online.hpp): push throughput, work per update, memory over
+# 24 h (--memory) and solve_log_live from a text log (--file).
+add_executable(bench_online bench_online.cpp)
+target_link_libraries(bench_online PRIVATE meridian::meridian benchmark::benchmark)
+target_include_directories(bench_online PRIVATE ${PROJECT_SOURCE_DIR}/src)

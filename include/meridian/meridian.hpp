@@ -49,6 +49,7 @@
 // solve
 #include "meridian/solve/solve.hpp"
 #include "meridian/solve/strapdown.hpp"
+#include "meridian/solve/online.hpp"
 // design
 #include "meridian/design/budget.hpp"
 #include "meridian/design/design.hpp"

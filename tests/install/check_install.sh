@@ -80,3 +80,21 @@ for f in fails:
 print(f"install: example ok (error {solved - truth:+.3f} arcsec, {abs(solved - truth) / sigma:.2f} sigma; white part {white:.3f} arcsec)")
 sys.exit(1 if fails else 0)
 PY
+
+# examples/cpp/live.cpp: the live solver stops at its target (100 arcsec) before the record ends
+# (the static-heading sigma of navigation-grade white noise, ARW / (sqrt(T) Omega cos L), reaches 100
+# arcsec at ~400 s of the 600), and its final batch solve is within 5 sigma of the true heading.
+"$work/example/live" 100 | tee "$work/live.txt"
+/usr/bin/python3 - "$work/live.txt" <<'PY'
+import re, sys
+text = open(sys.argv[1], encoding="utf-8").read()
+if "target_met" not in text:
+    sys.exit("install: live example never met its target")
+m = re.search(r"^final \(strapdown-kalman, (\d+) samples\).*error ([-+][0-9.]+) arcsec = ([-+][0-9.]+) sigma", text, re.M)
+if not m:
+    sys.exit("install: live example output lacks its final line")
+n, err, z = int(m.group(1)), float(m.group(2)), float(m.group(3))
+if not (6000 <= n < 60000) or abs(z) > 5:
+    sys.exit(f"install: live example stopped at {n} samples with error {err} arcsec = {z} sigma")
+print(f"install: live example ok ({n} samples, error {z:+.2f} sigma)")
+PY
