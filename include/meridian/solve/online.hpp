@@ -1,6 +1,7 @@
 #pragma once
 /// \file online.hpp
-/// Live north finding: the azimuth and its sigma while the record grows (docs/live.md).
+/// Live north finding: the azimuth and its sigma while the record grows (docs/live.md; the API:
+/// docs/live-api.md).
 ///
 /// OnlineSolver wraps the streaming solvers (solve.hpp IndexedSolver and CarouselSolver,
 /// strapdown.hpp StrapdownSolver, alignment.hpp AlignmentSolver) behind push()/estimate(): samples
@@ -11,9 +12,14 @@
 ///  - carousel and strapdown static: the estimate of the samples so far;
 ///  - strapdown inertial, kalman and auto: a causal forward error-state filter started after a
 ///    warm-up (its nominal attitude from the inertial fit of the warm-up epochs), sigma from its
-///    covariance; the smoother and the data-driven sigma of the batch run in finish().
+///    covariance; the smoother and the data-driven sigma of the batch run in finish(). The
+///    warm-up is min_duration_s (60 s) and at least 10 epochs; inertial's live estimate is this
+///    filter too (method "kalman-forward"), not the running Wahba fit.
+///  - carousel and static: estimate() runs finish() on a copy of the state; indexed: on a copy of
+///    the finished dwells, once per finished dwell (kept until the next).
 /// Work per sample is that of the batch solver; memory is constant except the alignment's store of
-/// decimated epochs (alignment.hpp), which finish() needs.
+/// decimated epochs (alignment.hpp; 320 B per epoch, 1.15 MB per hour at 1-s epochs), which
+/// finish() needs, and the indexed solver's per-dwell moments.
 
 #include <functional>
 #include <limits>
