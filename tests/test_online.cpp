@@ -17,6 +17,7 @@
 #include "meridian/model/scenario.hpp"
 #include "meridian/sim/carousel.hpp"
 #include "meridian/sim/imu_motion.hpp"
+#include "meridian/sim/imu_sim.hpp"
 #include "meridian/sim/simulate.hpp"
 #include "meridian/sim/stochastic_noise.hpp"
 #include "meridian/solve/online.hpp"
@@ -465,4 +466,74 @@ TEST(Online, ForwardFilterSigmaIsHonest) {
   }
   EXPECT_GT(z2 / S, chi_square_quantile(0.001, S) / S);
   EXPECT_LT(z2 / S, chi_square_quantile(0.999, S) / S);
+}
+
+// Strapdown logs (static and kalman): solve_log_live == solve_log, heading history included.
+TEST(Online, SolveLogLiveEqualsSolveLogStrapdown) {
+  ImuSimConfig c;
+  c.latitude_rad = kLat;
+  c.gravity_m_s2 = normal_gravity(kLat, 0);
+  c.heading_rad = 1.1;
+  c.duration_s = 180;
+  c.sample_rate_hz = 50;
+  c.arw_rad_sqrt_s = kArw;
+  c.vrw_m_s_sqrt_s = kVrw;
+  const std::string path = tmp("imu.csv");
+  simulate_imu_log(c, path);
+  for (const char* method : {"static", "kalman", "auto"}) {
+    SolveRequest q;
+    q.log = path;
+    q.latitude_deg = kLat / u::deg;
+    q.settings.strapdown = true;
+    q.method = method;
+    q.imu_grade = "navigation";
+    const SolveOutcome batch = solve_log(q);
+    long updates = 0;
+    LiveOptions lo;
+    lo.on_update = [&](const OnlineEstimate& e) {
+      ++updates;
+      if (e.t_s > 61.0) EXPECT_TRUE(e.valid) << method << " " << e.t_s;
+    };
+    const LiveOutcome live = solve_log_live(q, lo);
+    EXPECT_EQ(live.end, LiveEnd::input_end);
+    expect_same_solution(live.outcome.solution, batch.solution, method);
+    EXPECT_EQ(live.outcome.schedule, batch.schedule);
+    EXPECT_EQ(live.outcome.noise_source, batch.noise_source);
+    ASSERT_TRUE(live.outcome.heading && batch.heading);
+    EXPECT_EQ(live.outcome.heading->heading_rad, batch.heading->heading_rad);
+    EXPECT_EQ(live.outcome.heading->forward_sigma_rad, batch.heading->forward_sigma_rad);
+    EXPECT_NEAR(double(updates), 180.0, 1.0) << method;
+  }
+}
+
+// A bad line ends the live solve with input_error, naming the line; the outcome is the solve of the
+// rows before it (solve_log of the file cut there).
+TEST(Online, BadLineEndsWithInputError) {
+  SingleAxisConfig cfg;
+  const std::string good = tmp("good.csv"), bad = tmp("bad.csv"), cut = tmp("cut.csv");
+  indexed_record(21, cfg, good);
+  std::ifstream in(good);
+  std::ofstream b(bad), k(cut);
+  std::string line;
+  long n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (n == 2001) b << "1e9,oops,0\n";
+    b << line << "\n";
+    if (n <= 2000) k << line << "\n";
+  }
+  b.close();
+  k.close();
+  SolveRequest q;
+  q.latitude_deg = 45.0;
+  q.schedule = "four-position";
+  q.log = bad;
+  EXPECT_THROW(solve_log(q), Error);
+  const LiveOutcome live = solve_log_live(q, LiveOptions{});
+  EXPECT_EQ(live.end, LiveEnd::input_error);
+  EXPECT_NE(live.input_error.find("2001"), std::string::npos) << live.input_error;
+  q.log = cut;
+  const SolveOutcome before = solve_log(q);
+  EXPECT_TRUE(same(live.outcome.solution.azimuth_rad, before.solution.azimuth_rad));
+  EXPECT_EQ(live.outcome.solution.samples_used, before.solution.samples_used);
 }
