@@ -408,29 +408,31 @@ TEST(Online, SolveLogLiveEqualsSolveLog) {
 // AlignmentSolver runs its finish); the live estimate is the forward filter after its warm-up of
 // min_duration_s (60 s).
 TEST(Online, StrapdownAlignmentFinalEqualsBatch) {
-  double heading = 0;
-  const std::vector<LogSample> rec = strapdown_record(12, 240, heading);
-  for (AlignmentMethod m : {AlignmentMethod::inertial, AlignmentMethod::kalman, AlignmentMethod::automatic}) {
-    for (bool model : {false, true}) {
-      const StrapdownConfig cfg = nav_strapdown(model);
-      AlignmentOptions ao;
-      ao.method = m;
-      AlignmentSolver batch(cfg, ao, "log");
-      for (const auto& s : rec) batch.add(s);
-      const AlignmentSolution b = batch.finish(static_cast<long>(rec.size()), rec.back().line);
-      OnlineSolver online(cfg, ao, "log");
-      const Pushed p = push_chunked(online, rec, 400 + static_cast<unsigned>(m));
-      const std::string what = fmt::format("{} model {}", alignment_method_name(m), model);
-      expect_same_solution(p.final, b.azimuth, what);
-      expect_time_ordered(p.estimates, what);
-      ASSERT_TRUE(online.heading()) << what;
-      EXPECT_EQ(online.heading()->t_s, b.heading.t_s) << what;
-      EXPECT_EQ(online.heading()->heading_rad, b.heading.heading_rad) << what;
-      for (const auto& e : p.estimates) {
-        if (e.t_s < 59.0) EXPECT_EQ(e.state, OnlineState::warming_up) << what << " t " << e.t_s;
-        if (e.t_s > 62.0) {
-          EXPECT_TRUE(e.valid) << what << " t " << e.t_s;
-          EXPECT_EQ(e.method, "kalman-forward") << what;
+  for (unsigned seed : {12u, 13u}) {
+    double heading = 0;
+    const std::vector<LogSample> rec = strapdown_record(seed, 240, heading, seed == 13);  // 13: a swaying base
+    for (AlignmentMethod m : {AlignmentMethod::inertial, AlignmentMethod::kalman, AlignmentMethod::automatic}) {
+      for (bool model : {false, true}) {
+        const StrapdownConfig cfg = nav_strapdown(model);
+        AlignmentOptions ao;
+        ao.method = m;
+        AlignmentSolver batch(cfg, ao, "log");
+        for (const auto& s : rec) batch.add(s);
+        const AlignmentSolution b = batch.finish(static_cast<long>(rec.size()), rec.back().line);
+        OnlineSolver online(cfg, ao, "log");
+        const Pushed p = push_chunked(online, rec, 400 + 10 * seed + static_cast<unsigned>(m));
+        const std::string what = fmt::format("seed {} {} model {}", seed, alignment_method_name(m), model);
+        expect_same_solution(p.final, b.azimuth, what);
+        expect_time_ordered(p.estimates, what);
+        ASSERT_TRUE(online.heading()) << what;
+        EXPECT_EQ(online.heading()->t_s, b.heading.t_s) << what;
+        EXPECT_EQ(online.heading()->heading_rad, b.heading.heading_rad) << what;
+        for (const auto& e : p.estimates) {
+          if (e.t_s < 59.0) EXPECT_EQ(e.state, OnlineState::warming_up) << what << " t " << e.t_s;
+          if (e.t_s > 62.0) {
+            EXPECT_TRUE(e.valid) << what << " t " << e.t_s;
+            EXPECT_EQ(e.method, "kalman-forward") << what;
+          }
         }
       }
     }
