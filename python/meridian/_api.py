@@ -227,6 +227,75 @@ def solve_strapdown(t_s: ArrayLike, gyro_rad_s: ArrayLike, accel_m_s2: ArrayLike
     return _meridian._solve_strapdown_arrays(_f64(t_s), _f64(gyro_rad_s), _f64(accel_m_s2), q)
 
 
+class OnlineSolver:
+    """The live solver (docs/live-api.md): push samples in any chunking, ``estimate()`` at any moment,
+    ``finish()`` for the batch result of every sample pushed (the dict :func:`solve` or
+    :func:`solve_strapdown` returns for the same arrays and settings).
+
+    Build one with :meth:`strapdown` or :meth:`single_axis` (the keywords of :func:`solve_strapdown`
+    and :func:`solve`). ``push(t_s, gyro, accel=None, position=None, table_angle_deg=None)`` takes
+    NumPy arrays as the array functions do: mid-interval times (s), rates (rad/s; strapdown shape
+    (n, 3) in the declared ``axes``, with ``accel`` (n, 3) m/s^2; single-axis shape (n,), with
+    ``position`` or, for a table (``table_mount`` or ``carousel``), ``table_angle_deg``).
+    ``estimate()`` is a dict: ``t_s``, ``valid``, ``azimuth_deg``, ``sigma_deg``, ``sigma_arcsec``,
+    ``samples``, ``state`` ("warming_up", "converging", "disturbed", "target_met"), ``method``,
+    ``current_position`` and ``next_position`` (indexed schedules)."""
+
+    def __init__(self, solver: "_meridian._OnlineSolver"):
+        self._s = solver
+
+    @classmethod
+    def strapdown(cls, *, latitude_deg: Optional[float] = None, scenario: Optional[ScenarioLike] = None,
+                  height_m: float = 0.0, axes: str = "RFU", method: str = "auto", imu_grade: Optional[str] = None,
+                  arw_dpsh: float = 0.0, vrw_m_s_sqrt_h: float = 0.0, gyro_bias_sigma_dph: float = 0.0,
+                  accel_bias_sigma_ug: float = 0.0, compensate_tilt_rate: bool = False,
+                  detect_disturbance: bool = True, window_s: float = 10.0, threshold_sigma: float = 5.0,
+                  exclude_disturbed: bool = False, heading_interval_s: float = 1.0,
+                  target_sigma_arcsec: Optional[float] = None) -> "OnlineSolver":
+        """A strapdown IMU (method "auto", "static", "inertial" or "kalman"); ``target_sigma_arcsec``
+        makes the state "target_met" once the live sigma is below it."""
+        q = _request(scenario, latitude_deg, height_m, compensate_tilt_rate=compensate_tilt_rate,
+                     detect_disturbance=detect_disturbance, window_s=window_s, threshold_sigma=threshold_sigma,
+                     exclude_disturbed=exclude_disturbed, method=method, method_given=True, imu_grade=imu_grade or "",
+                     heading_interval_s=heading_interval_s, target_sigma_arcsec=target_sigma_arcsec)
+        _strapdown_settings(q, axes, arw_dpsh, vrw_m_s_sqrt_h, gyro_bias_sigma_dph, accel_bias_sigma_ug)
+        return cls(_meridian._OnlineSolver(q, True))
+
+    @classmethod
+    def single_axis(cls, *, latitude_deg: Optional[float] = None, scenario: Optional[ScenarioLike] = None,
+                    height_m: float = 0.0, schedule: Optional[str] = None, triads: Optional[Sequence[str]] = None,
+                    table_mount: Optional[str] = None, carousel: bool = False, fit_drift: bool = False,
+                    fit_g_sensitivity: bool = False, detect_disturbance: bool = True, window_s: float = 10.0,
+                    threshold_sigma: float = 5.0, exclude_disturbed: bool = False,
+                    target_sigma_arcsec: Optional[float] = None) -> "OnlineSolver":
+        """A single-axis gyro: an indexed schedule (``schedule``, ``triads`` or a scenario's) by position
+        index, or a table (``table_mount``, e.g. "+N +E +D"; ``carousel=True`` for continuous rotation)."""
+        q = _request(scenario, latitude_deg, height_m, schedule=schedule, triads=triads, carousel=carousel,
+                     fit_drift=fit_drift, fit_g_sensitivity=fit_g_sensitivity, detect_disturbance=detect_disturbance,
+                     window_s=window_s, threshold_sigma=threshold_sigma, exclude_disturbed=exclude_disturbed,
+                     target_sigma_arcsec=target_sigma_arcsec)
+        if table_mount is not None or carousel:  # table mode: the gyro axes from the table angle
+            q.settings.table_angle_column = "table_angle_deg"
+            q.settings.table_angle_unit = "deg"
+            if table_mount is not None:
+                q.settings.table_mount = table_mount
+        return cls(_meridian._OnlineSolver(q, False))
+
+    def push(self, t_s: ArrayLike, gyro: ArrayLike, accel: Optional[ArrayLike] = None,
+             position: Optional[ArrayLike] = None, table_angle_deg: Optional[ArrayLike] = None) -> None:
+        """Samples in time order (any chunking; see the class)."""
+        f64 = lambda a: None if a is None else np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+        self._s.push(f64(np.atleast_1d(t_s)), f64(gyro), f64(accel), f64(position), f64(table_angle_deg))
+
+    def estimate(self) -> dict:
+        """The live estimate of what was pushed so far (cheap: no pass over the record)."""
+        return self._s.estimate()
+
+    def finish(self) -> dict:
+        """The batch solution of every sample pushed; the solver takes no more samples."""
+        return self._s.finish()
+
+
 def solve_file(path: Union[str, os.PathLike], *, scenario: Optional[ScenarioLike] = None,
                latitude_deg: Optional[float] = None, height_m: float = 0.0, schedule: Optional[str] = None,
                triads: Optional[Sequence[str]] = None, strapdown: bool = False, time_column: Optional[str] = None,

@@ -36,7 +36,20 @@ inline std::vector<double> to_vector(const DoubleArray& a) {
   return v;
 }
 
+}  // namespace meridian::python
+
+namespace meridian::inline solve {
+struct SolveOutcome;
+}  // namespace meridian::inline solve
+
+namespace meridian::python {
+
+/// A solve's outcome as the Python solve functions return it (solve.cpp): the solution and, for
+/// strapdown, the method's reason, the sigma basis and the heading history.
+py::dict outcome_dict(const SolveOutcome& out);
+
 void bind_allan(py::module_& m);
+void bind_online(py::module_& m);
 void bind_gyrocompass(py::module_& m);
 void bind_solve(py::module_& m);
 void bind_geodesy(py::module_& m);

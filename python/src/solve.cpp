@@ -91,6 +91,8 @@ py::dict solution_dict(const AzimuthSolution& s) {
   return d;
 }
 
+}  // namespace
+
 // The solution and, for strapdown, the heading history.
 py::dict outcome_dict(const SolveOutcome& out) {
   py::dict d = solution_dict(out.solution);
@@ -112,6 +114,8 @@ py::dict outcome_dict(const SolveOutcome& out) {
   }
   return d;
 }
+
+namespace {
 
 SolveOutcome solve_released(const SolveRequest& q) {
   py::gil_scoped_release release;

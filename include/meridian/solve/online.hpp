@@ -1,6 +1,7 @@
 #pragma once
 /// \file online.hpp
-/// Live north finding: the azimuth and its sigma while the record grows (docs/live.md).
+/// Live north finding: the azimuth and its sigma while the record grows (docs/live.md; the API:
+/// docs/live-api.md).
 ///
 /// OnlineSolver wraps the streaming solvers (solve.hpp IndexedSolver and CarouselSolver,
 /// strapdown.hpp StrapdownSolver, alignment.hpp AlignmentSolver) behind push()/estimate(): samples
@@ -11,9 +12,14 @@
 ///  - carousel and strapdown static: the estimate of the samples so far;
 ///  - strapdown inertial, kalman and auto: a causal forward error-state filter started after a
 ///    warm-up (its nominal attitude from the inertial fit of the warm-up epochs), sigma from its
-///    covariance; the smoother and the data-driven sigma of the batch run in finish().
+///    covariance; the smoother and the data-driven sigma of the batch run in finish(). The
+///    warm-up is min_duration_s (60 s) and at least 10 epochs; inertial's live estimate is this
+///    filter too (method "kalman-forward"), not the running Wahba fit.
+///  - carousel and static: estimate() runs finish() on a copy of the state; indexed: on a copy of
+///    the finished dwells, once per finished dwell (kept until the next).
 /// Work per sample is that of the batch solver; memory is constant except the alignment's store of
-/// decimated epochs (alignment.hpp), which finish() needs.
+/// decimated epochs (alignment.hpp; 320 B per epoch, 1.15 MB per hour at 1-s epochs), which
+/// finish() needs, and the indexed solver's per-dwell moments.
 
 #include <functional>
 #include <limits>
@@ -38,13 +44,13 @@ enum class OnlineState { warming_up, converging, disturbed, target_met };
 const char* online_state_name(OnlineState s);
 
 struct OnlineEstimate {
-  double t_s = 0;       ///< log time of the last sample pushed (s)
-  bool valid = false;   ///< a heading exists (false while warming up)
+  double t_s = 0;                                                 ///< log time of the last sample pushed (s)
+  bool valid = false;                                             ///< a heading exists (false while warming up)
   double azimuth_rad = std::numeric_limits<double>::quiet_NaN();  ///< [0, 2 pi)
   double sigma_rad = std::numeric_limits<double>::quiet_NaN();    ///< stated 1 sigma (total_sigma form)
-  long samples = 0;     ///< samples that entered the estimate
+  long samples = 0;                                               ///< samples that entered the estimate
   OnlineState state = OnlineState::warming_up;
-  std::string method;   ///< the estimator behind this estimate ("least-squares", "kalman-forward", ...)
+  std::string method;                   ///< the estimator behind this estimate ("least-squares", "kalman-forward", ...)
   std::optional<int> current_position;  ///< indexed: the position of the dwell in progress (1-based)
   std::optional<int> next_position;     ///< indexed: the position expected next (1-based)
 };
@@ -78,13 +84,21 @@ class OnlineSolver {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The online solver a request describes: the site, schedule, noise, method and settings resolved
+/// as solve_log resolves them, without reading the request's log (added beside solve_log_live for
+/// front ends that feed the samples themselves, e.g. Python's OnlineSolver, so that their final
+/// result is the batch solve of the same request). Set the log's columns' units in the request as
+/// for a file (time_column must be given or the log is not looked at for one). `source` names the
+/// samples in messages.
+OnlineSolver online_solver_for(const SolveRequest& request, const std::string& source);
+
 /// How a live solve ends.
 enum class LiveEnd { input_end, target_met, max_duration, idle_timeout, stopped, input_error };
 
 struct LiveOptions {
-  double every_s = 1.0;                       ///< log time between updates (s)
-  std::optional<double> until_sigma_arcsec;   ///< finish when sigma <= this
-  std::optional<double> max_duration_s;       ///< finish at this much log time (from the first sample)
+  double every_s = 1.0;                                  ///< log time between updates (s)
+  std::optional<double> until_sigma_arcsec;              ///< finish when sigma <= this
+  std::optional<double> max_duration_s;                  ///< finish at this much log time (from the first sample)
   std::function<void(const OnlineEstimate&)> on_update;  ///< called every every_s of log time
   /// Polled between samples and while waiting for input: true = finish now (a signal).
   std::function<bool()> stop;
