@@ -338,6 +338,19 @@ void setup_single_axis(Resolved& r, detail::PreparedSolve& p) {
 
 namespace detail {
 
+// The detection and history settings: finite and in range (a window of 0 s would hold no sample, a
+// NaN would pass every comparison), named by their request fields.
+void check_detection_settings(const Resolved& r) {
+  const SolveRequest& q = r.req;
+  auto in_range = [](const char* field, double v, double lo, double hi, const char* what) {
+    if (!(v >= lo && v <= hi))
+      throw Error::about(field, fmt::format("{} {}: expected {} in [{:g}, {:g}]", field, v, what, lo, hi));
+  };
+  in_range("window_s", r.s.window_s.value_or(q.window_s), 1e-3, 1e7, "a detection window (s)");
+  in_range("threshold_sigma", q.threshold_sigma, 1e-3, 1e6, "a detection threshold (sigma of a window mean)");
+  in_range("heading_interval_s", q.heading_interval_s, 1e-3, 1e7, "a heading-history spacing (s)");
+}
+
 PreparedSolve prepare_solve(const SolveRequest& request, const FollowOptions& follow, bool open_log) {
   Resolved r(request);
   r.open_log = open_log;
@@ -351,6 +364,7 @@ PreparedSolve prepare_solve(const SolveRequest& request, const FollowOptions& fo
   resolve_site(r);
   resolve_time(r);
   resolve_noise(r);
+  check_detection_settings(r);
   r.table.follow = follow;  // the reader's; resolve_time's look at the header does not wait
   PreparedSolve p;
   if (r.s.strapdown.value_or(false))

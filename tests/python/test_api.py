@@ -381,3 +381,19 @@ def test_gil_released_during_long_calls():
     # with the GIL held the spinning thread could not run at all during the call
     assert dt > 0.05
     assert c1 - c0 > 1000
+
+
+def test_detection_settings_are_checked_by_name():
+    # a 0-s window held no sample and a NaN passed every comparison (the solve went on to an
+    # internal error); the library's request check names the keyword
+    n = 6000
+    t = np.arange(1, n + 1) * 0.01
+    gyro = np.tile([0.0, 5.2e-5, 5.2e-5], (n, 1))
+    accel = np.tile([0.0, 0.0, 9.81], (n, 1))
+    for bad in (0.0, float("nan"), -1.0):
+        with pytest.raises(ValueError, match="window_s"):
+            meridian.solve_strapdown(t, gyro, accel, latitude_deg=45, window_s=bad)
+    with pytest.raises(ValueError, match="threshold_sigma"):
+        meridian.solve_strapdown(t, gyro, accel, latitude_deg=45, threshold_sigma=float("nan"))
+    with pytest.raises(ValueError, match="heading_interval_s"):
+        meridian.solve_strapdown(t, gyro, accel, latitude_deg=45, heading_interval_s=0)
