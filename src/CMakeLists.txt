@@ -53,7 +53,7 @@ meridian_module(model DEPENDS core io geodesy
 target_link_libraries(meridian_model PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 # sim: exact simulation of a schedule or a carousel; the stochastic noise generator; the IMU simulators.
 meridian_module(sim DEPENDS core io model
-  SOURCES sim/simulate.cpp sim/disturbance_motion.cpp sim/carousel.cpp sim/stochastic_noise.cpp sim/imu_sim.cpp sim/imu_sensor.cpp sim/sample_log.cpp
+  SOURCES sim/simulate.cpp sim/disturbance_motion.cpp sim/carousel.cpp sim/stochastic_noise.cpp sim/imu_sim.cpp sim/imu_request.cpp sim/imu_sensor.cpp sim/sample_log.cpp
           sim/imu_motion.cpp)
 target_link_libraries(meridian_sim PRIVATE fmt::fmt)
 # estimate: the report's estimator and the exact variance of a linear estimator.

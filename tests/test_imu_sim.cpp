@@ -27,9 +27,11 @@
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/io/number_text.hpp"
 #include "meridian/model/imu_errors.hpp"
+#include "meridian/model/imu_grade.hpp"
 #include "meridian/model/scenario.hpp"
 #include "meridian/model/earth.hpp"
 #include "meridian/sim/imu_motion.hpp"
+#include "meridian/sim/imu_request.hpp"
 #include "meridian/sim/imu_sensor.hpp"
 #include "meridian/sim/imu_sim.hpp"
 #include "meridian/sim/sample_log.hpp"
@@ -560,4 +562,117 @@ TEST(ImuSimBounds, BaseMotionIsChecked) {
   const std::string p = (fs::temp_directory_path() / ("imu_same." + std::to_string(::getpid()) + ".csv")).string();
   EXPECT_NE(imu_error([&] { write_imu_motion(ok, p, p); }).find("the same file"), std::string::npos);
   EXPECT_FALSE(fs::exists(p));
+}
+
+// SimulateImuRequest (sim/imu_request.hpp): the request in the units of its field names writes the
+// very bytes of the simulator configured in SI by hand, the grade is its four figures, and its
+// errors name the fields.
+namespace {
+std::string file_bytes(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+}  // namespace
+
+TEST(SimulateImuRequest, UnitsAtTheEdgeSameRecordAsSi) {
+  SimulateImuRequest r;
+  r.output = tmp("request_units.csv");
+  r.latitude_deg = 34.2;
+  r.longitude_deg = 108.9;
+  r.height_m = 400;
+  r.heading_deg = 200;
+  r.pitch_deg = 1.5;
+  r.roll_rate_arcsec_per_h = 30;
+  r.duration_s = 20;
+  r.sample_rate_hz = 10;
+  r.seed = 9;
+  r.arw_dpsh = {0.005};
+  r.vrw_m_s_sqrt_h = {0.01, 0.02, 0.03};
+  r.gm_sigma_dph = {0.01};
+  r.gm_tau_s = {60};
+  r.bias_dph = {0.1, 0, -0.1};
+  r.accel_bias_ug = {50};
+  r.misalignment_arcsec = {1, 2, 3, 4, 5, 6};
+  simulate_imu(r);
+
+  ImuSimConfig c;  // the same record, every quantity in SI
+  c.latitude_rad = 34.2 * u::deg;
+  c.longitude_rad = 108.9 * u::deg;
+  c.gravity_m_s2 = normal_gravity(34.2 * u::deg, 400);
+  c.heading_rad = 200 * u::deg;
+  c.pitch_rad = 1.5 * u::deg;
+  c.roll_rate_rad_s = 30 * u::arcsec_per_h;
+  c.duration_s = 20;
+  c.sample_rate_hz = 10;
+  c.seed = 9;
+  c.arw_rad_sqrt_s = 0.005 * u::deg_per_sqrt_h;
+  for (int k = 0; k < 3; ++k) c.errors.accel.noise[k].arw_rad_sqrt_s = 0.01 * (k + 1) / 60.0;  // m/s/sqrt(h)
+  c.gm_sigma_rad_s = 0.01 * u::deg_per_h;
+  c.gm_tau_s = 60;
+  c.gyro_bias_rad_s = {0.1 * u::deg_per_h, 0, -0.1 * u::deg_per_h};
+  c.accel_bias_m_s2 = {50e-6 * u::g0, 50e-6 * u::g0, 50e-6 * u::g0};
+  for (int k = 0; k < 6; ++k) c.errors.gyro.misalignment_rad[k] = (k + 1) * u::arcsec;
+  const std::string si = tmp("request_si.csv");
+  simulate_imu_log(c, si);
+  const std::string a = file_bytes(r.output), b = file_bytes(si);
+  fs::remove(r.output);
+  fs::remove(si);
+  EXPECT_GT(a.size(), 200u * 7u);
+  EXPECT_EQ(a, b);
+}
+
+TEST(SimulateImuRequest, GradeIsItsFiguresAndFieldsWin) {
+  SimulateImuRequest graded;
+  graded.latitude_deg = 45;
+  graded.duration_s = 100;
+  graded.sample_rate_hz = 10;
+  graded.imu_grade = "tactical";
+  graded.arw_dpsh = {0.5};  // a field wins over the grade
+  const ImuGrade& g = imu_grade("tactical");
+  SimulateImuRequest spelled = graded;
+  spelled.imu_grade.clear();
+  spelled.bias_instability_dph = {g.gyro_bias_instability_dph};
+  spelled.vrw_m_s_sqrt_h = {g.vrw_m_s_sqrt_h};
+  spelled.accel_bias_instability_ug = {g.accel_bias_instability_ug};
+  const ImuErrorModel a = imu_request_errors(graded), b = imu_request_errors(spelled);
+  EXPECT_EQ(imu_error_model_toml(a), imu_error_model_toml(b));
+  EXPECT_DOUBLE_EQ(a.gyro.noise[1].arw_rad_sqrt_s, 0.5 * u::deg_per_sqrt_h);
+  EXPECT_DOUBLE_EQ(a.accel.noise[2].arw_rad_sqrt_s, g.vrw_m_s_sqrt_h / 60.0);
+  // Bias instability over the default band 1/rate .. duration, B kept in SI.
+  ASSERT_EQ(a.gyro.noise[0].bias_instability.size(), 1u);
+  EXPECT_DOUBLE_EQ(a.gyro.noise[0].bias_instability[0].tau_min_s, 0.1);
+  EXPECT_DOUBLE_EQ(a.gyro.noise[0].bias_instability[0].tau_max_s, 100);
+}
+
+TEST(SimulateImuRequest, ErrorsNameTheFields) {
+  const auto field_of = [](const SimulateImuRequest& r) -> std::string {
+    try {
+      prepare_imu_simulation(r);
+    } catch (const Error& e) {
+      return e.field();
+    }
+    return "(no error)";
+  };
+  SimulateImuRequest r;
+  EXPECT_EQ(field_of(r), "latitude_deg");  // no site, no noise
+  r.latitude_deg = 45;
+  r.no_noise = true;
+  EXPECT_EQ(field_of(r), "(no error)");
+  r.arw_dpsh = {0.01};
+  EXPECT_EQ(field_of(r), "no_noise");
+  r.no_noise = false;
+  r.arw_dpsh = {0.01, 0.02};
+  EXPECT_EQ(field_of(r), "arw_dpsh");
+  r.arw_dpsh = {0.01};
+  r.gm_sigma_dph = {0.01};
+  EXPECT_EQ(field_of(r), "gm_sigma_dph");
+  r.gm_sigma_dph.clear();
+  r.bias_instability_dph = {0.01};
+  r.bias_instability_tau_s = {10, 1};
+  EXPECT_EQ(field_of(r), "bias_instability_tau_s");
+  r.bias_instability_tau_s.clear();
+  r.sway_amplitude_deg = {1, 1, 1};
+  EXPECT_EQ(field_of(r), "sway_amplitude_deg");
+  r.sway_period_s = {5, 6, 7};
+  EXPECT_EQ(field_of(r), "(no error)");
 }

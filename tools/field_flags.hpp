@@ -3,6 +3,8 @@
 // gyro_bias_sigma_dph); a command names it by its flag. FieldFlags is the command's field → flag
 // table: flags register with their field, and a library error is told in flags through the fields
 // the error carries (meridian::Error::fields()), not by scanning its text for names.
+#include <CLI/CLI.hpp>
+#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
@@ -17,6 +19,16 @@ class FieldFlags {
   const std::string& operator()(const std::string& flag, const std::string& field) {
     map_[field] = flag;
     return map_[field];
+  }
+  /// Records every long option of `cmd` as setting the field of its name ("--duration-s" sets
+  /// duration_s); a flag of another name registers with operator().
+  void register_options(const CLI::App& cmd) {
+    for (const CLI::Option* opt : cmd.get_options())
+      for (std::string name : opt->get_lnames()) {
+        const std::string flag = "--" + name;
+        std::replace(name.begin(), name.end(), '-', '_');
+        (*this)(flag, name);
+      }
   }
   /// The flag of `field`, or nullptr when no flag of this command sets it.
   const std::string* flag_of(const std::string& field) const {
