@@ -74,7 +74,7 @@ target_link_libraries(meridian_solve PRIVATE fmt::fmt)
 # whole error budget, runs, Monte Carlo, sweeps, design.
 meridian_module(design DEPENDS core io model sim estimate
   SOURCES design/noise_budget.cpp design/budget.cpp design/error_budget.cpp design/gyrocompass.cpp design/montecarlo.cpp design/sweep.cpp
-          design/reproduction.cpp design/design.cpp design/optimize.cpp)
+          design/reproduction.cpp design/design.cpp design/optimize.cpp design/requests.cpp)
 target_link_libraries(meridian_design PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 # report: presentation of every job's result: JSON text (keys carry units), tables, gnuplot plots
 # (the one gnuplot launcher), sample logs. nlohmann_json is used privately (header-only, build

@@ -9,8 +9,12 @@
 #include "meridian/design/design.hpp"
 #include "meridian/design/montecarlo.hpp"
 #include "meridian/design/optimize.hpp"
+#include "meridian/design/requests.hpp"
+#include "meridian/design/gyrocompass.hpp"
+#include "meridian/design/error_budget.hpp"
 #include "meridian/design/noise_budget.hpp"
 #include "meridian/sim/simulate.hpp"
+#include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
 
 using namespace meridian;
@@ -222,4 +226,102 @@ TEST(Design, EstimatorCovarianceClosedForm) {
   EXPECT_NEAR(std::sqrt(v.covariance(1, 1)), N / (2 * std::sqrt(100.0)), 1e-9 * N);
   EXPECT_NEAR(v.covariance(0, 1) / std::sqrt(v.covariance(0, 0) * v.covariance(1, 1)), 0.0, 1e-9);
   EXPECT_NEAR(v.covariance(0, 0), v.variance_rad2, 1e-12 * v.variance_rad2);
+}
+
+// The requests (design/requests.hpp): fields in the units of their names give the results of the
+// SI calls they stand for, and their errors name the fields.
+TEST(Requests, DesignTargetInArcsecIsTheSiDesign) {
+  Scenario sc = base(45.0, 0.01);
+  DesignRequest r;
+  r.scenario_data = sc;
+  r.target_arcsec = 300;
+  r.estimator = "gls";
+  r.families = {"two-position", "eight-position"};
+  r.max_total_s = 7200;
+  const DesignOutcome d = run_design(r);
+  DesignOptions opt;
+  opt.estimator = DesignEstimator::gls;
+  opt.families = {ScheduleFamily::two_position, ScheduleFamily::eight_position};
+  opt.max_total_s = 7200;
+  const DesignResult si = design_schedule(sc, 300 * u::arcsec, opt);
+  ASSERT_TRUE(si.best.has_value());
+  ASSERT_TRUE(d.result.best.has_value());
+  EXPECT_EQ(d.result.best->family, si.best->family);
+  EXPECT_DOUBLE_EQ(d.result.best->total_s, si.best->total_s);
+  EXPECT_DOUBLE_EQ(d.result.best->sigma_rad, si.best->sigma_rad);
+  EXPECT_LE(d.result.best->sigma_rad, 300 * u::arcsec);
+  EXPECT_DOUBLE_EQ(d.result.target_rad, 300 * u::arcsec);
+}
+
+TEST(Requests, BudgetAndMonteCarloAreTheirSiCalls) {
+  Scenario sc = base(30.0, 0.02);
+  sc.noise.gauss_markov = {gauss_markov_preset("production")};
+  BudgetRequest b;
+  b.scenario_data = sc;
+  b.estimator = "gls";
+  const BudgetOutcome bo = run_budget(b);
+  EXPECT_DOUBLE_EQ(bo.noise.random_total_variance_rad2,
+                   noise_budget(sc, AzimuthEstimator::gls).random_total_variance_rad2);
+  b.estimator.clear();  // the schedule's default: the report's difference on its four positions
+  EXPECT_DOUBLE_EQ(run_budget(b).noise.random_total_variance_rad2, noise_budget(sc).random_total_variance_rad2);
+
+  MonteCarloRequest m;
+  m.scenario_data = sc;
+  m.trials = 400;
+  m.seed = 3;
+  m.method = "dwell-means";
+  m.estimator = "ols";
+  const MonteCarloOutcome mo = run_montecarlo(m);
+  MonteCarloOptions opt;
+  opt.trials = 400;
+  opt.seed = 3;
+  opt.method = McMethod::dwell_means;
+  opt.estimator = AzimuthEstimator::ols;
+  const MonteCarloResult si = run_montecarlo(sc, opt);
+  EXPECT_DOUBLE_EQ(mo.result.error_mean_rad, si.error_mean_rad);
+  EXPECT_DOUBLE_EQ(mo.result.error_variance_rad2, si.error_variance_rad2);
+  // And the spread is the exact variance within its 95 % interval (chi-square, 399 dof: +-14 %).
+  EXPECT_NEAR(mo.result.error_variance_rad2 / mo.result.exact_variance_rad2, 1.0, 0.2);
+}
+
+TEST(Requests, SimulationDrawsTheSeedsNoise) {
+  Scenario sc = base(45.0, 0.01);
+  SimulationRequest r;
+  r.scenario_data = sc;
+  r.seed = 11;
+  const SimulationOutcome a = run_simulation(r);
+  SimulationOptions opt;
+  auto noise = make_gyro_noise(sc.noise, 11);
+  opt.noise = noise.get();
+  const GyrocompassRun si = run_gyrocompass(sc, opt);
+  ASSERT_TRUE(a.run.e2_realised_rad.has_value());
+  EXPECT_DOUBLE_EQ(*a.run.e2_realised_rad, *si.e2_realised_rad);
+  EXPECT_EQ(a.seed, std::optional<std::uint64_t>(11));
+  r.no_noise = true;
+  const SimulationOutcome clean = run_simulation(r);
+  EXPECT_FALSE(clean.seed.has_value());
+  EXPECT_FALSE(clean.run.e2_realised_rad.has_value());
+  // The demo: the embedded scenario with the fixed seed.
+  EXPECT_EQ(demo_request().seed, kDemoSeed);
+  EXPECT_TRUE(demo_request().scenario_data.has_value());
+}
+
+TEST(Requests, ErrorsNameTheFields) {
+  const auto field_of = [](const DesignRequest& r) -> std::string {
+    try {
+      run_design(r);
+    } catch (const Error& e) {
+      return e.field();
+    }
+    return "(no error)";
+  };
+  DesignRequest r;
+  r.scenario_data = base(45.0, 0.01);
+  EXPECT_EQ(field_of(r), "target_arcsec");
+  r.target_arcsec = 30;
+  r.estimator = "report";
+  EXPECT_EQ(field_of(r), "estimator");
+  r.estimator = "ols";
+  r.write_scenario = "x.toml";
+  EXPECT_EQ(field_of(r), "write_scenario");
 }

@@ -1,4 +1,5 @@
-// meridian budget: the random-error budget of the schedule's estimator (exact, per noise component,
+// meridian budget: flags -> BudgetRequest -> run_budget (design/requests.hpp), or the sweep
+// (report/budget_sweep.hpp) -> report. The random-error budget of the schedule's estimator (exact, per noise component,
 // beside the report's formula and table) and the deterministic e1..e5 (report's four positions) or
 // the noise-free error (other schedules).
 #include <iostream>
@@ -6,6 +7,7 @@
 #include "meridian/core/error.hpp"
 
 #include "commands.hpp"
+#include "meridian/design/requests.hpp"
 #include "meridian/report/budget_sweep.hpp"
 #include "meridian/report/noise_report.hpp"
 
@@ -15,13 +17,15 @@ Runner register_budget(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "budget", "Error budget of a scenario: exact 1σ of each gyro-noise term, the report's N T/16 and table, e1..e5");
   struct Opts {
-    std::string file, sweep, csv, plot, estimator;
+    BudgetRequest req;
+    std::string sweep, csv, plot;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("scenario", o->file, "scenario file (TOML; noise in [gyro.noise], docs/noise.md)")->required();
+  cmd->add_option("scenario", o->req.scenario, "scenario file (TOML; noise in [gyro.noise], docs/noise.md)")
+      ->required();
   cmd->add_flag("--json", o->json, "print one JSON object instead of a table");
-  cmd->add_option("--estimator", o->estimator,
+  cmd->add_option("--estimator", o->req.estimator,
                   "report (the four positions only; their default), ols (default otherwise) or gls")
       ->check(CLI::IsMember({"report", "ols", "gls"}));
   cmd->add_option("--sweep", o->sweep,
@@ -31,27 +35,16 @@ Runner register_budget(CLI::App& app) {
   cmd->add_option("--plot", o->plot, "with --sweep: plot the terms against the key (SVG or PNG, gnuplot)");
   return [o]() {
     if (!o->sweep.empty()) {
-      const BudgetSweep s = run_budget_sweep(o->file, o->sweep);
+      const BudgetSweep s = run_budget_sweep(o->req.scenario, o->sweep);
       if (!o->csv.empty()) write_sweep_csv(o->csv, s);
       if (!o->plot.empty()) write_sweep_plot(o->plot, s);
-      if (o->json)
-        std::cout << sweep_json(s) << "\n";
-      else
-        std::cout << sweep_table(s);
+      std::cout << (o->json ? sweep_json(s) + "\n" : sweep_table(s));
       return 0;
     }
     if (!o->csv.empty() || !o->plot.empty()) throw Error("--csv and --plot need --sweep");
-    const Scenario sc = load_scenario(o->file);
-    std::optional<AzimuthEstimator> est;
-    if (!o->estimator.empty()) est = parse_azimuth_estimator(o->estimator);
-    const NoiseBudget nb = est ? noise_budget(sc, *est) : noise_budget(sc);
-    const FirstOrderBudget fb = first_order_budget(sc);
-    const ErrorBudget eb = error_budget(sc, est);
-    if (o->json) {
-      std::cout << budget_json(sc, nb, fb, &eb) << "\n";
-    } else {
-      std::cout << budget_table(sc, nb, fb) << error_budget_lines(eb);
-    }
+    const BudgetOutcome b = run_budget(o->req);
+    std::cout << (o->json ? budget_json(b.scenario, b.noise, b.first_order, &b.error) + "\n"
+                          : budget_table(b.scenario, b.noise, b.first_order) + error_budget_lines(b.error));
     return 0;
   };
 }

@@ -1,18 +1,13 @@
-// meridian demo: the embedded default scenario (the report's four positions at 45 deg, production
-// gyro), with one noise realisation from a fixed seed.
+// meridian demo: demo_request -> run_simulation (design/requests.hpp) -> report: the embedded
+// default scenario (the report's four positions at 45 deg, production gyro), noise from a fixed seed.
 #include <iostream>
 
 #include "commands.hpp"
-#include "meridian/sim/stochastic_noise.hpp"
-#include "meridian/model/noise_model.hpp"
+#include "meridian/design/requests.hpp"
 #include "meridian/report/output.hpp"
 #include "meridian/report/run_report.hpp"
 
 namespace meridian::cli {
-
-namespace {
-constexpr std::uint64_t kDemoSeed = 1972;  // fixed: the demo prints the same numbers every time
-}
 
 Runner register_demo(CLI::App& app) {
   auto* cmd =
@@ -26,19 +21,12 @@ Runner register_demo(CLI::App& app) {
       std::cout << default_scenario_toml();
       return 0;
     }
-    const Scenario sc = default_scenario();
-    SimulationOptions opt;
-    std::unique_ptr<GyroNoise> noise;
-    if (!sc.noise.empty()) {
-      noise = make_gyro_noise(sc.noise, kDemoSeed);
-      opt.noise = noise.get();
-    }
-    const GyrocompassRun run = run_gyrocompass(sc, opt);
-    std::cerr << warning_lines(run.warnings);
+    const SimulationOutcome r = run_simulation(demo_request());
+    std::cerr << warning_lines(r.warnings);
     if (*json) {
-      std::cout << run_json(sc, run, kDemoSeed) << "\n";
+      std::cout << run_json(r.scenario, r.run, kDemoSeed) << "\n";
     } else {
-      std::cout << run_table(sc, run, kDemoSeed);
+      std::cout << run_table(r.scenario, r.run, kDemoSeed);
       std::cout << "note: the demo draws its gyro noise with the fixed seed " << kDemoSeed
                 << " (`meridian simulate FILE --seed S` for others; `meridian montecarlo` for statistics)\n";
     }
