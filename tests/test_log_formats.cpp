@@ -435,6 +435,26 @@ TEST(AllanChannels, IncrementsAndRatesAgreeAndTheWhiteNoiseIsRecovered) {
   EXPECT_TRUE(noted);
 }
 
+TEST(AllanChannels, PlotUnitIsCheckedFirstAndScalesTheGyroPlot) {
+  allan::AllanRequest q;
+  q.file = white_log("white_plot_unit.csv", 1e-4, 0.1, 2000, 3);
+  q.log.columns = {"rate_dph"};
+  q.plot_unit = "arcsec/h";
+  const allan::AllanResult r = allan::run_allan(q);
+  ASSERT_TRUE(r.plot_units.has_value());
+  EXPECT_EQ(r.plot_units->rate_name, "arcsec/h");
+  EXPECT_DOUBLE_EQ(r.plot_units->rate, units::arcsec_per_h);  // rad/s per plotted unit
+  q.plot_unit = "furlong/s";
+  q.file = "/nonexistent/never-read.csv";  // the unit is refused before the file is opened
+  try {
+    allan::run_allan(q);
+    ADD_FAILURE() << "furlong/s accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.field(), "plot_unit");
+    EXPECT_NE(std::string(e.what()).find("plot_unit 'furlong/s'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(AllanChannels, PureWhiteNoiseFitsNoBiasInstability) {
   // 2e4 samples of white noise, 20 seeds: the IEEE 952 fit keeps only N; a bias instability is
   // reported (significant at 2 sigma) for at most 3 of 20 (a 5 % false-alarm rate gives > 3 with

@@ -1,11 +1,7 @@
-// meridian allan: flags -> AllanRequest -> run_allan (allan_request.hpp) -> report; NIST SP 1065
+// meridian allan: flags -> AllanRequest -> run_allan (allan_request.hpp) -> print; NIST SP 1065
 // stability analysis of one or several channels of a log (gyros and accelerometers), IEEE Std 952
 // noise parameters, the [gyro.noise] / [accel.noise] blocks and the Kalibr YAML.
-#include <fmt/format.h>
-#include <unistd.h>
-
 #include <iostream>
-#include <optional>
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
@@ -14,10 +10,8 @@
 #include "progress.hpp"
 #include "meridian/allan/allan_request.hpp"
 #include "meridian/core/error.hpp"
-#include "meridian/core/units.hpp"
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/report/allan_channels.hpp"
-#include "meridian/report/allan_report.hpp"
 
 namespace meridian::cli {
 
@@ -25,75 +19,10 @@ namespace {
 
 struct AllanOpts {
   allan::AllanRequest req;
-  std::string plot, noise_block, yaml, plot_unit;
+  std::string plot, noise_block, yaml;
   bool json = false;
   FieldFlags flags;
 };
-
-// One plot per sensor triad: FILE for the gyros, FILE with "-accel" before its extension for the
-// accelerometers (when the log has both).
-std::string triad_plot_path(const std::string& path, const std::string& sensor, bool both) {
-  if (!both || sensor == "gyro") return path;
-  const auto dot = path.rfind('.');
-  return dot == std::string::npos ? path + "-accel" : path.substr(0, dot) + "-accel" + path.substr(dot);
-}
-
-void write_plots(const AllanOpts& o, const allan::AllanResult& r, const std::optional<allan::AllanUnits>& gyro_units) {
-  bool gyro = false, accel = false;
-  for (const auto& c : r.channels) (c.sensor == "accel" ? accel : gyro) = true;
-  for (const char* sensor : {"gyro", "accel"}) {
-    std::vector<AllanPlotChannel> channels;
-    for (const auto& c : r.channels)
-      if (c.sensor == sensor)
-        channels.push_back({r.channels.size() > 1 ? c.column : "", c.analysis,
-                            sensor == std::string("gyro") && gyro_units ? *gyro_units : c.units,
-                            c.fit ? &*c.fit : nullptr});
-    if (channels.empty()) continue;
-    AllanPlotOptions po;
-    po.fit_lines = channels.size() == 1 ? AllanPlotOptions::FitLines::terms : AllanPlotOptions::FitLines::total;
-    const std::string what = channels.size() == 1 ? r.channels.size() > 1 ? channels[0].label : "" : sensor;
-    allan_plot_channels(triad_plot_path(o.plot, sensor, gyro && accel), channels,
-                        fmt::format("{}{}{}  ({})", o.req.file, what.empty() ? "" : "  ", what, o.req.estimators), po);
-  }
-}
-
-int run_allan(const AllanOpts& o) {
-  allan::AllanRequest q = o.req;
-  allan::AllanResult r;
-  std::string block, yaml;
-  std::optional<allan::AllanUnits> plot_units;  // --plot-unit: checked before the analysis runs
-  if (!o.plot_unit.empty()) {
-    if (!units::unit_factor(units::UnitKind::rate, o.plot_unit))
-      throw Error(fmt::format("--plot-unit '{}': expected {}", o.plot_unit, units::unit_names(units::UnitKind::rate)));
-    plot_units = allan::allan_units("rate", o.plot_unit);
-  }
-  try {
-    // On a terminal only, with an ETA; the row reader (gzip, a text log it must read row by row)
-    // reports rows read (negative), not a fraction.
-    TerminalProgress read_progress("allan: reading " + q.file), analysis_progress("allan: analysing");
-    q.read_progress = [&](double f) {
-      if (f >= 0) read_progress.fraction(f);
-    };
-    q.analysis_progress = [&](double f) { analysis_progress.fraction(f); };
-    r = allan::run_allan(q);
-    if (!o.noise_block.empty()) block = allan::allan_noise_block(r, q.file);
-    if (!o.yaml.empty()) yaml = allan::allan_kalibr_yaml(r, q.file);
-  } catch (const Error& e) {
-    throw Error(o.flags.message(e));
-  }
-  if (!o.noise_block.empty()) write_file_atomic(o.noise_block, block);
-  if (!o.yaml.empty()) write_file_atomic(o.yaml, yaml);
-  try {
-    if (!o.plot.empty()) write_plots(o, r, plot_units);
-  } catch (const Error& e) {
-    throw Error(o.flags.message(e));
-  }
-  if (o.json)
-    std::cout << allan_result_json(r, q.file) << "\n";
-  else
-    std::cout << allan_result_table(r, q.file);
-  return 0;
-}
 
 }  // namespace
 
@@ -124,13 +53,36 @@ Runner register_allan(CLI::App& app) {
                   "write a log-log plot per sensor triad with gnuplot (SVG, or PNG if FILE ends .png; "
                   "accelerometers in FILE-accel.svg)");
   cmd->add_option(
-      "--plot-unit", o->plot_unit,
+      f("--plot-unit", "plot_unit"), o->req.plot_unit,
       "unit of the plotted deviations: rad/s, deg/h, deg/s, arcsec/s or arcsec/h (default: the data's unit, --unit)");
   cmd->add_option(f("--noise-block", "noise_block"), o->noise_block,
                   "write the fitted [gyro.noise] (and [accel.noise]) blocks (TOML) to this file");
   cmd->add_option("--yaml", o->yaml, "write the Kalibr / imu_utils IMU noise YAML to this file");
   cmd->add_option("--gm-terms", o->req.gm_terms, "Gauss-Markov terms in the noise fit: 0 (default), 1 or 2");
-  return [o]() { return run_allan(*o); };
+  return [o]() {
+    allan::AllanRequest q = o->req;
+    // On a terminal only, with an ETA; the row reader (gzip, a text log it must read row by row)
+    // reports rows read (negative), not a fraction.
+    TerminalProgress read_progress("allan: reading " + q.file), analysis_progress("allan: analysing");
+    q.read_progress = [&](double f) {
+      if (f >= 0) read_progress.fraction(f);
+    };
+    q.analysis_progress = [&](double f) { analysis_progress.fraction(f); };
+    try {
+      const allan::AllanResult r = allan::run_allan(q);
+      read_progress.clear();
+      analysis_progress.clear();
+      const std::string block = o->noise_block.empty() ? "" : allan::allan_noise_block(r, q.file);
+      const std::string yaml = o->yaml.empty() ? "" : allan::allan_kalibr_yaml(r, q.file);
+      if (!o->noise_block.empty()) write_file_atomic(o->noise_block, block);
+      if (!o->yaml.empty()) write_file_atomic(o->yaml, yaml);
+      if (!o->plot.empty()) allan_plots(o->plot, r, q.file, q.estimators);
+      std::cout << (o->json ? allan_result_json(r, q.file) + "\n" : allan_result_table(r, q.file));
+    } catch (const Error& e) {
+      throw Error(o->flags.message(e));
+    }
+    return 0;
+  };
 }
 
 }  // namespace meridian::cli

@@ -249,6 +249,12 @@ AllanChannel analyse_channel(const AllanRequest& q, ChannelPlan& p, std::vector<
 
 AllanResult run_allan(const AllanRequest& q) {
   AllanResult out;
+  if (!q.plot_unit.empty()) {  // checked before the analysis runs
+    if (!units::unit_factor(units::UnitKind::rate, q.plot_unit))
+      throw Error::about("plot_unit", fmt::format("plot_unit '{}': expected {}", q.plot_unit,
+                                                  units::unit_names(units::UnitKind::rate)));
+    out.plot_units = allan_units("rate", q.plot_unit);
+  }
   const bool rate_input = q.input == "rate";
   if (q.input != "rate" && q.input != "angle")
     throw Error::about("input", fmt::format("input: expected rate or angle, got '{}'", q.input));

@@ -128,4 +128,33 @@ std::string allan_result_json(const allan::AllanResult& r, const std::string& fi
   return detail::document(j, 1);
 }
 
+namespace {
+// One plot per sensor triad: `path` for the gyros, with "-accel" before its extension for the
+// accelerometers (when the log has both).
+std::string triad_plot_path(const std::string& path, const std::string& sensor, bool both) {
+  if (!both || sensor == "gyro") return path;
+  const auto dot = path.rfind('.');
+  return dot == std::string::npos ? path + "-accel" : path.substr(0, dot) + "-accel" + path.substr(dot);
+}
+}  // namespace
+
+void allan_plots(const std::string& path, const allan::AllanResult& r, const std::string& file,
+                 const std::string& estimators) {
+  bool gyro = false, accel = false;
+  for (const auto& c : r.channels) (c.sensor == "accel" ? accel : gyro) = true;
+  for (const std::string sensor : {"gyro", "accel"}) {
+    std::vector<AllanPlotChannel> channels;
+    for (const auto& c : r.channels)
+      if (c.sensor == sensor)
+        channels.push_back({r.channels.size() > 1 ? c.column : "", c.analysis,
+                            sensor == "gyro" && r.plot_units ? *r.plot_units : c.units, c.fit ? &*c.fit : nullptr});
+    if (channels.empty()) continue;
+    AllanPlotOptions po;
+    po.fit_lines = channels.size() == 1 ? AllanPlotOptions::FitLines::terms : AllanPlotOptions::FitLines::total;
+    const std::string what = channels.size() == 1 ? r.channels.size() > 1 ? channels[0].label : "" : sensor;
+    allan_plot_channels(triad_plot_path(path, sensor, gyro && accel), channels,
+                        fmt::format("{}{}{}  ({})", file, what.empty() ? "" : "  ", what, estimators), po);
+  }
+}
+
 }  // namespace meridian::inline report

@@ -12,7 +12,7 @@
 /// (IEEE Std 952-1997 Annex C) on the OADEV at the points gyro_fit_points chooses.
 ///
 /// Errors: meridian::Error; a message about a setting names its request field (units, input,
-/// rate_hz, time_column, confidence, value_column), so that a front end can name its own spelling.
+/// rate_hz, time_column, confidence, value_column, plot_unit), so that a front end can name its own spelling.
 
 #include <functional>
 #include <optional>
@@ -54,6 +54,8 @@ struct AllanRequest {
   double confidence = 0.683;         ///< of the intervals, in (0, 1)
   int gm_terms = 0;                  ///< Gauss-Markov terms of the gyro fit: 0, 1 or 2
   unsigned threads = 0;              ///< reading threads and channels analysed at once; 0 = all cores
+  /// Rate unit of the plotted gyro deviations (allan_units("rate", plot_unit)); "" = the data's.
+  std::string plot_unit;
   /// Called with the fraction read (or -rows when the size is unknown), and the analysis' fraction done.
   std::function<void(double)> read_progress;
   std::function<void(double)> analysis_progress;
@@ -75,9 +77,10 @@ struct AllanResult {
   std::vector<AllanChannel> channels;
   std::size_t samples = 0;  ///< data values per channel (rate samples or angle readings)
   double tau0_s = 0.0;
-  std::string format;              ///< what the file was read as: text, gzip text, npy, binary
-  std::string time;                ///< "column 'time_s' (s)" or "fixed rate 100 Hz"
-  std::vector<std::string> notes;  ///< inferred units and time units, stated in the output
+  std::string format;                    ///< what the file was read as: text, gzip text, npy, binary
+  std::string time;                      ///< "column 'time_s' (s)" or "fixed rate 100 Hz"
+  std::vector<std::string> notes;        ///< inferred units and time units, stated in the output
+  std::optional<AllanUnits> plot_units;  ///< of the gyro plot, when the request gave plot_unit
 };
 
 /// Reads, analyses and fits (see the file comment).

@@ -16,5 +16,11 @@ std::string allan_result_table(const allan::AllanResult& result, const std::stri
 /// The whole result as one JSON object (docs/json.md): how it was read, and "channels": one object
 /// per channel (its deviations, noise identification, fit, parameters with intervals, terms left out).
 std::string allan_result_json(const allan::AllanResult& result, const std::string& file);
+/// Log-log plots of the result (gnuplot, report/allan_report.hpp), one per sensor triad: `path`
+/// for the gyros, with "-accel" before its extension for the accelerometers when the log has
+/// both. One channel: its fitted terms; several: each channel's fitted total. Gyro deviations in
+/// result.plot_units when set. The title names the file and the estimators.
+void allan_plots(const std::string& path, const allan::AllanResult& result, const std::string& file,
+                 const std::string& estimators);
 
 }  // namespace meridian::inline report
