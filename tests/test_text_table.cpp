@@ -10,6 +10,7 @@
 #include "meridian/core/error.hpp"
 #include "meridian/io/text_table.hpp"
 #include "meridian/io/text_width.hpp"
+#include "meridian/report/output.hpp"
 
 using namespace meridian;
 
@@ -199,4 +200,15 @@ TEST(TextWidth, PadsToExactWidth) {
   EXPECT_EQ(pad_left("1σ", 4), "  1σ");
   EXPECT_EQ(display_width(pad_right("polar motion x_p 0.1″, y_p 0.3″ at longitude -71°", 20)), 20u);
   EXPECT_EQ(pad_right("abc", 0), "");
+}
+
+// The progress line (report/output.hpp): the ETA extrapolates the mean rate so far; counts in
+// two significant digits from 1e5.
+TEST(ProgressText, EtaAndCounts) {
+  EXPECT_EQ(meridian::progress_counts(98304, 4200000, "samples"), " (98304 of 4.2e6 samples)");
+  EXPECT_EQ(meridian::progress_counts(130000, 10000000, "trials"), " (1.3e5 of 1e7 trials)");
+  // 25 % done in 10 s: 30 s to go; 4 % in 10 s: 240 s = 4 min 00 s; below 2 %: too early to tell.
+  EXPECT_EQ(meridian::progress_text("simulate", 0.25, 10, ""), "simulate: 25 %, ETA 30 s");
+  EXPECT_EQ(meridian::progress_text("x", 0.04, 10, " (4 of 100 trials)"), "x: 4 % (4 of 100 trials), ETA 4 min 00 s");
+  EXPECT_EQ(meridian::progress_text("x", 0.01, 10, ""), "x: 1 %, ETA ?");
 }

@@ -1,10 +1,8 @@
 #include "cli_checks.hpp"
 
 #include <charconv>
-#include <cmath>
 #include <cstdint>
 #include <fmt/format.h>
-#include <string>
 
 #include "meridian/io/input_file.hpp"
 
@@ -14,35 +12,14 @@ namespace {
 
 std::string shown(const std::string& s) { return "'" + io::quote_input(s, 60) + "'"; }
 
-bool parse_double(const std::string& s, double& v) {
-  const char* b = s.data();
-  const char* e = b + s.size();
-  if (b != e && *b == '+') ++b;
-  auto [p, ec] = std::from_chars(b, e, v);
-  return b != e && ec == std::errc() && p == e;
-}
-
-std::string check_uint(std::string& s) {
-  std::uint64_t v = 0;
-  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || s.front() == '-' || s.front() == '+' || ec != std::errc() || p != s.data() + s.size())
-    return fmt::format("{} is not a whole number from 0 to {}", shown(s), UINT64_MAX);
-  return {};
-}
-
-std::string check_int(std::string& s) {
-  std::int64_t v = 0;
-  const char* b = s.data() + (!s.empty() && s.front() == '+' ? 1 : 0);
-  auto [p, ec] = std::from_chars(b, s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || p != s.data() + s.size())
-    return fmt::format("{} is not a whole number from {} to {}", shown(s), INT64_MIN, INT64_MAX);
-  return {};
-}
-
-std::string check_float(std::string& s) {
-  double v = 0;
-  if (!parse_double(s, v) || !std::isfinite(v)) return fmt::format("{} is not a finite number", shown(s));
-  return {};
+// Digits that fit T, the whole text; a sign only where T has one ('+' too).
+template <class T>
+bool whole_number(const std::string& s) {
+  T v = 0;
+  const char* b = s.data() + (std::is_signed_v<T> && !s.empty() && s.front() == '+' ? 1 : 0);
+  const auto [p, ec] = std::from_chars(b, s.data() + s.size(), v);
+  return !s.empty() && (std::is_signed_v<T> || (s.front() != '-' && s.front() != '+')) && ec == std::errc() &&
+         p == s.data() + s.size();
 }
 
 void strict(CLI::App& app) {
@@ -52,11 +29,25 @@ void strict(CLI::App& app) {
     const std::string full = opt->get_type_name();
     const std::string type = full.substr(0, full.find(':'));
     if (type == "UINT")
-      opt->check(CLI::Validator(check_uint, "", "strict unsigned"));
+      opt->check(CLI::Validator(
+          [](std::string& s) {
+            return whole_number<std::uint64_t>(s)
+                       ? ""
+                       : fmt::format("{} is not a whole number from 0 to {}", shown(s), UINT64_MAX);
+          },
+          "", "strict unsigned"));
     else if (type == "INT")
-      opt->check(CLI::Validator(check_int, "", "strict integer"));
+      opt->check(CLI::Validator(
+          [](std::string& s) {
+            return whole_number<std::int64_t>(s)
+                       ? ""
+                       : fmt::format("{} is not a whole number from {} to {}", shown(s), INT64_MIN, INT64_MAX);
+          },
+          "", "strict integer"));
     else if (type == "FLOAT")
-      opt->check(CLI::Validator(check_float, "", "finite number"));
+      opt->check(CLI::Validator(
+          [](std::string& s) { return parse_finite_number(s) ? "" : shown(s) + " is not a finite number"; }, "",
+          "finite number"));
   }
   for (CLI::App* sub : app.get_subcommands({})) strict(*sub);
 }
@@ -68,49 +59,31 @@ void make_numbers_strict(CLI::App& app) { strict(app); }
 CLI::Validator in_range(double lo, double hi) {
   return CLI::Validator(
       [lo, hi](std::string& s) -> std::string {
-        double v = 0;
-        if (!parse_double(s, v) || !(v >= lo && v <= hi))
-          return fmt::format("{} is not a number in [{:g}, {:g}]", shown(s), lo, hi);
-        return {};
+        const std::optional<double> v = parse_finite_number(s);
+        return v && *v >= lo && *v <= hi ? "" : fmt::format("{} is not a number in [{:g}, {:g}]", shown(s), lo, hi);
       },
       fmt::format("[{:g}, {:g}]", lo, hi));
 }
 
 CLI::Validator positive(double hi) {
+  const bool bounded = hi < std::numeric_limits<double>::max();
   return CLI::Validator(
-      [hi](std::string& s) -> std::string {
-        double v = 0;
-        if (!parse_double(s, v) || !(v > 0 && v <= hi))
-          return hi < std::numeric_limits<double>::max() ? fmt::format("{} is not a number in (0, {:g}]", shown(s), hi)
-                                                         : fmt::format("{} is not a positive number", shown(s));
-        return {};
+      [hi, bounded](std::string& s) -> std::string {
+        const std::optional<double> v = parse_finite_number(s);
+        if (v && *v > 0 && *v <= hi) return "";
+        return bounded ? fmt::format("{} is not a number in (0, {:g}]", shown(s), hi)
+                       : shown(s) + " is not a positive number";
       },
-      hi < std::numeric_limits<double>::max() ? fmt::format("(0, {:g}]", hi) : std::string("> 0"));
-}
-
-std::vector<double> parse_number_list(const std::string& text) {
-  std::vector<double> v;
-  std::size_t p = 0;
-  while (p <= text.size()) {
-    const std::size_t e = std::min(text.find(',', p), text.size());
-    double x = 0;
-    if (!parse_double(text.substr(p, e - p), x) || !std::isfinite(x)) return {};
-    v.push_back(x);
-    p = e + 1;
-  }
-  return v;
+      bounded ? fmt::format("(0, {:g}]", hi) : std::string("> 0"));
 }
 
 CLI::Validator number_list(double lo, double hi, std::vector<std::size_t> counts, std::string form) {
   return CLI::Validator(
       [lo, hi, counts, form](std::string& s) -> std::string {
         const std::vector<double> v = parse_number_list(s);
-        bool count_ok = false;
-        for (std::size_t c : counts) count_ok = count_ok || v.size() == c;
-        bool range_ok = count_ok;
-        for (double x : v) range_ok = range_ok && x >= lo && x <= hi;
-        if (!range_ok) return fmt::format("{} is not {} (numbers in [{:g}, {:g}])", shown(s), form, lo, hi);
-        return {};
+        bool ok = std::find(counts.begin(), counts.end(), v.size()) != counts.end();
+        for (double x : v) ok = ok && x >= lo && x <= hi;
+        return ok ? "" : fmt::format("{} is not {} (numbers in [{:g}, {:g}])", shown(s), form, lo, hi);
       },
       form);
 }

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "meridian/io/text_list.hpp"
+
 namespace meridian::cli {
 
 /// Unsigned options take digits only (no sign) that fit 64 bits; signed ones an optional sign and
@@ -22,7 +24,7 @@ CLI::Validator positive(double hi = std::numeric_limits<double>::max());
 /// A comma-separated list of numbers in [lo, hi] with one of the given counts ("0.005" or
 /// "0.005,0.006,0.004"); the message states the form.
 CLI::Validator number_list(double lo, double hi, std::vector<std::size_t> counts, std::string form);
-/// The numbers of a list that number_list accepted.
-std::vector<double> parse_number_list(const std::string& text);
+/// The numbers of a list that number_list accepted (io/text_list.hpp).
+using io::parse_number_list;
 
 }  // namespace meridian::cli

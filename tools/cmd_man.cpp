@@ -48,10 +48,9 @@ std::string bold(std::string_view s) { return "\\fB" + roff(s) + "\\fR"; }
 std::string italic(std::string_view s) { return "\\fI" + roff(s) + "\\fR"; }
 
 std::string names_of(const CLI::Option& o) {
-  std::string s;
-  for (const std::string& n : o.get_snames()) s += (s.empty() ? "" : ", ") + bold("-" + n);
-  for (const std::string& n : o.get_lnames()) s += (s.empty() ? "" : ", ") + bold("--" + n);
-  return s;
+  std::vector<std::string> names = option_names(o);
+  for (std::string& n : names) n = bold(n);
+  return joined(names, ", ");
 }
 
 std::string usage(const CLI::App& sub, const std::string& program) {
@@ -76,9 +75,9 @@ void option_entry(std::ostream& out, const CLI::Option& o) {
   std::string notes;
   if (o.get_required() && o.nonpositional()) notes += "required";
   for (const CLI::Option* x : o.get_excludes()) {
-    std::string xs;
-    for (const std::string& n : x->get_lnames()) xs += (xs.empty() ? "--" : ", --") + n;
-    notes += (notes.empty() ? "not with " : "; not with ") + xs;
+    std::vector<std::string> xs;
+    for (const std::string& n : x->get_lnames()) xs.push_back("--" + n);
+    notes += (notes.empty() ? "not with " : "; not with ") + joined(xs, ", ");
   }
   if (!notes.empty()) out << " (" << roff(notes) << ")";
   out << "\n";

@@ -45,7 +45,24 @@ inline constexpr std::array<ExitStatus, 5> kExitStatuses{{
 /// subcommand; the completion scripts and the man page list it with this description.
 inline constexpr std::string_view kHelpDescription = "Describe the subcommands, or one: meridian help CMD";
 
-/// The values of an option checked by CLI::IsMember (its type name ends ":{a,b,c}"), else none.
-std::vector<std::string> option_choices(const CLI::Option& o);
+/// The words joined by `sep`.
+inline std::string joined(const std::vector<std::string>& words, const std::string& sep) {
+  std::string s;
+  for (const std::string& w : words) s += (s.empty() ? "" : sep) + w;
+  return s;
+}
+/// Every name of an option, dashes included: "-h", "--help".
+inline std::vector<std::string> option_names(const CLI::Option& o) {
+  std::vector<std::string> names;
+  for (const std::string& n : o.get_snames()) names.push_back("-" + n);
+  for (const std::string& n : o.get_lnames()) names.push_back("--" + n);
+  return names;
+}
+/// The names of the subcommands, in the order registered.
+inline std::vector<std::string> subcommand_names(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  return names;
+}
 
 }  // namespace meridian::cli

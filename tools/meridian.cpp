@@ -26,68 +26,48 @@ namespace {
 
 constexpr int kExitInput = 1, kExitUsage = 2, kExitInternal = 3;
 
-std::string subcommand_list(CLI::App& app) {
-  std::string s;
-  for (const CLI::App* sub : app.get_subcommands({})) s += (s.empty() ? "" : ", ") + sub->get_name();
-  return s;
-}
+std::string subcommand_list(CLI::App& app) { return meridian::cli::joined(meridian::cli::subcommand_names(app), ", "); }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = meridian::cli;
   CLI::App app{"meridian — multiple-position gyrocompassing: simulate, solve, reduce, budget, characterise",
                "meridian"};
   app.set_version_flag("--version", std::string("meridian ") + meridian::version_string);
   app.require_subcommand(1);
   std::string exit_statuses;
-  for (const meridian::cli::ExitStatus& s : meridian::cli::kExitStatuses)
+  for (const cli::ExitStatus& s : cli::kExitStatuses)
     exit_statuses += fmt::format("{}{} {}", exit_statuses.empty() ? "" : ", ", s.code, s.brief);
   app.footer("Exit status: " + exit_statuses +
              ".\nmeridian help CMD (or meridian CMD --help) describes one subcommand.");
-  std::vector<std::pair<CLI::App*, meridian::cli::Runner>> commands;
-  auto add = [&](meridian::cli::Runner (*reg)(CLI::App&)) {
-    const std::size_t before = app.get_subcommands({}).size();
-    meridian::cli::Runner run = reg(app);
-    auto subs = app.get_subcommands({});
-    if (subs.size() > before) commands.emplace_back(subs.back(), std::move(run));
-  };
-  add(meridian::cli::register_demo);
-  add(meridian::cli::register_simulate);
-  add(meridian::cli::register_reproduce);
-  add(meridian::cli::register_design);
-  add(meridian::cli::register_solve);
-  add(meridian::cli::register_simulate_imu);
-  add(meridian::cli::register_budget);
-  add(meridian::cli::register_montecarlo);
-  add(meridian::cli::register_eop);
-  add(meridian::cli::register_reduce);
-  add(meridian::cli::register_calibrate);
-  add(meridian::cli::register_allan);
-  add(meridian::cli::register_completion);
-  add(meridian::cli::register_man);
-  meridian::cli::make_numbers_strict(app);
+  std::vector<std::pair<CLI::App*, cli::Runner>> commands;
+  for (auto reg : {cli::register_demo, cli::register_simulate, cli::register_reproduce, cli::register_design,
+                   cli::register_solve, cli::register_simulate_imu, cli::register_budget, cli::register_montecarlo,
+                   cli::register_eop, cli::register_reduce, cli::register_calibrate, cli::register_allan,
+                   cli::register_completion, cli::register_man}) {
+    cli::Runner run = reg(app);
+    commands.emplace_back(app.get_subcommands({}).back(), std::move(run));
+  }
+  cli::make_numbers_strict(app);
 
   // meridian help [CMD]; an unknown subcommand is named as such.
-  if (argc >= 2 && std::string_view(argv[1]) == "help") {
-    if (argc == 2) {
-      std::cout << app.help();
+  const bool help = argc >= 2 && std::string_view(argv[1]) == "help";
+  if (help && argc == 2) {
+    std::cout << app.help();
+    return 0;
+  }
+  if (const char* name = help ? argv[2] : argc >= 2 && argv[1][0] != '-' ? argv[1] : nullptr) {
+    CLI::App* sub = nullptr;
+    for (CLI::App* s : app.get_subcommands({}))
+      if (s->get_name() == name) sub = s;
+    if (sub && help) {
+      std::cout << sub->help(app.get_name());
       return 0;
     }
-    for (CLI::App* sub : app.get_subcommands({}))
-      if (sub->get_name() == argv[2]) {
-        std::cout << sub->help(app.get_name());
-        return 0;
-      }
-    std::cerr << "meridian: error: unknown subcommand '" << meridian::io::quote_input(argv[2])
-              << "'; the subcommands are: " << subcommand_list(app) << "\n";
-    return kExitUsage;
-  }
-  if (argc >= 2 && argv[1][0] != '-') {
-    bool known = false;
-    for (CLI::App* sub : app.get_subcommands({})) known |= sub->get_name() == argv[1];
-    if (!known) {
-      std::cerr << "meridian: error: unknown subcommand '" << meridian::io::quote_input(argv[1])
-                << "'; the subcommands are: " << subcommand_list(app) << " (meridian help)\n";
+    if (!sub) {
+      std::cerr << "meridian: error: unknown subcommand '" << meridian::io::quote_input(name)
+                << "'; the subcommands are: " << subcommand_list(app) << (help ? "" : " (meridian help)") << "\n";
       return kExitUsage;
     }
   }

@@ -1,22 +1,11 @@
 #include "progress.hpp"
 
-#include <cmath>
 #include <cstdio>
-#include <fmt/format.h>
 #include <unistd.h>
 
-namespace meridian::cli {
+#include "meridian/report/output.hpp"
 
-namespace {
-// 98304, then 1.3e5, 4.2e6, 1e7 (two significant digits, exponent without sign or zeros).
-std::string count(std::uint64_t n) {
-  if (n < 100000) return fmt::format("{}", n);
-  std::string s = fmt::format("{:.2g}", static_cast<double>(n));
-  const std::size_t e = s.find("e+");
-  if (e != std::string::npos) s = s.substr(0, e + 1) + std::to_string(std::stoi(s.substr(e + 2)));
-  return s;
-}
-}  // namespace
+namespace meridian::cli {
 
 TerminalProgress::TerminalProgress(std::string label, std::string unit)
     : label_(std::move(label)),
@@ -34,8 +23,7 @@ SampleProgress TerminalProgress::callback() {
 
 void TerminalProgress::update(std::uint64_t done, std::uint64_t total) {
   if (total == 0 || done >= total) return;
-  draw(static_cast<double>(done) / static_cast<double>(total),
-       fmt::format(" ({} of {} {})", count(done), count(total), unit_));
+  draw(static_cast<double>(done) / static_cast<double>(total), progress_counts(done, total, unit_));
 }
 
 void TerminalProgress::fraction(double f) {
@@ -49,13 +37,7 @@ void TerminalProgress::draw(double f, const std::string& counts) {
   // Quiet for a short run; then at most 4 redraws a second.
   if (!active_ || elapsed < 1.0 || (shown_ && now - last_ < milliseconds(250))) return;
   last_ = now;
-  const double eta = f > 0 ? elapsed * (1.0 - f) / f : 0.0;
-  const std::string eta_text = f < 0.02 ? std::string("?")  // too early to tell
-                               : eta < 120
-                                   ? fmt::format("{:.0f} s", eta)
-                                   : fmt::format("{:.0f} min {:02.0f} s", std::floor(eta / 60), std::fmod(eta, 60));
-  const std::string line = fmt::format("\r{}: {:.0f} %{}, ETA {}\033[K", label_, 100.0 * f, counts, eta_text);
-  std::fputs(line.c_str(), stderr);
+  std::fputs(("\r" + progress_text(label_, f, elapsed, counts) + "\033[K").c_str(), stderr);
   std::fflush(stderr);
   shown_ = true;
 }

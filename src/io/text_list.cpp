@@ -1,5 +1,9 @@
 #include "meridian/io/text_list.hpp"
 
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
 namespace meridian::inline io {
 
 std::vector<std::string> split_comma_list(std::string_view text) {
@@ -20,6 +24,26 @@ std::vector<std::string> split_comma_list(const std::vector<std::string>& texts)
   for (const auto& t : texts)
     for (auto& x : split_comma_list(t)) out.push_back(std::move(x));
   return out;
+}
+
+std::optional<double> parse_finite_number(std::string_view s) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  double v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::vector<double> parse_number_list(std::string_view text) {
+  std::vector<double> v;
+  for (std::size_t p = 0; p <= text.size();) {
+    const std::size_t e = std::min(text.find(',', p), text.size());
+    const std::optional<double> x = parse_finite_number(text.substr(p, e - p));
+    if (!x) return {};
+    v.push_back(*x);
+    p = e + 1;
+  }
+  return v;
 }
 
 }  // namespace meridian::inline io

@@ -100,4 +100,27 @@ std::string detail::document(json j, int indent) {
   return j.dump(indent);
 }
 
+namespace {
+std::string count_text(std::uint64_t n) {
+  if (n < 100000) return fmt::format("{}", n);
+  std::string s = fmt::format("{:.2g}", static_cast<double>(n));
+  const std::size_t e = s.find("e+");  // 1.3e+05 -> 1.3e5
+  if (e != std::string::npos) s = s.substr(0, e + 1) + std::to_string(std::stoi(s.substr(e + 2)));
+  return s;
+}
+}  // namespace
+
+std::string progress_counts(std::uint64_t done, std::uint64_t total, std::string_view unit) {
+  return fmt::format(" ({} of {} {})", count_text(done), count_text(total), unit);
+}
+
+std::string progress_text(std::string_view label, double f, double elapsed_s, std::string_view counts) {
+  const double eta = f > 0 ? elapsed_s * (1.0 - f) / f : 0.0;
+  const std::string eta_text = f < 0.02 ? std::string("?")  // too early to tell
+                               : eta < 120
+                                   ? fmt::format("{:.0f} s", eta)
+                                   : fmt::format("{:.0f} min {:02.0f} s", std::floor(eta / 60), std::fmod(eta, 60));
+  return fmt::format("{}: {:.0f} %{}, ETA {}", label, 100.0 * f, counts, eta_text);
+}
+
 }  // namespace meridian::inline report
