@@ -8,6 +8,8 @@
 #include <string>
 
 #include "meridian/geodesy/eop.hpp"
+#include "meridian/geodesy/reduction_request.hpp"
+#include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
 
 namespace meridian {
@@ -293,6 +295,28 @@ TEST(Eop, ReportsAShortGap) {
   EXPECT_EQ(s.row_gap_days, 4.0);
   EXPECT_GT(s.row_gap_days, kEopWarnGapDays);
   EXPECT_NEAR(s.xp_rad / u::arcsec, 0.5 * (0.093310 + 0.084557), 1e-12);
+}
+
+// lookup_eop (geodesy/reduction_request.hpp), `meridian eop`'s one call: the text epoch and bulletin
+// give the table's own interpolation; its errors name the request fields.
+TEST(Eop, LookupIsTheTablesInterpolation) {
+  const std::string file = kFullEop + "finals2000A.all";
+  const EopLookup e = lookup_eop(file, "2020-01-01T12:00:00Z", "B");
+  const EopSample s = EopTable::load(file, EopBulletin::B).at(at("2020-01-01T12:00:00Z"));
+  EXPECT_EQ(e.sample.xp_rad, s.xp_rad);
+  EXPECT_EQ(e.sample.yp_rad, s.yp_rad);
+  EXPECT_EQ(e.sample.ut1_utc_s, s.ut1_utc_s);
+  EXPECT_TRUE(e.warnings.empty());  // bulletin B: final values, nothing predicted
+  const auto field_of = [&](const std::string& epoch, const std::string& bulletin) -> std::string {
+    try {
+      lookup_eop(file, epoch, bulletin);
+    } catch (const Error& err) {
+      return err.field();
+    }
+    return "(no error)";
+  };
+  EXPECT_EQ(field_of("2020-13-01", "A"), "epoch_utc");
+  EXPECT_EQ(field_of("2020-01-01", "C"), "bulletin");
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include <functional>
 #include <string>
 #include <vector>
+#include <cstdio>
+#include <fstream>
 
 #include "meridian/geodesy/calibration.hpp"
 #include "meridian/geodesy/eop.hpp"
@@ -454,4 +456,28 @@ TEST(Grid, SigmasAtTheUtmLatitudeLimits) {
     EXPECT_LT(r.grid_sigma_rad, 2.0 * u::arcsec);
   }
 }
+// calibrate_file (geodesy/calibration.hpp), `meridian calibrate`'s one call: the file's constant,
+// and the written calibration reads back with it.
+TEST(Calibration, CalibrateFileWritesWhatItEstimated) {
+  const std::string dir = ::testing::TempDir();
+  const std::string in = dir + "/meridian_cal_in.toml", out = dir + "/meridian_cal_out.toml";
+  {
+    std::ofstream f(in);
+    f << "[baseline]\nfrom_latitude_deg = 45.0\nfrom_longitude_deg = -71.0\nto_latitude_deg = 45.01\n"
+         "to_longitude_deg = -70.99\n[reduction]\nxi_arcsec = 3.0\neta_arcsec = -5.0\n"
+         "polar_motion_x_arcsec = 0.1\npolar_motion_y_arcsec = 0.3\n"
+         "[[observation]]\nazimuth_deg = 35.3536\n[[observation]]\nazimuth_deg = 35.3538\n";
+  }
+  const CalibrationOutcome c = calibrate_file(in, out);
+  const CalibrationResult ref = calibrate_baseline(load_calibration(in));
+  EXPECT_EQ(c.result.constant_rad, ref.constant_rad);
+  EXPECT_EQ(c.result.sigma_rad, ref.sigma_rad);
+  const InstrumentCalibration back = load_instrument_calibration(out);
+  EXPECT_NEAR(back.constant_rad, ref.headline_constant_rad,
+              1e-12 * u::arcsec + 1e-14 * std::abs(ref.headline_constant_rad));
+  EXPECT_EQ(back.observations, 2);
+  std::remove(in.c_str());
+  std::remove(out.c_str());
+}
+
 }  // namespace meridian

@@ -1,9 +1,8 @@
-// meridian calibrate: the instrument constant of a gyro from repeated azimuths of a known baseline.
+// meridian calibrate: flags -> calibrate_file (geodesy/calibration.hpp) -> print: the instrument constant of a gyro from repeated azimuths of a known baseline.
 #include <iostream>
 
 #include "commands.hpp"
 #include "meridian/geodesy/calibration.hpp"
-#include "meridian/io/atomic_file.hpp"
 #include "meridian/report/geodesy_report.hpp"
 
 namespace meridian::cli {
@@ -25,10 +24,9 @@ Runner register_calibrate(CLI::App& app) {
                   "write the calibration (constant, its headline sigma, baseline, epoch) as TOML, for "
                   "solve/reduce --calibration");
   return [o]() {
-    const CalibrationInput in = load_calibration(o->file);
-    const CalibrationResult r = calibrate_baseline(in);
-    if (!o->write.empty()) write_file_atomic(o->write, calibration_file_toml(in, r));
-    std::cout << (o->json ? calibration_json(o->file, r) + "\n" : calibration_table(in, r, o->write));
+    const CalibrationOutcome c = calibrate_file(o->file, o->write);
+    std::cout << (o->json ? calibration_json(o->file, c.result) + "\n"
+                          : calibration_table(c.input, c.result, o->write));
     return 0;
   };
 }

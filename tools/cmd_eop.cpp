@@ -1,7 +1,9 @@
-// meridian eop: polar motion and UT1-UTC at one UTC epoch from an IERS EOP file (14 C04, 20 C04, finals2000A).
+// meridian eop: flags -> lookup_eop (geodesy/reduction_request.hpp) -> print: polar motion and
+// UT1-UTC at one UTC epoch from an IERS EOP file (14 C04, 20 C04, finals2000A).
 #include <iostream>
 
 #include "commands.hpp"
+#include "field_flags.hpp"
 #include "meridian/report/geodesy_report.hpp"
 #include "meridian/report/output.hpp"
 
@@ -12,25 +14,25 @@ Runner register_eop(CLI::App& app) {
   struct Opts {
     std::string file, at, bulletin = "A";
     bool json = false;
+    FieldFlags flags;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("file", o->file,
                   "EOP file (IERS 14 C04, 20 C04 or finals2000A; kind detected), or 'builtin' for the shipped extract")
       ->required();
-  cmd->add_option("--at", o->at, "UTC epoch, ISO 8601: 2020-01-01T00:00:00Z")->required();
+  cmd->add_option(o->flags("--at", "epoch_utc"), o->at, "UTC epoch, ISO 8601: 2020-01-01T00:00:00Z")->required();
   cmd->add_option("--bulletin", o->bulletin, "finals2000A columns: A (with predictions) or B")
       ->check(CLI::IsMember({"A", "B"}));
   cmd->add_flag("--json", o->json, "print one JSON object");
   return [o]() {
-    const UtcEpoch epoch = parse_utc_epoch(o->at, {"", 0, "--at"});
-    const EopTable table =
-        EopTable::load(resolve_eop_path(o->file, ""), o->bulletin == "B" ? EopBulletin::B : EopBulletin::A);
-    const EopSample s = table.at(epoch);
-    std::cerr << warning_lines(eop_warnings(table, s));
-    if (o->json)
-      std::cout << eop_json(table, epoch, s) << "\n";
-    else
-      std::cout << eop_table(table, epoch, s);
+    EopLookup e;
+    try {
+      e = lookup_eop(o->file, o->at, o->bulletin);
+    } catch (const Error& err) {
+      throw Error(o->flags.message(err));
+    }
+    std::cerr << warning_lines(e.warnings);
+    std::cout << (o->json ? eop_json(*e.table, e.epoch, e.sample) + "\n" : eop_table(*e.table, e.epoch, e.sample));
     return 0;
   };
 }

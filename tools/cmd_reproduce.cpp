@@ -1,16 +1,11 @@
-// meridian reproduce: every number of Rhoades (1972) — printed, its own formula, exact — as Markdown
-// with plots. The committed docs/reproduction.md is this command's output (a test keeps it current).
-#include <filesystem>
+// meridian reproduce: flags -> write_reproduction (report/reproduction_report.hpp) -> print: every
+// number of Rhoades (1972) — printed, its own formula, exact — as Markdown with plots. The committed docs/reproduction.md is this command's output (a test keeps it current).
 #include <iostream>
 
 #include "commands.hpp"
-#include "meridian/io/atomic_file.hpp"
-#include "meridian/design/reproduction.hpp"
 #include "meridian/report/reproduction_report.hpp"
 
 namespace meridian::cli {
-
-namespace fs = std::filesystem;
 
 Runner register_reproduce(CLI::App& app) {
   auto* cmd = app.add_subcommand(
@@ -28,18 +23,7 @@ Runner register_reproduce(CLI::App& app) {
   cmd->add_option("--format", o->format, "plot format: svg (default, linked from the Markdown) or png")
       ->check(CLI::IsMember({"svg", "png"}));
   return [o]() {
-    const ReproductionData d = reproduce_report();
-    fs::create_directories(o->output);
-    write_file_atomic((fs::path(o->output) / "reproduction.md").string(), reproduction_markdown(d, o->format));
-    if (!o->no_plots) {
-      const fs::path dir = fs::path(o->output) / "reproduction";
-      fs::create_directories(dir);
-      write_reproduction_plots(dir.string(), d, o->format);
-    }
-    const fs::path out = fs::absolute(o->output).lexically_normal();
-    std::cout << "wrote " << (out / "reproduction.md").string();
-    if (!o->no_plots) std::cout << " and 4 plots in " << (out / "reproduction").string() << "/ (" << o->format << ")";
-    std::cout << "\n";
+    std::cout << write_reproduction(o->output, o->format, !o->no_plots) << "\n";
     return 0;
   };
 }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 
+#include "meridian/io/atomic_file.hpp"
 #include "meridian/io/input_file.hpp"
 #include <fstream>
 #include <sstream>
@@ -286,6 +287,13 @@ CalibrationInput parse_calibration(std::string_view toml_text, const std::string
 
 CalibrationInput load_calibration(const std::string& path) {
   return parse_calibration(io::read_text_file(path, "calibration file"), path);
+}
+
+CalibrationOutcome calibrate_file(const std::string& file, const std::string& write) {
+  CalibrationOutcome out{load_calibration(file), {}};
+  out.result = calibrate_baseline(out.input);
+  if (!write.empty()) io::write_file_atomic(write, calibration_file_toml(out.input, out.result));
+  return out;
 }
 
 }  // namespace meridian::inline geodesy

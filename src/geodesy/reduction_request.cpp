@@ -50,15 +50,12 @@ void set_polar_motion(const ReductionRequest& o, bool require, const std::option
     if (o.epoch_utc.empty())
       bad("epoch_utc", "eop_file needs the UTC epoch epoch_utc, e.g. 2020-01-01T00:00:00Z", {"eop_file"});
     if (o.bulletin != "A" && o.bulletin != "B") bad("bulletin", "expected A or B");
-    const UtcEpoch t = parse_utc_epoch(o.epoch_utc, {"", 0, "epoch_utc"});
-    auto table = std::make_shared<const EopTable>(
-        EopTable::load(resolve_eop_path(o.eop_file, ""), o.bulletin == "B" ? EopBulletin::B : EopBulletin::A));
-    const EopSample s = table->at(t);
+    p.eop = lookup_eop(o.eop_file, o.epoch_utc, o.bulletin);
+    const EopSample& s = p.eop->sample;
     in.polar_motion = {s.xp_rad, s.yp_rad};
     if (std::isfinite(s.xp_sigma_rad)) p.sigmas.xp_rad = s.xp_sigma_rad;  // the file's own errors
     if (std::isfinite(s.yp_sigma_rad)) p.sigmas.yp_rad = s.yp_sigma_rad;
-    p.warnings = eop_warnings(*table, s);
-    p.eop = EopLookup{std::move(table), t, s};
+    p.warnings = p.eop->warnings;
     p.have_polar_motion = true;
     p.polar_motion_source = "eop";
   } else if (fallback) {
@@ -130,6 +127,17 @@ void set_sigmas(const ReductionRequest& o, PreparedReduction& p) {
 bool ReductionRequest::any() const {
   return xp_arcsec || yp_arcsec || xi_arcsec || eta_arcsec || zenith_deg || tm_lon0_deg || tm_k0 || utm_zone ||
          !eop_file.empty() || !epoch_utc.empty() || utm;
+}
+
+EopLookup lookup_eop(const std::string& eop_file, const std::string& epoch_utc, const std::string& bulletin) {
+  if (bulletin != "A" && bulletin != "B") bad("bulletin", "expected A or B");
+  EopLookup e;
+  e.epoch = parse_utc_epoch(epoch_utc, {"", 0, "epoch_utc"});
+  e.table = std::make_shared<const EopTable>(
+      EopTable::load(resolve_eop_path(eop_file, ""), bulletin == "B" ? EopBulletin::B : EopBulletin::A));
+  e.sample = e.table->at(e.epoch);
+  e.warnings = eop_warnings(*e.table, e.sample);
+  return e;
 }
 
 PreparedReduction prepare_reduction(const ReductionRequest& o, double azimuth_rad, double latitude_rad,

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "meridian/io/atomic_file.hpp"
 #include "meridian/report/plot.hpp"
 
 namespace meridian::inline report {
@@ -102,6 +103,19 @@ void write_reproduction_plots(const std::string& folder, const ReproductionData&
                 series(d.drift_vs_correlation),
                 {"set key bottom right"}};
   write_plot((dir / ("drift_vs_correlation." + plot_format)).string(), corr);
+}
+
+std::string write_reproduction(const std::string& folder, const std::string& plot_format, bool plots) {
+  const ReproductionData d = reproduce_report();
+  fs::create_directories(folder);
+  write_file_atomic((fs::path(folder) / "reproduction.md").string(), reproduction_markdown(d, plot_format));
+  const fs::path dir = fs::path(folder) / "reproduction", out = fs::absolute(folder).lexically_normal();
+  if (plots) {
+    fs::create_directories(dir);
+    write_reproduction_plots(dir.string(), d, plot_format);
+  }
+  return "wrote " + (out / "reproduction.md").string() +
+         (plots ? " and 4 plots in " + (out / "reproduction").string() + "/ (" + plot_format + ")" : "");
 }
 
 }  // namespace meridian::inline report

@@ -105,4 +105,12 @@ InstrumentCalibration load_instrument_calibration(const std::string& path);
 CalibrationInput load_calibration(const std::string& path);
 CalibrationInput parse_calibration(std::string_view toml_text, const std::string& file);
 
+/// `meridian calibrate`: the calibration file's observations and the constant estimated from them;
+/// with `write`, calibration_file_toml is written there (atomically).
+struct CalibrationOutcome {
+  CalibrationInput input;
+  CalibrationResult result;
+};
+CalibrationOutcome calibrate_file(const std::string& file, const std::string& write = "");
+
 }  // namespace meridian::inline geodesy

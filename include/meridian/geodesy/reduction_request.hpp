@@ -38,7 +38,13 @@ struct EopLookup {
   std::shared_ptr<const EopTable> table;
   UtcEpoch epoch;
   EopSample sample;
+  std::vector<std::string> warnings;  ///< predicted values used, etc. (eop_warnings)
 };
+
+/// `meridian eop`: the IERS Earth orientation of `eop_file` (a path or "builtin", resolve_eop_path)
+/// interpolated to the ISO 8601 UTC epoch `epoch_utc`, finals2000A `bulletin` "A" or "B". Errors
+/// name the fields eop_file, epoch_utc and bulletin.
+EopLookup lookup_eop(const std::string& eop_file, const std::string& epoch_utc, const std::string& bulletin = "A");
 
 struct PreparedReduction {
   ReductionInputs in;

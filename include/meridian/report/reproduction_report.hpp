@@ -12,5 +12,9 @@ std::string reproduction_markdown(const ReproductionData& d, const std::string& 
 /// The four plots into `folder` (which must exist) as <name>.<plot_format>, each atomically.
 void write_reproduction_plots(const std::string& folder, const ReproductionData& d,
                               const std::string& plot_format = "svg");
+/// `meridian reproduce`: reproduce_report() as folder/reproduction.md and, with plots, the plots in
+/// folder/reproduction/ (folders created); returns what was written ("wrote /abs/reproduction.md
+/// and 4 plots in /abs/reproduction/ (svg)").
+std::string write_reproduction(const std::string& folder, const std::string& plot_format, bool plots);
 
 }  // namespace meridian::inline report
