@@ -93,4 +93,34 @@ TEST(FieldFlags, TellsAnErrorInFlagsFromItsFields) {
   EXPECT_EQ(f.message(Error({"", 0, "bulletin"}, "expected A or B")), "key 'bulletin': expected A or B");
 }
 
+// core/error.hpp message_in: any front end's names, from the fields the error declares.
+TEST(Error, MessageInAFrontEndsNames) {
+  const std::string lat = "Latitude", noise = "Noise file";
+  const meridian::FieldNames names = [&](const std::string& field) -> const std::string* {
+    return field == "latitude_deg" ? &lat : field == "noise_file" ? &noise : nullptr;
+  };
+  const Error e = Error::about("latitude_deg", "give latitude_deg and noise_file (latitude_deg once)", {"noise_file"});
+  EXPECT_EQ(meridian::message_in(e, names), "give Latitude and Noise file (latitude_deg once)");
+  EXPECT_EQ(meridian::rename_fields("noise_file, noise_files", {"noise_file"}, names), "Noise file, noise_files");
+}
+
+TEST(FieldFlags, RegistersEveryLongOptionByItsName) {
+  struct Option {  // the two calls of CLI::App and CLI::Option it makes
+    std::vector<std::string> names;
+    const std::vector<std::string>& get_lnames() const { return names; }
+  };
+  struct App {
+    std::vector<const Option*> options;
+    const std::vector<const Option*>& get_options() const { return options; }
+  };
+  const Option duration{{"duration-s"}}, rate{{"sample-rate-hz"}};  // -r has no long name to register
+  const App app{{&duration, &rate}};
+  meridian::cli::FieldFlags f;
+  f.register_options(app);
+  ASSERT_NE(f.flag_of("duration_s"), nullptr);
+  EXPECT_EQ(*f.flag_of("duration_s"), "--duration-s");
+  EXPECT_EQ(*f.flag_of("sample_rate_hz"), "--sample-rate-hz");
+  EXPECT_EQ(f.flag_of("r"), nullptr);
+}
+
 }  // namespace

@@ -22,32 +22,28 @@ bool whole_number(const std::string& s) {
          p == s.data() + s.size();
 }
 
+bool finite_number(const std::string& s) { return parse_finite_number(s).has_value(); }
+
 void strict(CLI::App& app) {
+  struct Kind {
+    const char* type;  // CLI11's type name
+    bool (*ok)(const std::string&);
+    std::string expected;
+    const char* name;
+  };
+  static const Kind kinds[] = {
+      {"UINT", whole_number<std::uint64_t>, fmt::format("a whole number from 0 to {}", UINT64_MAX), "strict unsigned"},
+      {"INT", whole_number<std::int64_t>, fmt::format("a whole number from {} to {}", INT64_MIN, INT64_MAX),
+       "strict integer"},
+      {"FLOAT", finite_number, "a finite number", "finite number"}};
   for (CLI::Option* opt : app.get_options()) {
     if (opt->get_type_size() == 0) continue;  // a flag
     // The type name, with any validator's description after a ':' ("FLOAT:POSITIVE").
-    const std::string full = opt->get_type_name();
-    const std::string type = full.substr(0, full.find(':'));
-    if (type == "UINT")
-      opt->check(CLI::Validator(
-          [](std::string& s) {
-            return whole_number<std::uint64_t>(s)
-                       ? ""
-                       : fmt::format("{} is not a whole number from 0 to {}", shown(s), UINT64_MAX);
-          },
-          "", "strict unsigned"));
-    else if (type == "INT")
-      opt->check(CLI::Validator(
-          [](std::string& s) {
-            return whole_number<std::int64_t>(s)
-                       ? ""
-                       : fmt::format("{} is not a whole number from {} to {}", shown(s), INT64_MIN, INT64_MAX);
-          },
-          "", "strict integer"));
-    else if (type == "FLOAT")
-      opt->check(CLI::Validator(
-          [](std::string& s) { return parse_finite_number(s) ? "" : shown(s) + " is not a finite number"; }, "",
-          "finite number"));
+    const std::string full = opt->get_type_name(), type = full.substr(0, full.find(':'));
+    for (const Kind& k : kinds)
+      if (type == k.type)
+        opt->check(CLI::Validator(
+            [&k](std::string& s) { return k.ok(s) ? std::string() : shown(s) + " is not " + k.expected; }, "", k.name));
   }
   for (CLI::App* sub : app.get_subcommands({})) strict(*sub);
 }

@@ -10,6 +10,7 @@
 /// spells a front end's names. Library code never prints; the CLI catches meridian::Error, prints
 /// "meridian: error: <message>" and exits non-zero.
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -55,6 +56,19 @@ class Error : public std::runtime_error {
   std::vector<std::string> fields_;
   bool field_in_message_ = false;
 };
+
+/// A front end's spelling of a field (a CLI flag, a form label), or nullptr when it has none.
+using FieldNames = std::function<const std::string*(const std::string& field)>;
+
+/// `text` with each of `fields` (a whole word: not part of a longer name) written as names(field);
+/// only the first mention of each when `first_only`.
+std::string rename_fields(std::string text, const std::vector<std::string>& fields, const FieldNames& names,
+                          bool first_only = false);
+
+/// The error told in a front end's names: a request field's error (no file) starts "key 'NAME': "
+/// (or names the field in its text, Error::about), and each other field it names is written as its
+/// name. A file's keys stay keys (the user wrote them).
+std::string message_in(const Error& e, const FieldNames& names);
 
 /// Throws meridian::Error for the input at `where`.
 [[noreturn]] void throw_input_error(const SourceLocation& where, const std::string& message);
