@@ -94,21 +94,20 @@ Runner register_simulate_imu(CLI::App& app) {
   six("--accel-misalignment-arcsec", r.accel_misalignment_arcsec,
       "accelerometer misalignments m_xy,m_xz,m_yx,m_yz,m_zx,m_zy (arcsec)");
   cmd->add_option("--seed", r.seed, "random seed");
-  cmd->add_option("--sway-amplitude-deg", r.sway_amplitude_deg, "sinusoidal sway amplitude of roll, pitch, yaw (deg)")
-      ->expected(3);
-  cmd->add_option("--sway-period-s", r.sway_period_s, "sway period of roll, pitch, yaw (s)")->expected(3);
+  const auto three = [&](const char* flag, std::vector<double>& v, const char* help, int n = 3) {
+    cmd->add_option(flag, v, help)->expected(n);
+  };
+  three("--sway-amplitude-deg", r.sway_amplitude_deg, "sinusoidal sway amplitude of roll, pitch, yaw (deg)");
+  three("--sway-period-s", r.sway_period_s, "sway period of roll, pitch, yaw (s)");
   cmd->add_option("--vibration-rate-psd-rad2-s2-hz", r.vibration_rate_psd_rad2_s2_hz,
                   "random angular vibration: flat PSD of each Euler-angle rate ((rad/s)^2/Hz)");
   cmd->add_option("--vibration-accel-psd-g2-hz", r.vibration_accel_psd_g2_hz,
                   "random linear vibration: flat PSD of each NED acceleration (g^2/Hz)");
-  cmd->add_option("--vibration-band-hz", r.vibration_band_hz, "vibration band: low high (Hz; default 1 20)")
-      ->expected(2);
+  three("--vibration-band-hz", r.vibration_band_hz, "vibration band: low high (Hz; default 1 20)", 2);
   cmd->add_option("--bump-at-s", r.bump_at_s, "bump onsets (s; repeatable list)");
-  cmd->add_option("--bump-tilt-deg", r.bump_tilt_deg, "bump tilt step of roll, pitch, yaw (deg)")->expected(3);
+  three("--bump-tilt-deg", r.bump_tilt_deg, "bump tilt step of roll, pitch, yaw (deg)");
   cmd->add_option("--bump-relax-s", r.bump_relax_s, "bump exponential relaxation time (s, default 2)");
-  cmd->add_option("--lever-arm-m", r.lever_arm_m,
-                  "IMU position from the centre of rotation on the written x y z axes (m)")
-      ->expected(3);
+  three("--lever-arm-m", r.lever_arm_m, "IMU position from the centre of rotation on the written x y z axes (m)");
   cmd->add_flag("--seismic", r.seismic, "seismic ground motion: Peterson's NLNM acceleration spectrum on each axis");
   cmd->add_option("--seismic-db-above-nlnm", r.seismic_db_above_nlnm,
                   "seismic level above the NLNM (dB; implies --seismic)");
