@@ -312,6 +312,11 @@ meridian_cli_test(simulate_imu_same_output_twice --exit 1 --stderr "the same fil
 # simulate-imu: bounded and in its domain (the library's checks, named by field).
 meridian_cli_test(simulate_imu_unbounded --exit 1 --stderr "samples .*of text.*the limit is 1e\\+08" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_simb1
   --absent o.csv -- simulate-imu o.csv --latitude-deg 34 --no-noise --duration-s 1e12)
+# A library error about a request field (SimulateImuRequest) names the flag of that field.
+meridian_cli_test(simulate_imu_field_named_as_flag --exit 1 --stderr "--gm-sigma-dph needs --gm-tau-s > 0" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_simb3
+  --absent o.csv -- simulate-imu o.csv --latitude-deg 34 --gm-sigma-dph 0.01 --duration-s 10)
+meridian_cli_test(simulate_imu_accel_bias_count --exit 1 --stderr "--accel-bias-ug takes one value \\(all axes\\) or three" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_simb4
+  --absent o.csv -- simulate-imu o.csv --latitude-deg 34 --no-noise --accel-bias-ug 1 2 --duration-s 10)
 meridian_cli_test(simulate_imu_latitude_91 --exit 1 --stderr "latitude_deg 91" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_simb2
   --absent o.csv -- simulate-imu o.csv --latitude-deg 91 --no-noise --duration-s 10)
 # --json never prints a null result: the Kalman noise flags have plausible ranges.
