@@ -53,7 +53,7 @@ meridian_module(model DEPENDS core io geodesy
 target_link_libraries(meridian_model PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 # sim: exact simulation of a schedule or a carousel; the stochastic noise generator; the IMU simulators.
 meridian_module(sim DEPENDS core io model
-  SOURCES sim/simulate.cpp sim/disturbance_motion.cpp sim/carousel.cpp sim/stochastic_noise.cpp sim/imu_sim.cpp sim/imu_sensor.cpp sim/sample_log.cpp
+  SOURCES sim/simulate.cpp sim/disturbance_motion.cpp sim/carousel.cpp sim/stochastic_noise.cpp sim/imu_sim.cpp sim/imu_request.cpp sim/imu_sensor.cpp sim/sample_log.cpp
           sim/imu_motion.cpp)
 target_link_libraries(meridian_sim PRIVATE fmt::fmt)
 # estimate: the report's estimator and the exact variance of a linear estimator.
@@ -74,7 +74,7 @@ target_link_libraries(meridian_solve PRIVATE fmt::fmt)
 # whole error budget, runs, Monte Carlo, sweeps, design.
 meridian_module(design DEPENDS core io model sim estimate
   SOURCES design/noise_budget.cpp design/budget.cpp design/error_budget.cpp design/gyrocompass.cpp design/montecarlo.cpp design/sweep.cpp
-          design/reproduction.cpp design/design.cpp design/optimize.cpp)
+          design/reproduction.cpp design/design.cpp design/optimize.cpp design/requests.cpp)
 target_link_libraries(meridian_design PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 # report: presentation of every job's result: JSON text (keys carry units), tables, gnuplot plots
 # (the one gnuplot launcher), sample logs. nlohmann_json is used privately (header-only, build
