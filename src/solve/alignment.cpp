@@ -392,6 +392,21 @@ struct AlignmentSolver::Impl {
   SubwindowScatter subwindow_scatter(const Fit& f, std::size_t mid) const;
   NoiseLevels given_noise(double sigma_v) const;
   AlignmentSolution finish(long rows_read, long last_line);
+  // The attitude and its sigma at every epoch (smoothed, and forward where the estimator has one).
+  struct History {
+    explicit History(std::size_t N) : head(N + 1), sig(N + 1), Cbn(N + 1) {}
+    std::vector<double> head, sig, fwd_head, fwd_sig;
+    std::vector<Mat3> Cbn;
+  };
+  NoiseLevels velocity_noise(const Residuals& res, const NoiseLevels& given, double h) const;
+  std::optional<AlignmentSolution> still_base(long rows_read, long last_line, const NoiseLevels& given,
+                                              const NoiseLevels& used, AlignmentSolution& out);
+  std::string data_sigma(const Fit& fit, std::size_t mid, bool model, const NoiseLevels& given, NoiseLevels& used,
+                         double& t_factor, AlignmentSolution& out) const;
+  void inertial_history(const Fit& fit, const SigmaParts& parts, const NoiseLevels& used, History& hist,
+                        AlignmentSolution& out) const;
+  void kalman_history(const Fit& fit, const SigmaParts& parts, const NoiseLevels& used, History& hist,
+                      AlignmentSolution& out) const;
   AlignmentSolution finish_static(long rows_read, long last_line, const AlignmentSolution& moving);
   void nis_spans(const KalmanOutput& ko, AlignmentSolution& out) const;
   void summarise(const std::vector<double>& head, const std::vector<double>& sig, const std::vector<Mat3>& Cbn,
@@ -901,6 +916,9 @@ AlignmentSolution AlignmentSolver::Impl::finish_static(long rows_read, long last
   return out;
 }
 
+// finish(), by step: the record's checks, the inertial fit and its Earth-rate check, the noise
+// levels and the base-motion test, auto's still-base decision, the sigma from the data, the
+// attitude and its sigma at every epoch (inertial fit or filter and smoother), the summary.
 AlignmentSolution AlignmentSolver::Impl::finish(long rows_read, long last_line) {
   if (!started) throw Error(fmt::format("{}:{}: no samples in the chosen window", source, last_line));
   for (int ch = 0; ch < 6; ++ch) close_run(ch);
@@ -925,6 +943,54 @@ AlignmentSolution AlignmentSolver::Impl::finish(long rows_read, long last_line) 
   const Residuals res = velocity_residuals(fit);
   const NoiseLevels given = given_noise(0.0);
   const bool model = given.arw > 0;
+  NoiseLevels used = velocity_noise(res, given, h);
+  out.velocity_sigma_m_s = used.sigma_v;
+  base_motion_test(res, used.sigma_v, out);
+  if (opt.method == AlignmentMethod::automatic) {
+    std::optional<AlignmentSolution> st = still_base(rows_read, last_line, given, used, out);
+    if (st) return std::move(*st);
+  }
+  const AlignmentMethod method =
+      opt.method == AlignmentMethod::inertial ? AlignmentMethod::inertial : AlignmentMethod::kalman;
+  out.method = method;
+  sol.method = std::string("strapdown-") + alignment_method_name(method);
+  for (const auto& s : stuck) {
+    sol.disturbances.push_back(s);
+    sol.warnings.push_back(
+        fmt::format("{}: {} identical values over {}", source, s.channel, span_text(s.t_start_s, s.t_end_s)));
+  }
+  double t_factor = 1.0;
+  const std::string basis = data_sigma(fit, mid, model, given, used, t_factor, out);
+
+  History hist(N);
+  const SigmaParts parts = inertial_sigma_parts(epochs, fit.alpha, fit.C0, fit.B, fit.w_ie);
+  if (method == AlignmentMethod::inertial)
+    inertial_history(fit, parts, used, hist, out);
+  else
+    kalman_history(fit, parts, used, hist, out);
+  // The stated sigma: the random part (model or data) times the inflation and the Student-t factor.
+  const double random_mid = hist.sig[mid];
+  if (model)
+    sol.sigma_model_rad = random_mid;
+  else
+    sol.sigma_residual_rad = random_mid;
+  sol.sigma_inflation = out.sigma_inflation * t_factor;
+  if (sol.sigma_inflation > 1.0 && sol.sigma_inflation_basis.empty()) sol.sigma_inflation_basis = "base motion";
+  sol.sigma_basis = basis;
+  if (opt.method == AlignmentMethod::automatic && cfg.exclude_disturbed)
+    sol.warnings.push_back(
+        "exclude_disturbed applies to the static solver; on this moving base the filter tracks the motion and uses "
+        "every sample");
+  summarise(hist.head, hist.sig, hist.Cbn, hist.fwd_head.empty() ? nullptr : &hist.fwd_head,
+            hist.fwd_sig.empty() ? nullptr : &hist.fwd_sig, out);
+  out.stored_bytes +=
+      epochs.capacity() * sizeof(Epoch) + (epoch_sum.capacity() + epoch_d2.capacity()) * sizeof(epoch_sum[0]);
+  add_warnings(out);
+  return out;
+}
+
+// Step 3, the noise levels not given: VRW and the base's velocity sigma from the velocity steps.
+NoiseLevels AlignmentSolver::Impl::velocity_noise(const Residuals& res, const NoiseLevels& given, double h) const {
   // Without a given VRW, the steps d_k of u are split into the accelerometer's random walk (steps
   // uncorrelated, variance VRW^2 h) and the base's white velocity noise (e_k - e_{k-1}: lag-1
   // covariance -sigma_v^2) by their moments: sigma_v^2 = -cov(d_k, d_{k-1}), VRW^2 h = var d - 2 sigma_v^2.
@@ -949,44 +1015,47 @@ AlignmentSolution AlignmentSolver::Impl::finish(long rows_read, long last_line) 
   used.sigma_v = opt.velocity_sigma_m_s > 0
                      ? opt.velocity_sigma_m_s
                      : std::sqrt(std::max(sv2_floor, 0.5 * (res.sd_step * res.sd_step - used.vrw * used.vrw * h)));
-  out.velocity_sigma_m_s = used.sigma_v;
-  base_motion_test(res, used.sigma_v, out);
+  return used;
+}
 
-  if (opt.method == AlignmentMethod::automatic) {
-    double bound = 0;
-    if (still_test(out, bound)) {
-      // The static solver's own view of the same record: disturbed windows, or windows that scatter
-      // beyond what the white noise gives the static heading (strapdown.hpp: sigma^2 = ARW^2 / (T H^2)
-      // + tan^2 L VRW^2 / (g^2 T); chi-square on M - 1 dof, p < 0.01) also mean motion.
-      AlignmentSolution st = finish_static(rows_read, last_line, out);
-      const AzimuthSolution& a = st.azimuth;
-      std::size_t disturbed = 0, M = 0;
-      for (const auto& d : a.disturbances) disturbed += d.channel.find("stuck") == std::string::npos;
-      for (const auto& w : a.windows) M += !w.disturbed;
-      const double L = cfg.latitude_rad, H = cfg.earth_rate_rad_s * std::cos(L), Tu = a.t_last_s - a.t_first_s;
-      const double arw = given.arw > 0 ? given.arw : white_from_differences(0);
-      const double pred =
-          std::sqrt(arw * arw / (Tu * H * H) + std::pow(std::tan(L) * used.vrw / cfg.gravity_m_s2, 2) / Tu);
-      const double chi2 = M >= 2 && pred > 0 ? double(M - 1) * std::pow(a.sigma_residual_rad / pred, 2) : 0.0;
-      if (disturbed == 0 && !(chi2 > chi_square_quantile(0.99, double(M) - 1.0))) return st;
-      sol.method_reason =
-          disturbed > 0 ? fmt::format("base motion: the static solver flags {} disturbed window(s)", disturbed)
-                        : fmt::format(
-                              "base motion: the static solver's {} windows scatter {:.3g} times what the white noise "
-                              "gives (chi-square {:.3g} on {} dof, p < 0.01)",
-                              M, a.sigma_residual_rad / pred, chi2, M - 1);
-    }
+// Step 6 (auto): the still-base tests and the static solver's view; the static solution when the
+// record is still, else nothing (and method_reason says why not).
+std::optional<AlignmentSolution> AlignmentSolver::Impl::still_base(long rows_read, long last_line,
+                                                                   const NoiseLevels& given, const NoiseLevels& used,
+                                                                   AlignmentSolution& out) {
+  double bound = 0;
+  if (still_test(out, bound)) {
+    // The static solver's own view of the same record: disturbed windows, or windows that scatter
+    // beyond what the white noise gives the static heading (strapdown.hpp: sigma^2 = ARW^2 / (T H^2)
+    // + tan^2 L VRW^2 / (g^2 T); chi-square on M - 1 dof, p < 0.01) also mean motion.
+    AlignmentSolution st = finish_static(rows_read, last_line, out);
+    const AzimuthSolution& a = st.azimuth;
+    std::size_t disturbed = 0, M = 0;
+    for (const auto& d : a.disturbances) disturbed += d.channel.find("stuck") == std::string::npos;
+    for (const auto& w : a.windows) M += !w.disturbed;
+    const double L = cfg.latitude_rad, H = cfg.earth_rate_rad_s * std::cos(L), Tu = a.t_last_s - a.t_first_s;
+    const double arw = given.arw > 0 ? given.arw : white_from_differences(0);
+    const double pred =
+        std::sqrt(arw * arw / (Tu * H * H) + std::pow(std::tan(L) * used.vrw / cfg.gravity_m_s2, 2) / Tu);
+    const double chi2 = M >= 2 && pred > 0 ? double(M - 1) * std::pow(a.sigma_residual_rad / pred, 2) : 0.0;
+    if (disturbed == 0 && !(chi2 > chi_square_quantile(0.99, double(M) - 1.0))) return st;
+    out.azimuth.method_reason =
+        disturbed > 0 ? fmt::format("base motion: the static solver flags {} disturbed window(s)", disturbed)
+                      : fmt::format(
+                            "base motion: the static solver's {} windows scatter {:.3g} times what the white noise "
+                            "gives (chi-square {:.3g} on {} dof, p < 0.01)",
+                            M, a.sigma_residual_rad / pred, chi2, M - 1);
   }
-  const AlignmentMethod method =
-      opt.method == AlignmentMethod::inertial ? AlignmentMethod::inertial : AlignmentMethod::kalman;
-  out.method = method;
-  sol.method = std::string("strapdown-") + alignment_method_name(method);
-  for (const auto& s : stuck) {
-    sol.disturbances.push_back(s);
-    sol.warnings.push_back(
-        fmt::format("{}: {} identical values over {}", source, s.channel, span_text(s.t_start_s, s.t_end_s)));
-  }
+  return std::nullopt;
+}
 
+// Step 7, the sigma from the data and the test of the model by the sub-window scatter; returns the
+// sigma basis.
+std::string AlignmentSolver::Impl::data_sigma(const Fit& fit, std::size_t mid, bool model, const NoiseLevels& given,
+                                              NoiseLevels& used, double& t_factor, AlignmentSolution& out) const {
+  AzimuthSolution& sol = out.azimuth;
+  const std::size_t N = epochs.size() - 1;
+  const double h = epochs[1].t - epochs[0].t;
   // Sigma from the data. Without a noise model the working one is measured on the record: the
   // gyros' and accelerometers' white noise from the samples' second differences and the
   // periodogram's floor (white_from_differences: upper bounds, blind to a motion slow against the
@@ -1013,7 +1082,6 @@ AlignmentSolution AlignmentSolver::Impl::finish(long rows_read, long last_line) 
       used.arw = std::min(used.arw, std::sqrt(a2));
     }
   }
-  double t_factor = 1.0;
   std::string basis = model ? "noise model"
                             : fmt::format(
                                   "data: white noise measured on the record (ARW {:.3g} deg/sqrt(h) from the "
@@ -1048,104 +1116,92 @@ AlignmentSolution AlignmentSolver::Impl::finish(long rows_read, long last_line) 
     }
   }
 
-  // Attitude and sigma at every epoch.
-  std::vector<double> head(N + 1), sig(N + 1), fwd_head, fwd_sig;
-  std::vector<Mat3> Cbn(N + 1);
-  const SigmaParts parts = inertial_sigma_parts(epochs, fit.alpha, fit.C0, fit.B, fit.w_ie);
-  if (method == AlignmentMethod::inertial) {
-    for (std::size_t k = 0; k <= N; ++k) {
-      Cbn[k] = n_R_n0(fit.w_ie, epochs[k].t) * fit.C0 * epochs[k].q.toRotationMatrix();
-      head[k] = heading_of(Cbn[k]);
-      sig[k] = std::sqrt(parts.var(k, used));
-    }
-    sol.chi2_basis = "n/a (inertial fit)";
-  } else {
-    KalmanModel km;
-    km.arw = used.arw;
-    km.vrw = used.vrw;
-    km.sigma_bg = std::max(used.sbg, 1e-6 * cfg.earth_rate_rad_s);  // floors keep the smoother's solve regular
-    km.sigma_ba = std::max(used.sba, 1e-7 * cfg.gravity_m_s2);
-    km.sigma_v = used.sigma_v;
-    // Prior about the inertial fit: ten times its own sigma (so it adds ~1 % of that information),
-    // at least initial_attitude_sigma_rad. The filter is relinearised about its smoothed initial
-    // attitude until the correction is below 1e-4 rad, and, when the velocity sigma comes from the
-    // data, R is matched to the innovations (sigma_v^2 scaled by median NIS / its chi-square median
-    // while that exceeds 1.05; Mehra 1970): a sway seen through a lever arm is a correlated velocity
-    // that the step scatter underestimates. At most six passes.
-    km.sigma_att0 = std::clamp(10.0 * std::sqrt(parts.var(0, used)), opt.initial_attitude_sigma_rad, 30.0 * u::deg);
-    const bool adapt = !(opt.velocity_sigma_m_s > 0);
-    Mat3 C0k = fit.C0;
-    KalmanOutput ko;
-    std::vector<Vec3> uu(N + 1);
-    for (int pass = 0; pass < 6; ++pass) {
-      for (std::size_t k = 0; k <= N; ++k) uu[k] = C0k * epochs[k].beta - fit.alpha[k];
-      ko = kalman_rts(epochs, uu, fit.alpha, C0k, km);
-      const double c = ko.phi[0].norm();
-      // Median NIS against the chi-square(3) median: robust to a bump or a drive in part of the
-      // record, which the NIS test is to catch rather than absorb.
-      const double nis =
-          detail::median(std::vector<double>(ko.nis.begin() + 1, ko.nis.end())) / chi_square_quantile(0.5, 3.0);
-      const bool relinearise = c >= 1e-4, rescale = adapt && nis > 1.05;
-      if ((!relinearise && !rescale) || pass == 5) break;
-      if (relinearise) C0k = Eigen::AngleAxisd(-c, ko.phi[0] / c).toRotationMatrix() * C0k;
-      if (rescale) km.sigma_v *= std::sqrt(nis);
-    }
-    out.velocity_sigma_m_s = km.sigma_v;
-    out.n0_R_b0 = C0k;
-    out.stored_bytes += ko.stored_bytes;
-    auto attitude = [&](const Vec3& phi, std::size_t k) {
-      const double a = phi.norm();
-      return Mat3(n_R_n0(fit.w_ie, epochs[k].t) *
-                  Eigen::AngleAxisd(-a, a > 0 ? Vec3(phi / a) : Vec3::UnitZ()).toRotationMatrix() * C0k *
-                  epochs[k].q.toRotationMatrix());
-    };
-    fwd_head.resize(N + 1);
-    fwd_sig.resize(N + 1);
-    for (std::size_t k = 0; k <= N; ++k) {
-      Cbn[k] = attitude(ko.phi[k], k);
-      head[k] = heading_of(Cbn[k]);
-      const Vec3 P = n_R_n0(fit.w_ie, epochs[k].t).transpose() * heading_gradient(Cbn[k]);
-      sig[k] = std::sqrt(std::max(0.0, P.dot(ko.P_phi[k] * P)));
-      const Mat3 Cf = attitude(ko.phi_forward[k], k);
-      fwd_head[k] = heading_of(Cf);
-      const Vec3 Pf = n_R_n0(fit.w_ie, epochs[k].t).transpose() * heading_gradient(Cf);
-      fwd_sig[k] = std::sqrt(std::max(0.0, Pf.dot(ko.P_phi_forward[k] * Pf)));
-    }
-    out.nis_mean = ko.nis_sum / ko.nis_dof;
-    sol.chi2 = ko.nis_sum;
-    sol.dof = ko.nis_dof;
-    sol.chi2_basis = "sum of normalised innovations squared (zero-velocity updates)";
-    nis_spans(ko, out);
-    if (ko.nis_sum > chi_square_quantile(0.999, ko.nis_dof)) {
-      out.model_rejected = true;
-      const double before = out.sigma_inflation;
-      out.sigma_inflation = std::max(out.sigma_inflation, std::sqrt(out.nis_mean));
-      sol.warnings.push_back(fmt::format(
-          "the filter's model is rejected over the record (mean NIS {:.3g}, p < 0.001): the stated sigma is inflated "
-          "by {:.3g}",
-          out.nis_mean, out.sigma_inflation));
-      if (out.sigma_inflation > before)
-        sol.sigma_inflation_basis = fmt::format("mean NIS {:.3g} of the zero-velocity updates", out.nis_mean);
-    }
+  return basis;
+}
+
+// Step 8, inertial: the attitude of every epoch from the fit, its sigma from the fit's response.
+void AlignmentSolver::Impl::inertial_history(const Fit& fit, const SigmaParts& parts, const NoiseLevels& used,
+                                             History& hist, AlignmentSolution& out) const {
+  for (std::size_t k = 0; k < hist.head.size(); ++k) {
+    hist.Cbn[k] = n_R_n0(fit.w_ie, epochs[k].t) * fit.C0 * epochs[k].q.toRotationMatrix();
+    hist.head[k] = heading_of(hist.Cbn[k]);
+    hist.sig[k] = std::sqrt(parts.var(k, used));
   }
-  // The stated sigma: the random part (model or data) times the inflation and the Student-t factor.
-  const double random_mid = sig[mid];
-  if (model)
-    sol.sigma_model_rad = random_mid;
-  else
-    sol.sigma_residual_rad = random_mid;
-  sol.sigma_inflation = out.sigma_inflation * t_factor;
-  if (sol.sigma_inflation > 1.0 && sol.sigma_inflation_basis.empty()) sol.sigma_inflation_basis = "base motion";
-  sol.sigma_basis = basis;
-  if (opt.method == AlignmentMethod::automatic && cfg.exclude_disturbed)
-    sol.warnings.push_back(
-        "exclude_disturbed applies to the static solver; on this moving base the filter tracks the motion and uses "
-        "every sample");
-  summarise(head, sig, Cbn, fwd_head.empty() ? nullptr : &fwd_head, fwd_sig.empty() ? nullptr : &fwd_sig, out);
-  out.stored_bytes +=
-      epochs.capacity() * sizeof(Epoch) + (epoch_sum.capacity() + epoch_d2.capacity()) * sizeof(epoch_sum[0]);
-  add_warnings(out);
-  return out;
+  out.azimuth.chi2_basis = "n/a (inertial fit)";
+}
+
+// Step 8, kalman: the filter and smoother about the inertial fit, relinearised and with R matched to
+// the innovations; the smoothed and the forward attitude of every epoch with their sigmas; the NIS test.
+void AlignmentSolver::Impl::kalman_history(const Fit& fit, const SigmaParts& parts, const NoiseLevels& used,
+                                           History& hist, AlignmentSolution& out) const {
+  const std::size_t N = epochs.size() - 1;
+  hist.fwd_head.resize(N + 1);
+  hist.fwd_sig.resize(N + 1);
+  KalmanModel km;
+  km.arw = used.arw;
+  km.vrw = used.vrw;
+  km.sigma_bg = std::max(used.sbg, 1e-6 * cfg.earth_rate_rad_s);  // floors keep the smoother's solve regular
+  km.sigma_ba = std::max(used.sba, 1e-7 * cfg.gravity_m_s2);
+  km.sigma_v = used.sigma_v;
+  // Prior about the inertial fit: ten times its own sigma (so it adds ~1 % of that information),
+  // at least initial_attitude_sigma_rad. The filter is relinearised about its smoothed initial
+  // attitude until the correction is below 1e-4 rad, and, when the velocity sigma comes from the
+  // data, R is matched to the innovations (sigma_v^2 scaled by median NIS / its chi-square median
+  // while that exceeds 1.05; Mehra 1970): a sway seen through a lever arm is a correlated velocity
+  // that the step scatter underestimates. At most six passes.
+  km.sigma_att0 = std::clamp(10.0 * std::sqrt(parts.var(0, used)), opt.initial_attitude_sigma_rad, 30.0 * u::deg);
+  const bool adapt = !(opt.velocity_sigma_m_s > 0);
+  Mat3 C0k = fit.C0;
+  KalmanOutput ko;
+  std::vector<Vec3> uu(N + 1);
+  for (int pass = 0; pass < 6; ++pass) {
+    for (std::size_t k = 0; k <= N; ++k) uu[k] = C0k * epochs[k].beta - fit.alpha[k];
+    ko = kalman_rts(epochs, uu, fit.alpha, C0k, km);
+    const double c = ko.phi[0].norm();
+    // Median NIS against the chi-square(3) median: robust to a bump or a drive in part of the
+    // record, which the NIS test is to catch rather than absorb.
+    const double nis =
+        detail::median(std::vector<double>(ko.nis.begin() + 1, ko.nis.end())) / chi_square_quantile(0.5, 3.0);
+    const bool relinearise = c >= 1e-4, rescale = adapt && nis > 1.05;
+    if ((!relinearise && !rescale) || pass == 5) break;
+    if (relinearise) C0k = Eigen::AngleAxisd(-c, ko.phi[0] / c).toRotationMatrix() * C0k;
+    if (rescale) km.sigma_v *= std::sqrt(nis);
+  }
+  out.velocity_sigma_m_s = km.sigma_v;
+  out.n0_R_b0 = C0k;
+  out.stored_bytes += ko.stored_bytes;
+  auto attitude = [&](const Vec3& phi, std::size_t k) {
+    const double a = phi.norm();
+    return Mat3(n_R_n0(fit.w_ie, epochs[k].t) *
+                Eigen::AngleAxisd(-a, a > 0 ? Vec3(phi / a) : Vec3::UnitZ()).toRotationMatrix() * C0k *
+                epochs[k].q.toRotationMatrix());
+  };
+  for (std::size_t k = 0; k <= N; ++k) {
+    hist.Cbn[k] = attitude(ko.phi[k], k);
+    hist.head[k] = heading_of(hist.Cbn[k]);
+    const Vec3 P = n_R_n0(fit.w_ie, epochs[k].t).transpose() * heading_gradient(hist.Cbn[k]);
+    hist.sig[k] = std::sqrt(std::max(0.0, P.dot(ko.P_phi[k] * P)));
+    const Mat3 Cf = attitude(ko.phi_forward[k], k);
+    hist.fwd_head[k] = heading_of(Cf);
+    const Vec3 Pf = n_R_n0(fit.w_ie, epochs[k].t).transpose() * heading_gradient(Cf);
+    hist.fwd_sig[k] = std::sqrt(std::max(0.0, Pf.dot(ko.P_phi_forward[k] * Pf)));
+  }
+  out.nis_mean = ko.nis_sum / ko.nis_dof;
+  out.azimuth.chi2 = ko.nis_sum;
+  out.azimuth.dof = ko.nis_dof;
+  out.azimuth.chi2_basis = "sum of normalised innovations squared (zero-velocity updates)";
+  nis_spans(ko, out);
+  if (ko.nis_sum > chi_square_quantile(0.999, ko.nis_dof)) {
+    out.model_rejected = true;
+    const double before = out.sigma_inflation;
+    out.sigma_inflation = std::max(out.sigma_inflation, std::sqrt(out.nis_mean));
+    out.azimuth.warnings.push_back(fmt::format(
+        "the filter's model is rejected over the record (mean NIS {:.3g}, p < 0.001): the stated sigma is inflated "
+        "by {:.3g}",
+        out.nis_mean, out.sigma_inflation));
+    if (out.sigma_inflation > before)
+      out.azimuth.sigma_inflation_basis = fmt::format("mean NIS {:.3g} of the zero-velocity updates", out.nis_mean);
+  }
 }
 
 AlignmentSolution align_record(const ImuRecord& rec, const StrapdownConfig& config, const AlignmentOptions& options) {
