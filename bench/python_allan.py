@@ -175,7 +175,7 @@ def main_all_tau(n):
           f"{'max_rel_diff':>12s}")
     for name, ref in cases:
         fn = getattr(at, name)
-        t_m, (t, d, _, _) = best(lambda: fn(y, rate=rate, data_type="freq", taus="all"), 3)
+        t_m, (t, d, _, _) = best(lambda: fn(y, rate=rate, data_type="freq", taus="all"), 3 if n <= 10 ** 5 else 1)
         k = max(1, len(t) // 200)
         pick = np.arange(0, len(t), k)
 
