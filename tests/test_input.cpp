@@ -3,13 +3,18 @@
 // calibration files bounded like every file read whole.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 #include <zlib.h>
 
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <random>
 #include <thread>
 
 #include "error_of.hpp"
@@ -210,4 +215,280 @@ TEST(BinaryLayout, TheColumnBoundHolds) {
   EXPECT_NE(error_of([&] { open_log(p, f); }).find("10001 fields: more than 10000 columns"), std::string::npos);
   f.binary_layout = layout.substr(3);  // exactly 10000 fields: read
   EXPECT_EQ(open_log(write("wide2.bin", std::string(2 * kMaxColumns, '\0')), f)->columns().size(), kMaxColumns);
+}
+
+// --- Follow mode (io/input_stream.hpp FollowOptions): a log still being written ---
+
+namespace {
+
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// Every row of column `col` of a log opened in follow mode.
+std::vector<double> follow_rows(const std::string& path, FollowOptions follow, std::size_t col = 0,
+                                std::vector<std::string>* names = nullptr) {
+  LogFormat f;
+  f.follow = std::move(follow);
+  f.follow.enabled = true;
+  auto src = open_log(path, f);
+  if (names) *names = src->columns();
+  std::vector<double> out, v(1);
+  const std::size_t c[1] = {col};
+  while (src->next(c, v)) out.push_back(v[0]);
+  return out;
+}
+
+// The first column of rates(n): 0.1 i.
+void expect_times(const std::vector<double>& t, int n) {
+  ASSERT_EQ(t.size(), static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) ASSERT_DOUBLE_EQ(t[i], std::stod(fmt::format("{:.1f}", 0.1 * i))) << "row " << i;
+}
+
+// A pipe fed by a writer thread with a script of (bytes, sleep before them) steps; the write end
+// closes after the last step unless keep_open (then at destruction).
+struct ScriptedPipe {
+  int fd[2] = {-1, -1};
+  std::thread writer;
+  std::atomic<bool> done{false};
+  ScriptedPipe(std::vector<std::pair<std::string, double>> steps, bool one_byte_reads = false) {
+    std::signal(SIGPIPE, SIG_IGN);
+    EXPECT_EQ(::pipe(fd), 0);
+    writer = std::thread([this, s = std::move(steps), one_byte_reads] {
+      for (const auto& [bytes, sleep_s] : s) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(sleep_s));
+        std::size_t at = 0;
+        while (at < bytes.size()) {
+          const std::size_t m = one_byte_reads ? 1 : bytes.size() - at;
+          const ssize_t n = ::write(fd[1], bytes.data() + at, m);
+          if (n <= 0) return;
+          at += static_cast<std::size_t>(n);
+          // One byte at a time: wait until the reader took it, so that each read(2) returns 1 byte.
+          int queued = 1;
+          while (one_byte_reads && ::ioctl(fd[1], FIONREAD, &queued) == 0 && queued > 0 && !done)
+            std::this_thread::sleep_for(std::chrono::microseconds(50));
+        }
+      }
+      ::close(fd[1]);
+      fd[1] = -1;
+    });
+  }
+  std::string path() const { return fmt::format("/dev/fd/{}", fd[0]); }
+  ~ScriptedPipe() {
+    done = true;
+    ::close(fd[0]);
+    writer.join();
+  }
+};
+
+}  // namespace
+
+TEST(FollowMode, AFileAppendedEvery50msIsReadToTheIdleTimeout) {
+  const int n = 400;
+  const std::string text = rates(n);
+  const std::string p = write("growing.csv", "");
+  std::atomic<double> last_write_s{0};
+  std::thread appender([&] {
+    // The header alone first (a late header), then 20 appends 50 ms apart; lines cut across appends.
+    std::ofstream out(p, std::ios::binary | std::ios::app);
+    const std::size_t step = text.size() / 20 + 1;
+    for (std::size_t at = 0; at < text.size(); at += step) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      out << text.substr(at, step) << std::flush;
+      last_write_s = now_s();
+    }
+  });
+  const double idle_s = 0.5;
+  const std::vector<double> t = follow_rows(p, {true, idle_s, {}}, 0);
+  const double ended_s = now_s();
+  appender.join();
+  expect_times(t, n);
+  // It waited across the 50 ms pauses and ended by the idle timeout after the last append (the
+  // upper bound: the 50 ms wait step plus scheduling on a loaded machine).
+  EXPECT_GE(ended_s - last_write_s, idle_s);
+  EXPECT_LT(ended_s - last_write_s, idle_s + 2.0);
+}
+
+TEST(FollowMode, APipeInRandomChunksEndsWhenItsWriterCloses) {
+  std::mt19937 rng(7);
+  const int n = 30000;  // ~500 kB
+  const std::string text = rates(n);
+  std::vector<std::pair<std::string, double>> steps;
+  std::uniform_int_distribution<std::size_t> size(1, 200000);
+  std::uniform_real_distribution<double> pause(0.0, 0.005);
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t m = std::min(size(rng), text.size() - at);
+    steps.emplace_back(text.substr(at, m), pause(rng));
+    at += m;
+  }
+  ASSERT_GT(steps.size(), 3u);
+  ScriptedPipe pipe(std::move(steps));
+  std::vector<std::string> names;
+  expect_times(follow_rows(pipe.path(), {true, 0, {}}, 0, &names), n);
+  EXPECT_EQ(names, (std::vector<std::string>{"time_s", "rate_rad_s"}));
+  // The same bytes gzip-compressed, in chunks: follow mode reads gzip too.
+  const std::string z = gzip(text);
+  ScriptedPipe zpipe({{z.substr(0, 100), 0.0}, {z.substr(100, 5000), 0.05}, {z.substr(5100), 0.05}});
+  expect_times(follow_rows(zpipe.path(), {true, 0, {}}, 0), n);
+}
+
+TEST(FollowMode, ALineSplitAcrossOneByteReadsIsJoined) {
+  const std::string text = "# a comment\ntime_s,rate_rad_s\n" + rates(40).substr(18);
+  for (const bool follow : {true, false}) {
+    ScriptedPipe pipe({{text, 0.0}}, /*one_byte_reads=*/true);
+    LogFormat f;
+    f.follow.enabled = follow;
+    auto src = open_log(pipe.path(), f);
+    EXPECT_EQ(src->columns(), (std::vector<std::string>{"time_s", "rate_rad_s"}));
+    std::vector<double> v(2);
+    const std::size_t cols[2] = {0, 1};
+    int rows = 0;
+    while (src->next(cols, v)) {
+      EXPECT_DOUBLE_EQ(v[0], std::stod(fmt::format("{:.1f}", 0.1 * rows)));
+      EXPECT_DOUBLE_EQ(v[1], 1e-5 * (rows % 7));
+      ++rows;
+    }
+    EXPECT_EQ(rows, 40) << (follow ? "follow" : "batch");
+    EXPECT_EQ(src->line(), 42);  // comment, header, 40 rows
+  }
+}
+
+TEST(FollowMode, ALateHeaderIsWaitedFor) {
+  // The sniff must not wait for 64 KiB: the first line comes late and in two pieces.
+  ScriptedPipe pipe({{"time", 0.3}, {"_s,rate_rad_s\n0.0,1e-5\n", 0.1}, {"0.1,2e-5\n", 0.2}}, false);
+  std::vector<std::string> names;
+  const double t0 = now_s();
+  const std::vector<double> r = follow_rows(pipe.path(), {true, 0, {}}, 1, &names);
+  EXPECT_GE(now_s() - t0, 0.55);  // the rows waited for, not an early end
+  EXPECT_EQ(names, (std::vector<std::string>{"time_s", "rate_rad_s"}));
+  EXPECT_EQ(r, (std::vector<double>{1e-5, 2e-5}));
+  // A regular file that is empty at the open and gets its header later.
+  const std::string p = write("late.csv", "");
+  std::thread later([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::ofstream(p, std::ios::binary | std::ios::app) << "time_s,rate_rad_s\n0.0,3e-5\n" << std::flush;
+  });
+  const std::vector<double> f = follow_rows(p, {true, 1.0, {}}, 1, &names);
+  later.join();
+  EXPECT_EQ(f, (std::vector<double>{3e-5}));
+}
+
+namespace {
+std::atomic<bool> g_signalled{false};
+extern "C" void on_signal(int) { g_signalled = true; }
+}  // namespace
+
+TEST(FollowMode, StopEndsAWaitAndASignalMakesItAsk) {
+  // A pipe whose writer sends two rows and then stays silent (keeps the pipe open).
+  int fd[2];
+  ASSERT_EQ(::pipe(fd), 0);
+  const std::string head = "time_s,rate_rad_s\n0.0,1e-5\n0.1,2e-5\n0.2,3";  // the last line is unfinished
+  ASSERT_EQ(::write(fd[1], head.data(), head.size()), static_cast<ssize_t>(head.size()));
+  {
+    std::atomic<bool> stop{false};
+    std::thread stopper([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      stop = true;
+    });
+    const double t0 = now_s();
+    const auto r = follow_rows(fmt::format("/dev/fd/{}", fd[0]), {true, 0, [&] { return stop.load(); }}, 1);
+    const double waited = now_s() - t0;
+    stopper.join();
+    EXPECT_EQ(r, (std::vector<double>{1e-5, 2e-5}));  // the unfinished line is not data yet, nor an error
+    EXPECT_GE(waited, 0.3);
+    EXPECT_LT(waited, 3.0);
+  }
+  // A signal (handler without SA_RESTART) interrupts the wait; the predicate reads its flag.
+  struct sigaction sa {
+  }, old{};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  ASSERT_EQ(::sigaction(SIGUSR1, &sa, &old), 0);
+  g_signalled = false;
+  const pthread_t reader = ::pthread_self();
+  std::thread sender([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    ::pthread_kill(reader, SIGUSR1);
+  });
+  const std::string p = write("still.csv", "time_s,rate_rad_s\n0.0,4e-5\n");
+  const auto r = follow_rows(p, {true, 0, [] { return g_signalled.load(); }}, 1);
+  sender.join();
+  ::sigaction(SIGUSR1, &old, nullptr);
+  EXPECT_TRUE(g_signalled);
+  EXPECT_EQ(r, (std::vector<double>{4e-5}));
+  ::close(fd[0]);
+  ::close(fd[1]);
+}
+
+TEST(FollowMode, APipeClosedInsideALineIsStillATruncatedFile) {
+  ScriptedPipe pipe({{"time_s,rate_rad_s\n0.0,1e-5\n0.1,2", 0.0}});
+  EXPECT_NE(error_of([&] {
+              follow_rows(pipe.path(), {true, 0, {}}, 1);
+            }).find("ends inside this line"),
+            std::string::npos);
+}
+
+TEST(FollowMode, RecordLogsAreRefused) {
+  LogFormat f;
+  f.follow.enabled = true;
+  f.binary_layout = "t:f64,g:f64";
+  const std::string p = write("live.bin", std::string(32, '\0'));
+  EXPECT_NE(error_of([&] { open_log(p, f); }).find("follow mode reads text logs"), std::string::npos);
+}
+
+TEST(StandardInput, DashIsStandardInputAndEveryOpenSharesIt) {
+  // A solve opens the log twice: a look at the header (the time column), then the rows.
+  ScriptedPipe pipe({{rates(3000), 0.0}});
+  const int saved = ::dup(0);
+  ASSERT_EQ(::dup2(pipe.fd[0], 0), 0);
+  std::vector<std::string> names;
+  {
+    auto look = open_log("-", {});
+    names = look->columns();
+    EXPECT_EQ(look->path(), "<stdin>");
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"time_s", "rate_rad_s"}));
+  auto src = open_log("-", {});
+  std::vector<double> v(1), t;
+  const std::size_t c[1] = {0};
+  while (src->next(c, v)) t.push_back(v[0]);
+  ::dup2(saved, 0);
+  ::close(saved);
+  expect_times(t, 3000);  // no row lost to the first open
+  EXPECT_NE(src->where(5).find("<stdin>:5"), std::string::npos);
+}
+
+TEST(FollowMode, EachRowIsDeliveredWhenItArrives) {
+  // The writer sends the next row only once the reader has the previous one: a reader that waits
+  // for a full buffer (or the end) before handing out rows would stall until the writer gives up.
+  int fd[2];
+  ASSERT_EQ(::pipe(fd), 0);
+  std::atomic<int> rows_seen{0};
+  std::atomic<bool> gave_up{false};
+  std::thread writer([&] {
+    const std::string head = "time_s,rate_rad_s\n";
+    ASSERT_EQ(::write(fd[1], head.data(), head.size()), static_cast<ssize_t>(head.size()));
+    for (int k = 0; k < 5; ++k) {
+      const std::string row = fmt::format("{}.0,{}e-5\n", k, k + 1);
+      ASSERT_EQ(::write(fd[1], row.data(), row.size()), static_cast<ssize_t>(row.size()));
+      const double t0 = now_s();
+      while (rows_seen.load() <= k && !gave_up) {
+        if (now_s() - t0 > 5) gave_up = true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
+    ::close(fd[1]);
+  });
+  LogFormat f;
+  f.follow.enabled = true;
+  auto src = open_log(fmt::format("/dev/fd/{}", fd[0]), f);
+  std::vector<double> v(1);
+  const std::size_t c[1] = {1};
+  while (src->next(c, v)) {
+    EXPECT_DOUBLE_EQ(v[0], (rows_seen.load() + 1) * 1e-5);
+    ++rows_seen;
+  }
+  writer.join();
+  ::close(fd[0]);
+  EXPECT_EQ(rows_seen.load(), 5);
+  EXPECT_FALSE(gave_up) << "a row was held back until more input came";
 }

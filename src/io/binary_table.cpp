@@ -12,6 +12,7 @@
 #include <cstring>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -482,22 +483,80 @@ char parse_delimiter(std::string_view s) {
   throw Error(fmt::format("delimiter: expected comma (','), space or tab, got '{}'", quote_input(s)));
 }
 
-std::unique_ptr<ColumnSource> open_log(const std::string& path, const LogFormat& f) {
-  std::string kind = f.format;
-  std::unique_ptr<InputStream> in;  // text and the sniff: the path is opened once (a pipe reads once)
-  if (kind == "auto") {
-    if (!f.binary_layout.empty()) {
-      kind = "binary";
-    } else {
-      in = std::make_unique<InputStream>(path);
-      kind = in->peek(6) == std::string_view("\x93NUMPY", 6) ? "npy" : "text";
-      if (kind == "npy" && !in->regular_file())
-        throw Error(path + ": a .npy log must be a regular file (it is memory-mapped), not a pipe");
-    }
+namespace {
+
+// The format a log is read as: f.format, or for "auto" what the first bytes of `in` show.
+std::string sniff_kind(const LogFormat& f, InputStream* in) {
+  if (f.format != "auto") return f.format;
+  if (!f.binary_layout.empty()) return "binary";
+  // In follow mode peek returns once a whole line has arrived (input_stream.hpp).
+  return in->peek(6) == std::string_view("\x93NUMPY", 6) ? "npy" : "text";
+}
+
+[[noreturn]] void refuse_records_live(const std::string& name, const std::string& kind, bool follow) {
+  throw Error(fmt::format("{}: a {} log is memory-mapped as the file is when opened; {}", name, kind,
+                          follow ? "follow mode reads text logs" : "standard input is read as text"));
+}
+
+// A handle on the one standard-input reader of the process (open_log, path "-").
+class SharedSource final : public ColumnSource {
+ public:
+  explicit SharedSource(std::shared_ptr<ColumnSource> s) : s_(std::move(s)) {}
+  const std::string& path() const override { return s_->path(); }
+  const std::vector<std::string>& columns() const override { return s_->columns(); }
+  std::string kind() const override { return s_->kind(); }
+  bool next(std::span<const std::size_t> cols, std::span<double> values) override { return s_->next(cols, values); }
+  long line() const override { return s_->line(); }
+  std::string where(long line) const override { return s_->where(line); }
+
+ private:
+  std::shared_ptr<ColumnSource> s_;
+};
+
+// Standard input can be read once: every open of "-" gets a handle on the same reader, which goes
+// on where the last handle stopped. A first open that read only the header (a look at the column
+// names, as a solve does to find the time column) leaves every row to the next one.
+std::unique_ptr<ColumnSource> open_standard_input(const LogFormat& f) {
+  static std::mutex mutex;
+  static std::shared_ptr<ColumnSource> source;
+  static InputStream* input = nullptr;  // owned by source's reader
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (!source) {
+    auto in = InputStream::standard_input();
+    in->set_follow(f.follow);
+    const std::string kind = sniff_kind(f, in.get());
+    if (kind == "npy" || kind == "binary") refuse_records_live(in->path(), kind, false);
+    if (kind != "text")
+      throw Error(fmt::format("format: expected auto, text, npy or binary, got '{}'", quote_input(f.format)));
+    if (!f.binary_layout.empty()) throw Error("binary_layout is given but format is text");
+    InputStream* raw = in.get();
+    source = std::make_shared<TextTableReader>(std::move(in), f.text);
+    input = raw;
+  } else if (f.follow.enabled) {
+    input->set_follow(f.follow);  // the latest stop predicate and idle timeout
   }
+  return std::make_unique<SharedSource>(source);
+}
+
+}  // namespace
+
+std::unique_ptr<ColumnSource> open_log(const std::string& path, const LogFormat& f) {
+  if (path == "-") return open_standard_input(f);
+  std::unique_ptr<InputStream> in;  // text and the sniff: the path is opened once (a pipe reads once)
+  if (f.format == "auto" && f.binary_layout.empty()) {
+    in = std::make_unique<InputStream>(path);
+    in->set_follow(f.follow);
+  }
+  const std::string kind = sniff_kind(f, in.get());
+  if (kind == "npy" && in && !in->regular_file())
+    throw Error(path + ": a .npy log must be a regular file (it is memory-mapped), not a pipe");
+  if ((kind == "npy" || kind == "binary") && f.follow.enabled) refuse_records_live(path, kind, true);
   if (kind == "text") {
     if (!f.binary_layout.empty()) throw Error("binary_layout is given but format is text");
-    if (!in) in = std::make_unique<InputStream>(path);
+    if (!in) {
+      in = std::make_unique<InputStream>(path);
+      in->set_follow(f.follow);
+    }
     return std::make_unique<TextTableReader>(std::move(in), f.text);
   }
   in.reset();

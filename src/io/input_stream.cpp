@@ -1,11 +1,14 @@
 #include "meridian/io/input_stream.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <fmt/format.h>
 
@@ -17,6 +20,11 @@ namespace meridian::inline io {
 namespace {
 constexpr std::size_t kRawBytes = std::size_t{1} << 17;
 constexpr std::size_t kMaxPeek = std::size_t{1} << 16;
+// Follow mode: the longest sleep or poll between two looks at stop() and the input. 50 ms keeps a
+// stop (a signal) and the idle timeout prompt and costs ~20 wake-ups a second while idle.
+constexpr double kFollowStepS = 0.05;
+
+double steady_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 }  // namespace
 
 struct InputStream::Inflate {
@@ -27,6 +35,15 @@ struct InputStream::Inflate {
 };
 
 InputStream::InputStream(const std::string& path) : path_(path), raw_(new char[kRawBytes]) {
+  if (path == "-") {  // standard input, as everywhere a log path is opened
+    path_ = "<stdin>";
+    fd_ = 0;
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) throw Error(fmt::format("{}: cannot read ({})", path_, std::strerror(errno)));
+    if (S_ISDIR(st.st_mode)) throw Error(path_ + ": is a directory, not a data file");
+    regular_ = S_ISREG(st.st_mode);
+    return;
+  }
   check_input_path(path);
   fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) throw Error(fmt::format("{}: cannot open file for reading ({})", path, std::strerror(errno)));
@@ -60,24 +77,86 @@ bool InputStream::fill() {
     raw_begin_ = 0;
   }
   if (raw_end_ == kRawBytes) return true;
+  const std::size_t got = read_fd(raw_.get() + raw_end_, kRawBytes - raw_end_);
+  if (got == 0) {
+    raw_eof_ = true;
+    return false;
+  }
+  raw_end_ += got;
+  return true;
+}
+
+void InputStream::set_follow(FollowOptions follow) {
+  follow_ = std::move(follow);
+  last_data_s_ = steady_s();
+}
+
+// Follow mode: true while the wait goes on (no stop, and the idle timeout not reached).
+bool InputStream::wait_for_data() {
+  if (follow_.stop && follow_.stop()) return false;
+  return !(follow_.idle_timeout_s > 0 && steady_s() - last_data_s_ >= follow_.idle_timeout_s);
+}
+
+std::size_t InputStream::read_fd(char* to, std::size_t n) {
+  // The next step of a wait: kFollowStepS, or less when the idle timeout comes sooner.
+  auto step_ms = [&] {
+    double s = kFollowStepS;
+    if (follow_.idle_timeout_s > 0) s = std::min(s, follow_.idle_timeout_s - (steady_s() - last_data_s_));
+    return std::max(1, static_cast<int>(s * 1e3 + 0.5));
+  };
   for (;;) {
-    const ssize_t got = ::read(fd_, raw_.get() + raw_end_, kRawBytes - raw_end_);
-    if (got < 0 && errno == EINTR) continue;
+    if (follow_.enabled && !regular_) {
+      // A pipe, FIFO or terminal: a blocked read(2) would neither time out nor see stop() (a
+      // handler installed without SA_RESTART interrupts poll with EINTR, and then stop() is asked).
+      pollfd p{fd_, POLLIN, 0};
+      const int r = ::poll(&p, 1, step_ms());
+      if (r < 0 && errno != EINTR)
+        throw Error(fmt::format("{}: cannot wait for input ({})", path_, std::strerror(errno)));
+      if (r <= 0) {
+        if (!wait_for_data()) {
+          waited_out_ = true;
+          return 0;
+        }
+        continue;
+      }
+      // Readable, hung up (read returns 0: the writer closed it) or in error (read reports it).
+    }
+    const ssize_t got = ::read(fd_, to, n);
+    if (got < 0 && errno == EINTR) {
+      if (follow_.enabled && !wait_for_data()) {
+        waited_out_ = true;
+        return 0;
+      }
+      continue;
+    }
+    if (got < 0 && follow_.enabled && (errno == EAGAIN || errno == EWOULDBLOCK)) continue;  // non-blocking fd
     if (got < 0)
       throw Error(
           fmt::format("{}: read error after byte {} ({})", path_, raw_offset_ + raw_end_, std::strerror(errno)));
-    if (got == 0) {
-      raw_eof_ = true;
-      return false;
+    if (got > 0) {
+      if (follow_.enabled) last_data_s_ = steady_s();
+      return static_cast<std::size_t>(got);
     }
-    raw_end_ += static_cast<std::size_t>(got);
-    return true;
+    if (!follow_.enabled || !regular_) return 0;  // the end; of a pipe: its writer closed it
+    // The end of a regular file so far: the writer may append more (tail -f).
+    if (!wait_for_data()) {
+      waited_out_ = true;
+      return 0;
+    }
+    const int ms = step_ms();
+    ::poll(nullptr, 0, ms);  // a sleep that a signal cuts short (EINTR: stop() is asked next round)
   }
 }
 
 std::string_view InputStream::peek(std::size_t n) {
   if (n > kMaxPeek) n = kMaxPeek;
-  while (raw_end_ - raw_begin_ < n && fill()) {
+  // Follow mode: a live source sends a few lines a second, so what has arrived is enough once it
+  // holds a whole line (the npy magic has no newline, so a sniff for it still sees it whole).
+  auto enough = [&] {
+    const std::size_t have = raw_end_ - raw_begin_;
+    return have >= n || (follow_.enabled && std::memchr(raw_.get() + raw_begin_, '\n', have) != nullptr);
+  };
+  while (!enough() && fill()) {
   }
   return {raw_.get() + raw_begin_, std::min(n, raw_end_ - raw_begin_)};
 }
@@ -108,15 +187,10 @@ std::size_t InputStream::read_plain(char* to, std::size_t n) {
     if (n >= kRawBytes && !raw_eof_) {  // large reads go straight to the caller's buffer
       raw_offset_ += raw_end_;
       raw_begin_ = raw_end_ = 0;
-      for (;;) {
-        const ssize_t got = ::read(fd_, to, n);
-        if (got < 0 && errno == EINTR) continue;
-        if (got < 0)
-          throw Error(fmt::format("{}: read error after byte {} ({})", path_, raw_offset_, std::strerror(errno)));
-        if (got == 0) raw_eof_ = true;
-        raw_offset_ += static_cast<std::size_t>(got);
-        return static_cast<std::size_t>(got);
-      }
+      const std::size_t got = read_fd(to, n);
+      if (got == 0) raw_eof_ = true;
+      raw_offset_ += got;
+      return got;
     }
     if (!fill()) return 0;
   }
@@ -131,7 +205,7 @@ std::size_t InputStream::read_gzip(char* to, std::size_t n) {
   std::size_t out = 0;
   while (out == 0 && n > 0) {
     if (raw_begin_ == raw_end_ && !fill()) {
-      if (!z_->member_done)
+      if (!z_->member_done && !waited_out_)
         throw Error(fmt::format(
             "{}: the gzip data end after {} bytes before the end of the stream and its trailer (CRC and length): "
             "truncated file?",
@@ -140,7 +214,10 @@ std::size_t InputStream::read_gzip(char* to, std::size_t n) {
     }
     if (z_->member_done) {
       // RFC 1952 §2.2: a gzip file is a series of members; anything else after a member is not gzip data.
-      const std::string_view head = peek(2);
+      while (raw_end_ - raw_begin_ < 2 && fill()) {
+      }
+      if (raw_end_ - raw_begin_ < 2 && waited_out_) return 0;
+      const std::string_view head(raw_.get() + raw_begin_, std::min<std::size_t>(2, raw_end_ - raw_begin_));
       if (head.size() < 2 || head != std::string_view("\x1f\x8b", 2))
         throw Error(fmt::format("{}: {} bytes of data that are not gzip after the end of the gzip stream at byte {}",
                                 path_, raw_end_ - raw_begin_, raw_offset_ + raw_begin_));

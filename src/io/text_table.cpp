@@ -120,6 +120,9 @@ bool TextTableReader::read_line(std::string_view& out) {
     if (begin_ == end_) {
       if (eof_) {
         if (carry_.empty()) return false;
+        // Follow mode ended by the idle timeout or stop(): the writer may be inside this line; what
+        // it has not finished is not data yet.
+        if (in_->ended_by_wait()) return false;
         ++line_no_;
         // A last line without its newline is where a file written by an interrupted program ends:
         // its final field may be cut, so it is refused rather than read as a short number.
@@ -130,16 +133,24 @@ bool TextTableReader::read_line(std::string_view& out) {
       }
       offset_ += end_;
       // Fill the whole buffer (a pipe returns at most its 64 KiB a read): a short buffer is the end.
+      // In follow mode a live source sends a few lines a second: take what one read brings (a line
+      // cut between reads is joined in carry_), and only a read of 0 is the end.
+      const bool live = in_->following();
       std::size_t got = 0;
+      bool ended = false;
       while (got < kBufferSize) {
         const std::size_t m = in_->read(buf_.get() + got, kBufferSize - got);
-        if (m == 0) break;
+        if (m == 0) {
+          ended = true;
+          break;
+        }
         got += m;
+        if (live) break;
       }
       end_ = got;
       begin_ = 0;
       check_not_binary(std::string_view(buf_.get(), end_), path_, offset_);
-      if (end_ < kBufferSize) eof_ = true;
+      if (ended) eof_ = true;
       if (end_ == 0) continue;
     }
     const char* start = buf_.get() + begin_;

@@ -88,6 +88,13 @@ class ColumnSource {
 
 /// Opens a log in the format the settings give (or detect); throws meridian::Error naming the
 /// file and what was expected.
+/// Path "-" is standard input ("<stdin>" in messages), read as text. It can be read only once, so
+/// every open of "-" in a process returns a handle on the same reader, which goes on where the last
+/// handle stopped: a first open that read only the header (a look at the column names) leaves all
+/// the rows to the next. The first open's text settings hold; a later open in follow mode sets the
+/// wait's idle timeout and stop predicate.
+/// In follow mode (format.follow) text is read as it arrives; a binary or npy log is refused (it
+/// is memory-mapped at its size when opened).
 std::unique_ptr<ColumnSource> open_log(const std::string& path, const LogFormat& format);
 
 /// An in-memory table (Python arrays, a caller's buffers) read as a log: `columns` names the

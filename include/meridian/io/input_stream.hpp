@@ -10,7 +10,16 @@
 /// sync-flush point does, is an error; so is data after the last member that is not another member
 /// (RFC 1952 §2.2 allows members to be concatenated).
 ///
-/// Paths naming a directory, a device or a socket are refused by name (io/input_file.hpp).
+/// Paths naming a directory, a device or a socket are refused by name (io/input_file.hpp). The path
+/// "-" is standard input, named "<stdin>" in messages.
+///
+/// Follow mode (set_follow): at the end of a regular file the reader sleeps 50 ms and reads again
+/// (the file grows by appends); a pipe, FIFO or terminal is waited on with poll(2) in steps of at
+/// most 50 ms and ends when its writer closes it. Both end (read returns 0) when idle_timeout_s
+/// passed without a new byte or stop() is true; a signal that interrupts a wait (EINTR) only makes
+/// the reader ask stop() again. gzip is read in follow mode too (the decoder takes the bytes as
+/// they come); a stream ended by the idle timeout or stop() inside a gzip member ends there
+/// without the truncation error, as a text line cut by it does (ended_by_wait()).
 
 #include <cstddef>
 #include <functional>
@@ -43,8 +52,15 @@ class InputStream {
   InputStream& operator=(const InputStream&) = delete;
 
   const std::string& path() const { return path_; }
+  /// Follow mode for what is read from now on (before or after a peek).
+  void set_follow(FollowOptions follow);
+  bool following() const { return follow_.enabled; }
+  /// True when the last read returned 0 because follow mode's idle timeout or stop() ended the
+  /// wait, not because the input ended (the writer may be in the middle of a line).
+  bool ended_by_wait() const { return waited_out_; }
   /// The first up to n raw bytes (n <= 64 KiB; fewer only if the input is shorter). Valid until
-  /// the next read. Only before the first read.
+  /// the next read. Only before the first read. In follow mode it returns as soon as what has
+  /// arrived holds n bytes or a newline (a live source delivers a few lines a second).
   std::string_view peek(std::size_t n);
   /// True when the input starts with the gzip magic (decided on the first peek or read).
   bool compressed();
@@ -56,7 +72,9 @@ class InputStream {
   int fd() const { return fd_; }
 
  private:
-  bool fill();  // more raw bytes into raw_; false at the end of the input
+  bool fill();                                   // more raw bytes into raw_; false at the end of the input
+  std::size_t read_fd(char* to, std::size_t n);  // read(2) with the follow-mode wait; 0 at the end
+  bool wait_for_data();                          // follow mode: false when the wait ends the input
   std::size_t read_plain(char* to, std::size_t n);
   std::size_t read_gzip(char* to, std::size_t n);
   void decide();
@@ -68,7 +86,10 @@ class InputStream {
   std::size_t raw_begin_ = 0, raw_end_ = 0;
   std::size_t raw_offset_ = 0;  // input offset of raw_[0]
   bool raw_eof_ = false;
-  int mode_ = -1;  // -1 undecided, 0 plain, 1 gzip
+  FollowOptions follow_;
+  bool waited_out_ = false;
+  double last_data_s_ = 0;  // steady clock (s) of the last byte that arrived (follow mode)
+  int mode_ = -1;           // -1 undecided, 0 plain, 1 gzip
   struct Inflate;
   std::unique_ptr<Inflate> z_;
 };
