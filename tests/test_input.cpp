@@ -457,9 +457,19 @@ TEST(StandardInput, DashIsStandardInputAndEveryOpenSharesIt) {
   EXPECT_NE(src->where(5).find("<stdin>:5"), std::string::npos);
 }
 
+void rows_delivered_as_they_arrive(bool follow);
+
 TEST(FollowMode, EachRowIsDeliveredWhenItArrives) {
   // The writer sends the next row only once the reader has the previous one: a reader that waits
   // for a full buffer (or the end) before handing out rows would stall until the writer gives up.
+  // Also without follow mode (standard input read while it is written).
+  for (const bool follow : {true, false}) {
+    SCOPED_TRACE(follow ? "follow" : "batch");
+    rows_delivered_as_they_arrive(follow);
+  }
+}
+
+void rows_delivered_as_they_arrive(bool follow) {
   int fd[2];
   ASSERT_EQ(::pipe(fd), 0);
   std::atomic<int> rows_seen{0};
@@ -479,7 +489,7 @@ TEST(FollowMode, EachRowIsDeliveredWhenItArrives) {
     ::close(fd[1]);
   });
   LogFormat f;
-  f.follow.enabled = true;
+  f.follow.enabled = follow;
   auto src = open_log(fmt::format("/dev/fd/{}", fd[0]), f);
   std::vector<double> v(1);
   const std::size_t c[1] = {1};

@@ -132,20 +132,19 @@ bool TextTableReader::read_line(std::string_view& out) {
                         carry_.size()));
       }
       offset_ += end_;
-      // Fill the whole buffer (a pipe returns at most its 64 KiB a read): a short buffer is the end.
-      // In follow mode a live source sends a few lines a second: take what one read brings (a line
-      // cut between reads is joined in carry_), and only a read of 0 is the end.
-      const bool live = in_->following();
+      // A regular file fills the buffer (so a whole 1 MiB is checked and split at a time, and the
+      // end of a gzip member is seen before a line cut by it). A pipe, a terminal or a file in
+      // follow mode hands out what one read brings (a pipe gives at most its 64 KiB, a live
+      // source a few lines): waiting for a full buffer would hold back the rows of a slow writer.
+      // A line cut between reads is joined in carry_; only a read of 0 is the end.
+      const bool stream = in_->following() || !in_->regular_file();
       std::size_t got = 0;
       bool ended = false;
-      while (got < kBufferSize) {
+      while (got < kBufferSize && !ended) {
         const std::size_t m = in_->read(buf_.get() + got, kBufferSize - got);
-        if (m == 0) {
-          ended = true;
-          break;
-        }
+        ended = m == 0;
         got += m;
-        if (live) break;
+        if (stream && got > 0) break;
       }
       end_ = got;
       begin_ = 0;
