@@ -1,10 +1,15 @@
-// meridian solve: flags -> SolveRequest -> solve_log (solve_request.hpp) -> report.
+// meridian solve: flags -> SolveRequest -> solve_log (solve_request.hpp) -> report; with --follow,
+// solve_log_live (solve/online.hpp) with an update line every --every-s of log time (docs/live.md).
 #include <iostream>
+#include <signal.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <optional>
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
@@ -12,6 +17,9 @@
 #include "log_flags.hpp"
 #include "reduction_options.hpp"
 #include "meridian/core/error.hpp"
+#include "meridian/io/log_settings.hpp"
+#include "meridian/model/scenario.hpp"
+#include "meridian/solve/online.hpp"
 #include "meridian/solve/solve_request.hpp"
 #include "meridian/report/output.hpp"
 #include "meridian/report/solve_report.hpp"
@@ -27,6 +35,10 @@ struct SolveOpts {
   std::string plot;
   bool json = false, strapdown = false, no_detect = false;
   double arw_dpsh = 0, gm_sigma_dph = 0, gm_tau_s = 0, rrw_dph_sqrt_h = 0;  // the noise flags
+  // Live (--follow): LiveOptions and the request's follow fields.
+  bool follow = false;
+  double every_s = 1.0, idle_timeout_s = 0;
+  std::optional<double> until_sigma_arcsec, max_duration_s;
   FieldFlags flags;
 };
 
@@ -34,7 +46,7 @@ void add_site_options(CLI::App* cmd, SolveOpts& o) {
   SolveRequest& r = o.req;
   LogSettings& s = r.settings;
   FieldFlags& f = o.flags;
-  cmd->add_option("log", r.log, "log file (CSV or whitespace-separated text)")->required();
+  cmd->add_option("log", r.log, "log file (CSV or whitespace-separated text); - for standard input")->required();
   cmd->add_option("--scenario", r.scenario,
                   "TOML scenario file: [site], [schedule] (the triads of each position index), [gyro.noise] and [log] "
                   "(these flags as keys; a flag given here wins)");
@@ -135,6 +147,36 @@ void add_noise_options(CLI::App* cmd, SolveOpts& o) {
   cmd->add_flag("--no-disturbance-detection", o.no_detect, "skip disturbance detection");
 }
 
+void add_live_options(CLI::App* cmd, SolveOpts& o) {
+  FieldFlags& f = o.flags;
+  const std::string group = "Live: a log still being written (docs/live.md)";
+  CLI::Option* follow =
+      cmd->add_flag(f("--follow", "follow"), o.follow,
+                    "read LOG (a file still being written, or - for a pipe) as it grows: an estimate every --every-s, "
+                    "the final one at the end of the input, --idle-timeout-s, --until-sigma-arcsec, "
+                    "--max-duration-s or Ctrl-C")
+          ->group(group);
+  cmd->add_option(f("--every-s", "every_s"), o.every_s, "--follow: log time between two updates (s, default 1)")
+      ->check(positive(1e9))
+      ->needs(follow)
+      ->group(group);
+  cmd->add_option(f("--until-sigma-arcsec", "until_sigma_arcsec"), o.until_sigma_arcsec,
+                  "--follow: finish as soon as the 1 sigma is at most this (arcsec)")
+      ->check(positive(1e9))
+      ->needs(follow)
+      ->group(group);
+  cmd->add_option(f("--idle-timeout-s", "idle_timeout_s"), o.idle_timeout_s,
+                  "--follow: finish when no new data came for this long (s, wall-clock; default: wait on)")
+      ->check(positive(1e9))
+      ->needs(follow)
+      ->group(group);
+  cmd->add_option(f("--max-duration-s", "max_duration_s"), o.max_duration_s,
+                  "--follow: finish at this much log time from the first sample (s)")
+      ->check(positive(1e12))
+      ->needs(follow)
+      ->group(group);
+}
+
 // The flags that are not request fields as such: the noise flags become a NoiseModel here.
 SolveRequest request_of(const SolveOpts& o, const CLI::App* cmd) {
   SolveRequest r = o.req;
@@ -149,7 +191,138 @@ SolveRequest request_of(const SolveOpts& o, const CLI::App* cmd) {
   return r;
 }
 
+// --follow: SIGINT and SIGTERM end the live solve with the estimate of what was read. The
+// handler only records the signal (installed without SA_RESTART, so that a wait for input returns
+// EINTR and asks LiveOptions::stop at once).
+std::atomic<int> g_signal{0};
+extern "C" void on_stop_signal(int sig) { g_signal.store(sig); }
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::sigaction(SIGTERM, &sa, nullptr);
+}
+
+// Live output goes straight to standard output, a line at a time: meridian.cpp holds std::cout
+// until a command ends, which suits a result, not a stream of updates.
+void emit(const std::string& text) {
+  std::fwrite(text.data(), 1, text.size(), stdout);
+  std::fflush(stdout);
+}
+
+const char* end_name(LiveEnd e) {
+  switch (e) {
+    case LiveEnd::target_met:
+      return "the 1 sigma reached --until-sigma-arcsec";
+    case LiveEnd::max_duration:
+      return "--max-duration-s of log time read";
+    case LiveEnd::idle_timeout:
+      return "no new data for --idle-timeout-s";
+    case LiveEnd::stopped:
+      return "stopped by a signal";
+    case LiveEnd::input_error:
+      return "a bad line";
+    default:
+      return "end of the input";
+  }
+}
+
+// The log opened in follow mode for every open the library makes, its look at the header (for the
+// time column) included: solve_log_live (solve_request.cpp prepare_solve) sets the follow options
+// only on the reader, so that look would find a file the logger has just created empty ("no data")
+// and would not hear a signal while a pipe's header is awaited. The reading settings are the
+// library's own: the request's, under the scenario's [log] (merge_log_settings, log_format).
+// Without the library's change this is the one place the CLI opens the log itself.
+void open_log_following(SolveRequest& req, const FollowOptions& follow) {
+  if (req.source) return;
+  LogSettings s = req.settings;
+  if (req.scenario_data)
+    merge_log_settings(s, req.scenario_data->log);
+  else if (!req.scenario.empty())
+    merge_log_settings(s, load_scenario(req.scenario).log);
+  LogFormat format = log_format(s);
+  format.follow = follow;
+  req.source = [log = req.log, format] { return open_log(log, format); };
+}
+
+int run_follow(const SolveOpts& o, const CLI::App* cmd) {
+  SolveRequest req = request_of(o, cmd);
+  req.follow = true;
+  req.idle_timeout_s = o.idle_timeout_s;
+  req.progress = nullptr;  // the update lines are the progress
+  LiveOptions live;
+  live.every_s = o.every_s;
+  live.until_sigma_arcsec = o.until_sigma_arcsec;
+  live.max_duration_s = o.max_duration_s;
+  live.stop = [] { return g_signal.load() != 0; };
+  try {
+    open_log_following(req, FollowOptions{true, req.idle_timeout_s, live.stop});
+  } catch (const Error& e) {
+    throw Error(o.flags.message(e));
+  }
+  bool head = false;
+  const SolveContext update_ctx{o.req.log, 0, std::nullopt, "", ""};
+  live.on_update = [&](const OnlineEstimate& e) {
+    if (o.json) {
+      emit(live_update_json(update_ctx, e) + "\n");
+      return;
+    }
+    if (!head) emit(live_table_head(e.current_position || e.next_position));
+    head = true;
+    emit(live_table_row(e));
+  };
+  g_signal.store(0);
+  install_stop_handlers();
+  const auto signal_status = [] { return 128 + (g_signal.load() ? g_signal.load() : SIGINT); };
+  LiveOutcome lo;
+  try {
+    lo = solve_log_live(req, live);
+  } catch (const Error& e) {
+    if (g_signal.load() == 0) throw Error(o.flags.message(e));
+    // Stopped before there was anything to solve (e.g. before the header arrived).
+    std::cerr << "meridian: stopped by a signal: " << o.flags.message(e) << "\n";
+    return signal_status();
+  }
+  SolveOutcome& out = lo.outcome;
+  AzimuthSolution& sol = out.solution;
+  const std::vector<std::string> fields = o.flags.fields();
+  for (auto& w : sol.warnings) w = o.flags.rename(w, fields);
+  const SolveContext ctx{o.req.log, out.latitude_rad, out.longitude_rad, out.noise_source, out.schedule};
+  const HeadingHistory* heading = out.heading ? &*out.heading : nullptr;
+  // The final estimate: the batch solve of what was read (up to the bad line on an input error).
+  std::string final_text;
+  try {
+    final_text = o.json ? solve_json_line(ctx, sol, heading) + "\n"
+                        : std::string(head ? "\n" : "") + solve_table(ctx, sol, heading);
+  } catch (const Error& e) {
+    if (lo.end != LiveEnd::input_error) throw;
+    final_text.clear();  // nothing could be solved before the bad line
+  }
+  if (lo.end == LiveEnd::input_error) {
+    std::cerr << warning_lines(sol.warnings);
+    emit(final_text);
+    // Exit 1, as for every bad input (meridian.cpp); the estimate above is of the lines before it.
+    std::cerr << "meridian: error: " << lo.input_error
+              << (final_text.empty() ? " (nothing solved before it)\n"
+                                     : " (the estimate printed is of the lines before it)\n");
+    return 1;
+  }
+  std::cerr << warning_lines(sol.warnings);
+  if (lo.end != LiveEnd::input_end) std::cerr << "meridian: finished: " << end_name(lo.end) << "\n";
+  emit(final_text);
+  if (!o.plot.empty()) {  // after a signal too: the picture of what was read
+    if (sol.dwells.empty() && sol.windows.empty() && !(heading && heading->t_s.size() > 1))
+      throw Error("--plot: nothing to plot");
+    solve_plot(o.plot, ctx, sol, heading);  // atomically, renamed into place when the command ends
+  }
+  return lo.end == LiveEnd::stopped ? signal_status() : 0;
+}
+
 int run(const SolveOpts& o, const CLI::App* cmd) {
+  if (o.follow) return run_follow(o, cmd);
   SolveOutcome out;
   try {
     out = solve_log(request_of(o, cmd));
@@ -183,9 +356,11 @@ Runner register_solve(CLI::App& app) {
   add_site_options(cmd, *o);
   add_log_options(cmd, *o);
   add_noise_options(cmd, *o);
+  add_live_options(cmd, *o);
   cmd->add_option("--plot", o->plot, "write rates and residuals as an SVG (gnuplot)");
   add_reduction_options(cmd, o->req.reduction, o->flags);
-  cmd->add_flag("--json", o->json, "print one JSON object instead of a table");
+  cmd->add_flag("--json", o->json,
+                "print one JSON object instead of a table (--follow: one per update and the final one, a line each)");
   return [o, cmd]() { return run(*o, cmd); };
 }
 

@@ -33,12 +33,15 @@ struct ExitStatus {
   std::string_view brief;    // the help footer's words
   std::string_view meaning;  // the man page's
 };
-inline constexpr std::array<ExitStatus, 5> kExitStatuses{{
+inline constexpr std::array<ExitStatus, 7> kExitStatuses{{
     {0, "success", "success"},
     {1, "bad input or data", "bad input or data (a file, key, value or row), or a result that would not be finite"},
     {2, "usage", "usage: an unknown subcommand or option, a malformed or out-of-range option value"},
     {3, "internal error", "internal error (please report it)"},
     {4, "target not met (design)", "target not met (design)"},
+    {130, "interrupted (SIGINT)",
+     "interrupted by SIGINT (Ctrl-C); solve --follow first prints the estimate of what it read"},
+    {143, "terminated (SIGTERM)", "terminated by SIGTERM; solve --follow first prints the estimate of what it read"},
 }};
 
 /// `meridian help [CMD]` is answered before CLI11 parses (meridian.cpp), so it is no CLI11

@@ -55,8 +55,56 @@ void detail::add_heading(json& j, const HeadingHistory& h) {
   j["time_to_target_s"] = h.time_to_target_s ? json(*h.time_to_target_s) : json(nullptr);
 }
 
-// Every key is present for every method; one that does not apply to the method is null (docs/json.md).
+namespace {
+json solve_json_value(const SolveContext& ctx, const AzimuthSolution& s, const HeadingHistory* heading);
+}  // namespace
+
 std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const HeadingHistory* heading) {
+  return detail::document(solve_json_value(ctx, s, heading));
+}
+
+std::string solve_json_line(const SolveContext& ctx, const AzimuthSolution& s, const HeadingHistory* heading) {
+  return detail::document(solve_json_value(ctx, s, heading), -1);
+}
+
+std::string live_update_json(const SolveContext& ctx, const OnlineEstimate& e) {
+  json j;
+  const json null;
+  const bool sig = e.valid && std::isfinite(e.sigma_rad);
+  j["log"] = ctx.log;
+  j["t_s"] = e.t_s;
+  j["state"] = online_state_name(e.state);
+  j["method"] = e.method.empty() ? null : json(e.method);
+  j["azimuth_deg"] = e.valid ? json(e.azimuth_rad / u::deg) : null;
+  j["azimuth_arcsec"] = e.valid ? json(wrap_pi(e.azimuth_rad) / u::arcsec) : null;
+  j["sigma_deg"] = sig ? json(e.sigma_rad / u::deg) : null;
+  j["sigma_arcsec"] = sig ? json(e.sigma_rad / u::arcsec) : null;
+  j["samples"] = e.samples;
+  j["current_position"] = e.current_position ? json(*e.current_position) : null;
+  j["next_position"] = e.next_position ? json(*e.next_position) : null;
+  return detail::document(std::move(j), -1);
+}
+
+std::string live_table_head(bool indexed) {
+  return fmt::format("{:>10} {:>14} {:>11} {:>10}  {:<11}{}\n", "t_s", "azimuth°", "1σ″", "samples", "state",
+                     indexed ? "  pos → next" : "");
+}
+
+std::string live_table_row(const OnlineEstimate& e) {
+  const bool sig = e.valid && std::isfinite(e.sigma_rad);
+  std::string pos;
+  if (e.current_position || e.next_position)
+    pos = fmt::format("  {:>3} → {}", e.current_position ? std::to_string(*e.current_position) : "—",
+                      e.next_position ? std::to_string(*e.next_position) : "—");
+  return checked_text(fmt::format("{:>10.2f} {:>14} {:>11} {:>10}  {:<11}{}\n", e.t_s,
+                                  e.valid ? fmt::format("{:.7f}", e.azimuth_rad / u::deg) : "—",
+                                  sig ? fmt::format("{:.4f}", e.sigma_rad / u::arcsec) : "—", e.samples,
+                                  online_state_name(e.state), pos));
+}
+
+namespace {
+// Every key is present for every method; one that does not apply to the method is null (docs/json.md).
+json solve_json_value(const SolveContext& ctx, const AzimuthSolution& s, const HeadingHistory* heading) {
   json j;
   const json null;
   j["log"] = ctx.log;
@@ -197,8 +245,9 @@ std::string solve_json(const SolveContext& ctx, const AzimuthSolution& s, const 
   j["heading_t0_s"] = j["heading_interval_s"] = j["heading_deg"] = j["heading_sigma_deg"] = null;
   j["heading_forward_deg"] = j["heading_forward_sigma_deg"] = j["target_sigma_arcsec"] = j["time_to_target_s"] = null;
   if (heading) detail::add_heading(j, *heading);
-  return detail::document(std::move(j));
+  return j;
 }
+}  // namespace
 
 std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s, const HeadingHistory* heading) {
   std::string o;
