@@ -53,9 +53,9 @@ def batch(args, data):
     return json.loads(out)
 
 
-def write_chunks(pipe, data, rng, stop_at=None, hold=None):
+def write_chunks(pipe, data, rng, stop_at=None, hold=None, sent=None):
     """Writes data[:stop_at] in log-uniform random chunks of 1 B .. 200 kB with random pauses; then
-    waits for `hold` (an Event) before closing, if given."""
+    sets `sent` and waits for `hold` (Events) before closing, if given."""
     end = len(data) if stop_at is None else stop_at
     at = 0
     try:
@@ -66,6 +66,8 @@ def write_chunks(pipe, data, rng, stop_at=None, hold=None):
             at += n
             if rng.random() < 0.2:
                 time.sleep(rng.uniform(0, 0.004))
+        if sent is not None:
+            sent.set()
         if hold is not None:
             hold.wait(30)
     except (BrokenPipeError, ValueError):
@@ -233,10 +235,12 @@ import sys, time
 src, dst, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
 data = open(src, "rb").read()
 step = len(data) // n + 1
+print("ready", flush=True)
+sys.stdin.readline()  # go
 with open(dst, "ab", buffering=0) as f:
     for at in range(0, len(data), step):
-        time.sleep(0.05)
         f.write(data[at:at + step])
+        time.sleep(0.05)
 """
 
 
@@ -244,10 +248,16 @@ def case_appended(tmp):
     path = simulate_imu(tmp, seconds=200, seed=7)
     grow = os.path.join(tmp, "growing.csv")
     open(grow, "wb").close()
+    # The solve opens the file while it is empty; the writer, started first (a Python start can
+    # take seconds on a loaded machine, longer than the idle timeout), begins when told.
+    writer = subprocess.Popen([sys.executable, "-c", APPENDER, path, grow, "40"], stdin=subprocess.PIPE,
+                              stdout=subprocess.PIPE)
+    writer.stdout.readline()
+    t0 = time.monotonic()
     solve = subprocess.Popen([MERIDIAN, "solve", grow, "--follow", "--json", "--idle-timeout-s", "1", "--every-s", "10"]
                              + STRAPDOWN, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    t0 = time.monotonic()
-    writer = subprocess.Popen([sys.executable, "-c", APPENDER, path, grow, "40"])
+    writer.stdin.write(b"go\n")
+    writer.stdin.flush()
     writer.wait(60)
     t_written = time.monotonic()
     out, err = solve.communicate(timeout=60)
@@ -274,8 +284,9 @@ def case_signal(tmp):
         p = subprocess.Popen([MERIDIAN, "solve", "-", "--follow", "--json", "--every-s", "5", "--plot", "live.svg"]
                              + STRAPDOWN, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                              cwd=work, bufsize=0)
-        hold = threading.Event()
-        w = threading.Thread(target=write_chunks, args=(p.stdin, data, random.Random(9), len(data) * 2 // 5, hold))
+        hold, sent = threading.Event(), threading.Event()
+        w = threading.Thread(target=write_chunks,
+                             args=(p.stdin, data, random.Random(9), len(data) * 2 // 5, hold, sent))
         w.start()
         lines = []
         deadline = time.monotonic() + 30
@@ -286,7 +297,10 @@ def case_signal(tmp):
             lines.append(line.decode().rstrip("\n"))
         if len(lines) < 3:
             fail(f"signal: fewer than 3 updates arrived before the signal ({lines})")
-        time.sleep(0.3)  # the writer has sent its 40 % and waits, the pipe open: the solve waits too
+        # The writer has sent its 40 % (all but a pipe buffer read) and waits with the pipe open:
+        # the solve reads the rest and waits too.
+        sent.wait(30)
+        time.sleep(0.5)
         p.send_signal(sig)
         rest, err = drain(p, 30)
         hold.set()
