@@ -2,7 +2,7 @@
 """meridian solve --follow (docs/live.md): a log read as it is written.
 
 Each case is one ctest test (cli.live_CASE), a few seconds each:
-  strapdown, indexed, carousel: a simulated record piped into `solve - --follow --json` in random
+  strapdown (static, auto, kalman), indexed, carousel: a simulated record piped into `solve - --follow --json` in random
       chunks (1 byte to 200 kB, log-uniform, so that lines are cut anywhere; random pauses) gives
       updates with strictly increasing t_s and a last line equal, key for key and number for
       number, to the batch `solve - --json` of the same bytes with the same flags (and to the batch
@@ -184,6 +184,13 @@ def case_strapdown(tmp):
                          "dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dv_x_m_s,dv_y_m_s,dv_z_m_s", "--unit",
                          "dtheta_x_rad=rad", "--delimiter", "comma"]
     final_equals_batch("strapdown static, reading flags", path, flags, 2, every="20")
+    # The forward filter live, the smoother and the data-driven sigma in the final (= batch) one.
+    for method in ("auto", "kalman"):
+        args = [a if a != "static" else method for a in STRAPDOWN]
+        updates, _ = final_equals_batch(f"strapdown {method}", path, args, 3, every="20")
+        sig = [u["sigma_arcsec"] for u in updates if u["sigma_arcsec"] is not None]
+        if len(sig) < len(updates) // 2:
+            fail(f"strapdown {method}: most updates have no sigma: {sig}")
 
 
 def case_indexed(tmp):
