@@ -156,22 +156,22 @@ void add_live_options(CLI::App* cmd, SolveOpts& o) {
                     "the final one at the end of the input, --idle-timeout-s, --until-sigma-arcsec, "
                     "--max-duration-s or Ctrl-C")
           ->group(group);
-  cmd->add_option(f("--every-s", "every_s"), o.every_s, "--follow: log time between two updates (s, default 1)")
+  cmd->add_option(f("--every-s", "every_s"), o.every_s, "log time between two updates (s, default 1)")
       ->check(positive(1e9))
       ->needs(follow)
       ->group(group);
   cmd->add_option(f("--until-sigma-arcsec", "until_sigma_arcsec"), o.until_sigma_arcsec,
-                  "--follow: finish as soon as the 1 sigma is at most this (arcsec)")
+                  "finish as soon as the 1 sigma is at most this (arcsec)")
       ->check(positive(1e9))
       ->needs(follow)
       ->group(group);
   cmd->add_option(f("--idle-timeout-s", "idle_timeout_s"), o.idle_timeout_s,
-                  "--follow: finish when no new data came for this long (s, wall-clock; default: wait on)")
+                  "finish when no new data came for this long (s, wall-clock; default: wait on)")
       ->check(positive(1e9))
       ->needs(follow)
       ->group(group);
   cmd->add_option(f("--max-duration-s", "max_duration_s"), o.max_duration_s,
-                  "--follow: finish at this much log time from the first sample (s)")
+                  "finish at this much log time from the first sample (s)")
       ->check(positive(1e12))
       ->needs(follow)
       ->group(group);
@@ -236,7 +236,33 @@ const char* end_name(LiveEnd e) {
 // and would not hear a signal while a pipe's header is awaited. The reading settings are the
 // library's own: the request's, under the scenario's [log] (merge_log_settings, log_format).
 // Without the library's change this is the one place the CLI opens the log itself.
-void open_log_following(SolveRequest& req, const FollowOptions& follow) {
+// The reader also keeps the message of a bad row (`bad_row`): when too little was read before it
+// for any solve, solve_log_live throws the solve's complaint ("the record is 0.0 s long"), and the
+// bad row is what the user must hear about (a serial line's cut first line, say).
+class RowErrorSource final : public ColumnSource {
+ public:
+  RowErrorSource(std::unique_ptr<ColumnSource> s, std::shared_ptr<std::string> bad_row)
+      : s_(std::move(s)), bad_row_(std::move(bad_row)) {}
+  const std::string& path() const override { return s_->path(); }
+  const std::vector<std::string>& columns() const override { return s_->columns(); }
+  std::string kind() const override { return s_->kind(); }
+  long line() const override { return s_->line(); }
+  std::string where(long line) const override { return s_->where(line); }
+  bool next(std::span<const std::size_t> cols, std::span<double> values) override {
+    try {
+      return s_->next(cols, values);
+    } catch (const Error& e) {
+      if (bad_row_->empty()) *bad_row_ = e.what();
+      throw;
+    }
+  }
+
+ private:
+  std::unique_ptr<ColumnSource> s_;
+  std::shared_ptr<std::string> bad_row_;
+};
+
+void open_log_following(SolveRequest& req, const FollowOptions& follow, std::shared_ptr<std::string> bad_row) {
   if (req.source) return;
   LogSettings s = req.settings;
   if (req.scenario_data)
@@ -245,7 +271,9 @@ void open_log_following(SolveRequest& req, const FollowOptions& follow) {
     merge_log_settings(s, load_scenario(req.scenario).log);
   LogFormat format = log_format(s);
   format.follow = follow;
-  req.source = [log = req.log, format] { return open_log(log, format); };
+  req.source = [log = req.log, format, bad_row]() -> std::unique_ptr<ColumnSource> {
+    return std::make_unique<RowErrorSource>(open_log(log, format), bad_row);
+  };
 }
 
 int run_follow(const SolveOpts& o, const CLI::App* cmd) {
@@ -258,8 +286,9 @@ int run_follow(const SolveOpts& o, const CLI::App* cmd) {
   live.until_sigma_arcsec = o.until_sigma_arcsec;
   live.max_duration_s = o.max_duration_s;
   live.stop = [] { return g_signal.load() != 0; };
+  const auto bad_row = std::make_shared<std::string>();
   try {
-    open_log_following(req, FollowOptions{true, req.idle_timeout_s, live.stop});
+    open_log_following(req, FollowOptions{true, req.idle_timeout_s, live.stop}, bad_row);
   } catch (const Error& e) {
     throw Error(o.flags.message(e));
   }
@@ -281,6 +310,8 @@ int run_follow(const SolveOpts& o, const CLI::App* cmd) {
   try {
     lo = solve_log_live(req, live);
   } catch (const Error& e) {
+    if (g_signal.load() == 0 && !bad_row->empty())  // a bad row before anything could be solved
+      throw Error(*bad_row + " (nothing could be solved before it: " + o.flags.message(e) + ")");
     if (g_signal.load() == 0) throw Error(o.flags.message(e));
     // Stopped before there was anything to solve (e.g. before the header arrived).
     std::cerr << "meridian: stopped by a signal: " << o.flags.message(e) << "\n";

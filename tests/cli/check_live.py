@@ -15,7 +15,7 @@ Each case is one ctest test (cli.live_CASE), a few seconds each:
   signal: SIGINT during a follow exits 130 (SIGTERM 143) with the final estimate of what was read
       as the last line, and no output file half-written;
   malformed: a bad line mid-stream names "<stdin>:LINE", prints the estimate of the lines before
-      it (the batch of them) and exits 1;
+      it (the batch of them) and exits 1; one before anything can be solved is named too;
   stdin_batch: `solve -` without --follow is the batch solve of standard input.
   usage: MERIDIAN=path/to/meridian check_live.py CASE
 """
@@ -347,6 +347,13 @@ def case_malformed(tmp):
     same("malformed (partial estimate)", final, want)
     print(f"malformed: exit {rc}; {err.strip().splitlines()[-1][:120]}; partial estimate of {final.get('rows_read')} "
           f"rows = batch of the lines before it")
+    # A bad line before anything can be solved (a serial line's cut first line): still it is named.
+    early = next(k for k, line in enumerate(text) if line and not line.startswith("#")) + 3
+    spoiled = "\n".join(text[:early] + ["0.5,1e-6"] + text[early + 1:]).encode()
+    rc, lines, err = follow([a if a != "static" else "auto" for a in STRAPDOWN], spoiled, 12)  # auto: >= 60 s
+    if rc != 1 or f"<stdin>:{early + 1}: expected 7 fields, found 2" not in err or lines:
+        fail(f"malformed early: exit {rc}, stdout {lines[:2]}, stderr {err.strip()}")
+    print(f"malformed early: exit {rc}; {err.strip()[:150]}")
 
 
 def case_stdin_batch(tmp):
