@@ -296,7 +296,7 @@ TEST(FollowMode, AFileAppendedEvery50msIsReadToTheIdleTimeout) {
       last_write_s = now_s();
     }
   });
-  const double idle_s = 0.5;
+  const double idle_s = 1.0;  // well above the 50 ms pauses, also on a loaded machine
   const std::vector<double> t = follow_rows(p, {true, idle_s, {}}, 0);
   const double ended_s = now_s();
   appender.join();

@@ -201,7 +201,9 @@ void install_stop_handlers() {
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART
+  // No SA_RESTART; SA_RESETHAND: the first signal asks for the final estimate, a second one (the
+  // default action again) ends the process at once, should the finish take too long.
+  sa.sa_flags = SA_RESETHAND;
   ::sigaction(SIGINT, &sa, nullptr);
   ::sigaction(SIGTERM, &sa, nullptr);
 }
