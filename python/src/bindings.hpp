@@ -9,7 +9,6 @@
 #include <pybind11/stl.h>
 
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,16 +39,14 @@ inline std::vector<double> to_vector(const DoubleArray& a) {
 }  // namespace meridian::python
 
 namespace meridian::inline solve {
-struct AzimuthSolution;
-struct HeadingHistory;
+struct SolveOutcome;
 }  // namespace meridian::inline solve
 
 namespace meridian::python {
 
-/// A solution as the Python solve functions return it (solve.cpp); strapdown adds the method's
-/// reason, the sigma basis and the heading history.
-py::dict solution_dict(const AzimuthSolution& s);
-py::dict strapdown_solution_dict(const AzimuthSolution& s, const std::optional<HeadingHistory>& heading);
+/// A solve's outcome as the Python solve functions return it (solve.cpp): the solution and, for
+/// strapdown, the method's reason, the sigma basis and the heading history.
+py::dict outcome_dict(const SolveOutcome& out);
 
 void bind_allan(py::module_& m);
 void bind_online(py::module_& m);

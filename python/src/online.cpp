@@ -13,7 +13,7 @@
 #include "bindings.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
-#include "meridian/model/scenario.hpp"
+#include "meridian/solve/solve_request.hpp"
 #include "meridian/solve/online.hpp"
 
 namespace meridian::python {
@@ -96,7 +96,10 @@ class PyOnline {
         throw Error("a single sample was pushed; at least two are needed to know the sample interval");
       sol = solver_.finish(line_, line_);
     }
-    return strapdown_ ? strapdown_solution_dict(sol, solver_.heading()) : solution_dict(sol);
+    SolveOutcome out;
+    out.solution = std::move(sol);
+    out.heading = solver_.heading();
+    return outcome_dict(out);
   }
 
  private:
@@ -142,95 +145,24 @@ class PyOnline {
   long line_ = 0;
 };
 
-void set_site(SolveRequest& q, std::optional<Scenario> scenario, std::optional<double> latitude_deg, double height_m) {
-  q.log = "<arrays>";
-  q.scenario_data = std::move(scenario);
-  q.latitude_deg = latitude_deg;
-  q.height_m = height_m;
-}
-
 }  // namespace
 
 void bind_online(py::module_& m) {
   py::class_<PyOnline>(m, "_OnlineSolver",
-                       "The live solver: push samples in any chunking, estimate() at any moment, finish() for the "
-                       "batch result of every sample pushed (docs/live-api.md). Build it with "
-                       "OnlineSolver.strapdown(...) or OnlineSolver.single_axis(...).")
-      .def_static(
-          "strapdown",
-          [](std::optional<double> latitude_deg, std::optional<Scenario> scenario, double height_m,
-             const std::string& axes, const std::string& method, const std::string& imu_grade, double arw_dpsh,
-             double vrw_m_s_sqrt_h, double gyro_bias_sigma_dph, double accel_bias_sigma_ug, bool compensate_tilt_rate,
-             bool detect_disturbance, double window_s, double threshold_sigma, bool exclude_disturbed,
-             double heading_interval_s, std::optional<double> target_sigma_arcsec) {
-            SolveRequest q;
-            set_site(q, std::move(scenario), latitude_deg, height_m);
-            LogSettings& s = q.settings;
-            s.strapdown = true;
-            s.time_column = "time_s";
-            s.gyro_unit = "rad/s";
-            s.accel_unit = "m/s^2";
-            if (axes != "RFU") s.axes = axes;
-            if (vrw_m_s_sqrt_h != 0) s.vrw_m_s_sqrt_h = vrw_m_s_sqrt_h;
-            if (gyro_bias_sigma_dph != 0) s.gyro_bias_sigma_dph = gyro_bias_sigma_dph;
-            if (accel_bias_sigma_ug != 0) s.accel_bias_sigma_ug = accel_bias_sigma_ug;
-            q.compensate_tilt_rate = compensate_tilt_rate;
-            q.detect_disturbance = detect_disturbance;
-            q.window_s = window_s;
-            q.threshold_sigma = threshold_sigma;
-            q.exclude_disturbed = exclude_disturbed;
-            if (arw_dpsh != 0) {
-              q.gyro_noise = white_gauss_markov_rrw_model(arw_dpsh * u::deg_per_sqrt_h, 0, 0, 0);
-              q.gyro_noise_source = "arguments";
-            }
-            q.method = method;
-            q.method_given = true;
-            q.imu_grade = imu_grade;
-            q.heading_interval_s = heading_interval_s;
-            q.target_sigma_arcsec = target_sigma_arcsec;
-            return PyOnline(q, true);
-          },
-          py::kw_only(), py::arg("latitude_deg") = py::none(), py::arg("scenario") = py::none(),
-          py::arg("height_m") = 0.0, py::arg("axes") = "RFU", py::arg("method") = "auto", py::arg("imu_grade") = "",
-          py::arg("arw_dpsh") = 0.0, py::arg("vrw_m_s_sqrt_h") = 0.0, py::arg("gyro_bias_sigma_dph") = 0.0,
-          py::arg("accel_bias_sigma_ug") = 0.0, py::arg("compensate_tilt_rate") = false,
-          py::arg("detect_disturbance") = true, py::arg("window_s") = 10.0, py::arg("threshold_sigma") = 5.0,
-          py::arg("exclude_disturbed") = false, py::arg("heading_interval_s") = 1.0,
-          py::arg("target_sigma_arcsec") = py::none())
-      .def_static(
-          "single_axis",
-          [](std::optional<double> latitude_deg, std::optional<Scenario> scenario, double height_m,
-             std::optional<std::string> schedule, std::optional<std::vector<std::string>> triads,
-             std::optional<std::string> table_mount, bool carousel, bool fit_drift, bool fit_g_sensitivity,
-             bool detect_disturbance, double window_s, double threshold_sigma, bool exclude_disturbed,
-             std::optional<double> target_sigma_arcsec) {
-            SolveRequest q;
-            set_site(q, std::move(scenario), latitude_deg, height_m);
-            LogSettings& s = q.settings;
-            s.time_column = "t_s";
-            s.gyro_unit = "rad/s";
-            if (table_mount || carousel) {  // table mode: the gyro axes from the table angle
-              s.table_angle_column = "table_angle_deg";
-              s.table_mount = table_mount.value_or("+N +E +D");
-            }
-            q.schedule = schedule.value_or("");
-            if (triads) q.triads = *triads;
-            q.carousel = carousel;
-            q.fit_drift = fit_drift;
-            q.fit_g_sensitivity = fit_g_sensitivity;
-            q.detect_disturbance = detect_disturbance;
-            q.window_s = window_s;
-            q.threshold_sigma = threshold_sigma;
-            q.exclude_disturbed = exclude_disturbed;
-            q.target_sigma_arcsec = target_sigma_arcsec;
-            return PyOnline(q, false);
-          },
-          py::kw_only(), py::arg("latitude_deg") = py::none(), py::arg("scenario") = py::none(),
-          py::arg("height_m") = 0.0, py::arg("schedule") = py::none(), py::arg("triads") = py::none(),
-          py::arg("table_mount") = py::none(), py::arg("carousel") = false, py::arg("fit_drift") = false,
-          py::arg("fit_g_sensitivity") = false, py::arg("detect_disturbance") = true, py::arg("window_s") = 10.0,
-          py::arg("threshold_sigma") = 5.0, py::arg("exclude_disturbed") = false,
-          py::arg("target_sigma_arcsec") = py::none())
+                       "The live solver of a SolveRequest (python/meridian/_api.py OnlineSolver builds the request "
+                       "from keywords, as the batch functions do; docs/live-api.md).")
+      .def(py::init([](SolveRequest q, bool strapdown) {
+             LogSettings& s = q.settings;
+             q.log = "<arrays>";
+             s.time_column = "time_s";  // the log is not read: the samples are pushed
+             s.gyro_unit = "rad/s";
+             if (strapdown) {
+               s.strapdown = true;
+               s.accel_unit = "m/s^2";
+             }
+             return PyOnline(q, strapdown);
+           }),
+           py::arg("request"), py::arg("strapdown"))
       .def("push", &PyOnline::push, py::arg("t_s"), py::arg("gyro"), py::arg("accel") = py::none(),
            py::arg("position") = py::none(), py::arg("table_angle_deg") = py::none(),
            "Samples in time order: t_s (s, stamped at the middle of each sample), gyro (rad/s; strapdown (n, 3), "
