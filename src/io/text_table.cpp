@@ -120,6 +120,9 @@ bool TextTableReader::read_line(std::string_view& out) {
     if (begin_ == end_) {
       if (eof_) {
         if (carry_.empty()) return false;
+        // Follow mode ended by the idle timeout or stop(): the writer may be inside this line; what
+        // it has not finished is not data yet.
+        if (in_->ended_by_wait()) return false;
         ++line_no_;
         // A last line without its newline is where a file written by an interrupted program ends:
         // its final field may be cut, so it is refused rather than read as a short number.
@@ -129,17 +132,24 @@ bool TextTableReader::read_line(std::string_view& out) {
                         carry_.size()));
       }
       offset_ += end_;
-      // Fill the whole buffer (a pipe returns at most its 64 KiB a read): a short buffer is the end.
+      // A regular file fills the buffer (so a whole 1 MiB is checked and split at a time, and the
+      // end of a gzip member is seen before a line cut by it). A pipe, a terminal or a file in
+      // follow mode hands out what one read brings (a pipe gives at most its 64 KiB, a live
+      // source a few lines): waiting for a full buffer would hold back the rows of a slow writer.
+      // A line cut between reads is joined in carry_; only a read of 0 is the end.
+      const bool stream = in_->following() || !in_->regular_file();
       std::size_t got = 0;
-      while (got < kBufferSize) {
+      bool ended = false;
+      while (got < kBufferSize && !ended) {
         const std::size_t m = in_->read(buf_.get() + got, kBufferSize - got);
-        if (m == 0) break;
+        ended = m == 0;
         got += m;
+        if (stream && got > 0) break;
       }
       end_ = got;
       begin_ = 0;
       check_not_binary(std::string_view(buf_.get(), end_), path_, offset_);
-      if (end_ < kBufferSize) eof_ = true;
+      if (ended) eof_ = true;
       if (end_ == 0) continue;
     }
     const char* start = buf_.get() + begin_;
