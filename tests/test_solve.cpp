@@ -1005,3 +1005,33 @@ TEST(SingleAxis, GlsWeightsOnDwellMeansMatchTheEstimator) {
     EXPECT_NEAR(sum, 0.0, 1e-12 * scale) << preset;  // a common offset (the bias) leaves A unchanged
   }
 }
+
+TEST(Strapdown, PartialLastWindowDoesNotInflateTheResidualSigma) {
+  // The residual sigma is batch means over 10-s windows; a record one sample longer than 90 s has a
+  // last window of one sample. Weighted by its own length it changes the sigma by a few percent (one
+  // more dof); weighted as a full window it inflated it ~20-fold. Same noise in both records: the
+  // two sigmas agree within the sampling scatter of 8 vs 9 dof (well inside a factor 1.5).
+  const double L = 45 * u::deg, W = u::earth_rate, g = 9.80;
+  auto run = [&](int n) {
+    StrapdownConfig cfg;
+    cfg.latitude_rad = L;
+    cfg.gravity_m_s2 = g;
+    cfg.axes = "FRD";
+    StrapdownSolver solver(cfg, "<still base>");
+    std::mt19937 rng(3);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    for (int i = 0; i < n; ++i) {
+      LogSample s;
+      s.t_s = s.t_mid_s = (i + 0.5) * 0.01;
+      s.dt_s = 0.01;
+      s.line = i + 2;
+      s.gyro_rad_s = {W * std::cos(L) + 1e-6 * n01(rng), 1e-6 * n01(rng), -W * std::sin(L) + 1e-6 * n01(rng)};
+      s.accel_m_s2 = {1e-3 * n01(rng), 1e-3 * n01(rng), -g + 1e-3 * n01(rng)};
+      solver.add(s);
+    }
+    return solver.finish(n, n + 1).sigma_residual_rad;
+  };
+  const double full = run(9000), plus_one = run(9001);
+  EXPECT_LT(plus_one / full, 1.5);
+  EXPECT_GT(plus_one / full, 1.0 / 1.5);
+}

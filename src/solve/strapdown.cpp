@@ -254,14 +254,22 @@ void residual_sigma(const Impl& I, const Heading& h, const std::vector<Window>& 
         "the record is shorter than two windows: no sigma from the residuals (use a shorter window_s)");
     return;
   }
-  std::vector<double> d;
-  for (const auto& wi : used) d.push_back(perturbation(wi));
-  double m = 0;
-  for (double x : d) m += x;
-  m /= d.size();
+  // Batch means of unequal length (the last window is partial; merged windows differ): window w's
+  // perturbation has variance s^2 / T_w for white noise, so with weights T_w the weighted mean is the
+  // record's and sum T_w (d_w - m)^2 / (M - 1) estimates s^2 without bias; sigma^2 = s^2 / T. (Weighting
+  // every window as the first one let a one-sample last window inflate sigma 20-fold.)
+  std::vector<double> d, Tw;
+  double sum_T = 0, m = 0;
+  for (const auto& wi : used) {
+    d.push_back(perturbation(wi));
+    Tw.push_back(double(wi.T));
+    sum_T += Tw.back();
+    m += Tw.back() * d.back();
+  }
+  m /= sum_T;
   double v = 0;
-  for (double x : d) v += (x - m) * (x - m) * double(used.front().T);  // scale: equal-length windows
-  v /= (d.size() - 1);
+  for (std::size_t k = 0; k < d.size(); ++k) v += Tw[k] * (d[k] - m) * (d[k] - m);
+  v /= double(d.size() - 1);
   sol.sigma_residual_rad = std::sqrt(v / Ttot);
 }
 
