@@ -104,6 +104,102 @@ std::string live_table_row(const OnlineEstimate& e) {
 
 namespace {
 // Every key is present for every method; one that does not apply to the method is null (docs/json.md).
+// The reduction chain's azimuths and sigmas (null where an input was not given).
+json reductions_json(const AzimuthSolution& s) {
+  const json null;
+  const bool pm = s.polar_motion_source != "none";
+  return {{"azimuth_instantaneous_deg", s.reductions.azimuth_astronomic_instantaneous_rad / u::deg},
+          {"azimuth_ctp_deg", opt_deg(s.reductions.azimuth_astronomic_conventional_rad)},
+          {"azimuth_geodetic_deg", opt_deg(s.reductions.azimuth_geodetic_rad)},
+          {"azimuth_grid_deg", opt_deg(s.reductions.azimuth_grid_rad)},
+          {"azimuth_ctp_sigma_arcsec", opt_arcsec(s.reductions.sigma_conventional_rad)},
+          {"azimuth_geodetic_sigma_arcsec", opt_arcsec(s.reductions.sigma_geodetic_rad)},
+          {"azimuth_grid_sigma_arcsec", opt_arcsec(s.reductions.sigma_grid_rad)},
+          {"instrument_constant_arcsec", opt_arcsec(s.reductions.instrument_constant_rad)},
+          {"instrument_constant_sigma_arcsec", opt_arcsec(s.sigma_calibration_rad)},
+          {"calibration_file", s.reductions.instrument_constant_rad ? json(s.reductions.calibration_source) : null},
+          {"polar_motion_source", s.polar_motion_source},
+          {"xp_arcsec", pm ? json(s.xp_rad / u::arcsec) : null},
+          {"yp_arcsec", pm ? json(s.yp_rad / u::arcsec) : null}};
+}
+
+// Single-axis: the fitted parameters beside the azimuth, the white noise, and the positions (or the
+// carousel's table-angle bins) with their means, residuals and GLS weights.
+void add_single_axis(const AzimuthSolution& s, json& j) {
+  const json null;
+  json p = {{"bias_dph", null},
+            {"drift_dph_per_h", null},
+            {"pendulosity_sra_meru_per_g", null},
+            {"pendulosity_ira_meru_per_g", null}};
+  for (std::size_t k = 0; k < s.parameter_names.size(); ++k) {
+    const std::string& n = s.parameter_names[k];
+    const double v = s.parameters(static_cast<Eigen::Index>(k));
+    const double e = std::sqrt(std::max(0.0, s.covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k))));
+    if (n == "azimuth_rad") continue;
+    if (n == "bias_rad_s")
+      p["bias_dph"] = {{"value", v / u::deg_per_h}, {"sigma", e / u::deg_per_h}};
+    else if (n == "drift_rad_s2")
+      p["drift_dph_per_h"] = {{"value", v / u::deg_per_h * u::hour}, {"sigma", e / u::deg_per_h * u::hour}};
+    else if (n == "k_sra_rad_s_per_m_s2")
+      p["pendulosity_sra_meru_per_g"] = {{"value", v / u::meru_per_g}, {"sigma", e / u::meru_per_g}};
+    else
+      p["pendulosity_ira_meru_per_g"] = {{"value", v / u::meru_per_g}, {"sigma", e / u::meru_per_g}};
+  }
+  j["parameters"] = p;
+  j["sample_sigma_dph"] = s.sample_sigma_rad_s / u::deg_per_h;
+  j["white_noise_arw_dpsh"] = s.sample_sigma_rad_s * std::sqrt(s.sample_interval_s) / u::deg_per_sqrt_h;
+  json pos = json::array();
+  for (const auto& d : s.dwells)
+    pos.push_back({{"index", d.index},
+                   {"table_angle_deg", d.table_angle_rad / u::deg},
+                   {"samples", d.n},
+                   {"t_first_s", d.t_first_s},
+                   {"t_last_s", d.t_last_s},
+                   {"line_first", d.line_first},
+                   {"line_last", d.line_last},
+                   {"mean_rate_dph", d.mean_rate_rad_s / u::deg_per_h},
+                   {"predicted_rate_dph", d.predicted_rate_rad_s / u::deg_per_h},
+                   {"residual_meru", d.residual_rad_s / u::meru},
+                   {"tilt_correction_meru", d.tilt_correction_rad_s / u::meru}});
+  // GLS: the azimuth's weight on each dwell mean (arcsec of azimuth per deg/h of that mean).
+  const auto& wts = s.azimuth_weights_rad_per_rad_s;
+  for (std::size_t k = 0; k < pos.size(); ++k)
+    pos[k]["azimuth_weight_arcsec_per_dph"] = k < wts.size() ? json(wts[k] * u::deg_per_h / u::arcsec) : json(nullptr);
+  j[s.method == "carousel" ? "angle_bins" : "positions"] = pos;
+}
+
+// The full covariance as correlations, in parameter_names order (SI names).
+void add_correlation(const AzimuthSolution& s, json& j) {
+  const json null;
+  const bool have_cov =
+      s.covariance.rows() == static_cast<Eigen::Index>(s.parameter_names.size()) && s.covariance.rows() > 0;
+  j["parameter_names"] = have_cov ? json(s.parameter_names) : null;
+  json corr = json::array();
+  const Eigen::Index np = s.covariance.rows();
+  for (Eigen::Index a = 0; a < np; ++a) {
+    json row = json::array();
+    for (Eigen::Index b = 0; b < np; ++b) {
+      const double d = std::sqrt(s.covariance(a, a) * s.covariance(b, b));
+      row.push_back(d > 0 ? json(s.covariance(a, b) / d) : json(nullptr));
+    }
+    corr.push_back(row);
+  }
+  j["correlation"] = have_cov ? corr : null;
+}
+
+json disturbances_json(const AzimuthSolution& s) {
+  json dist = json::array();
+  for (const auto& d : s.disturbances)
+    dist.push_back({{"t_start_s", d.t_start_s},
+                    {"t_end_s", d.t_end_s},
+                    {"line_first", d.line_first},
+                    {"line_last", d.line_last},
+                    {"deviation_sigma", d.deviation_sigma},
+                    {"excluded", d.excluded},
+                    {"channel", d.channel}});
+  return dist;
+}
+
 json solve_json_value(const SolveContext& ctx, const AzimuthSolution& s, const HeadingHistory* heading) {
   json j;
   const json null;
@@ -137,21 +233,7 @@ json solve_json_value(const SolveContext& ctx, const AzimuthSolution& s, const H
   j["chi2"] = chi2 ? json(s.chi2) : null;
   j["dof"] = chi2 ? json(s.dof) : null;
   j["chi2_basis"] = chi2 ? json(s.chi2_basis) : null;
-  const bool pm = s.polar_motion_source != "none";
-  j["reductions"] = {
-      {"azimuth_instantaneous_deg", s.reductions.azimuth_astronomic_instantaneous_rad / u::deg},
-      {"azimuth_ctp_deg", opt_deg(s.reductions.azimuth_astronomic_conventional_rad)},
-      {"azimuth_geodetic_deg", opt_deg(s.reductions.azimuth_geodetic_rad)},
-      {"azimuth_grid_deg", opt_deg(s.reductions.azimuth_grid_rad)},
-      {"azimuth_ctp_sigma_arcsec", opt_arcsec(s.reductions.sigma_conventional_rad)},
-      {"azimuth_geodetic_sigma_arcsec", opt_arcsec(s.reductions.sigma_geodetic_rad)},
-      {"azimuth_grid_sigma_arcsec", opt_arcsec(s.reductions.sigma_grid_rad)},
-      {"instrument_constant_arcsec", opt_arcsec(s.reductions.instrument_constant_rad)},
-      {"instrument_constant_sigma_arcsec", opt_arcsec(s.sigma_calibration_rad)},
-      {"calibration_file", s.reductions.instrument_constant_rad ? json(s.reductions.calibration_source) : null},
-      {"polar_motion_source", s.polar_motion_source},
-      {"xp_arcsec", pm ? json(s.xp_rad / u::arcsec) : null},
-      {"yp_arcsec", pm ? json(s.yp_rad / u::arcsec) : null}};
+  j["reductions"] = reductions_json(s);
   const bool strapdown = is_strapdown(s);
   j["pitch_deg"] = strapdown ? json(*s.pitch_rad / u::deg) : null;
   j["roll_deg"] = strapdown ? json(*s.roll_rad / u::deg) : null;
@@ -173,74 +255,11 @@ json solve_json_value(const SolveContext& ctx, const AzimuthSolution& s, const H
                                          s.tilt_rate_b_rad_s->y() / u::arcsec_per_h,
                                          s.tilt_rate_b_rad_s->z() / u::arcsec_per_h};
   } else {
-    json p = {{"bias_dph", null},
-              {"drift_dph_per_h", null},
-              {"pendulosity_sra_meru_per_g", null},
-              {"pendulosity_ira_meru_per_g", null}};
-    for (std::size_t k = 0; k < s.parameter_names.size(); ++k) {
-      const std::string& n = s.parameter_names[k];
-      const double v = s.parameters(static_cast<Eigen::Index>(k));
-      const double e =
-          std::sqrt(std::max(0.0, s.covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k))));
-      if (n == "azimuth_rad") continue;
-      if (n == "bias_rad_s")
-        p["bias_dph"] = {{"value", v / u::deg_per_h}, {"sigma", e / u::deg_per_h}};
-      else if (n == "drift_rad_s2")
-        p["drift_dph_per_h"] = {{"value", v / u::deg_per_h * u::hour}, {"sigma", e / u::deg_per_h * u::hour}};
-      else if (n == "k_sra_rad_s_per_m_s2")
-        p["pendulosity_sra_meru_per_g"] = {{"value", v / u::meru_per_g}, {"sigma", e / u::meru_per_g}};
-      else
-        p["pendulosity_ira_meru_per_g"] = {{"value", v / u::meru_per_g}, {"sigma", e / u::meru_per_g}};
-    }
-    j["parameters"] = p;
-    j["sample_sigma_dph"] = s.sample_sigma_rad_s / u::deg_per_h;
-    j["white_noise_arw_dpsh"] = s.sample_sigma_rad_s * std::sqrt(s.sample_interval_s) / u::deg_per_sqrt_h;
-    json pos = json::array();
-    for (const auto& d : s.dwells)
-      pos.push_back({{"index", d.index},
-                     {"table_angle_deg", d.table_angle_rad / u::deg},
-                     {"samples", d.n},
-                     {"t_first_s", d.t_first_s},
-                     {"t_last_s", d.t_last_s},
-                     {"line_first", d.line_first},
-                     {"line_last", d.line_last},
-                     {"mean_rate_dph", d.mean_rate_rad_s / u::deg_per_h},
-                     {"predicted_rate_dph", d.predicted_rate_rad_s / u::deg_per_h},
-                     {"residual_meru", d.residual_rad_s / u::meru},
-                     {"tilt_correction_meru", d.tilt_correction_rad_s / u::meru}});
-    // GLS: the azimuth's weight on each dwell mean (arcsec of azimuth per deg/h of that mean).
-    const auto& wts = s.azimuth_weights_rad_per_rad_s;
-    for (std::size_t k = 0; k < pos.size(); ++k)
-      pos[k]["azimuth_weight_arcsec_per_dph"] =
-          k < wts.size() ? json(wts[k] * u::deg_per_h / u::arcsec) : json(nullptr);
-    j[s.method == "carousel" ? "angle_bins" : "positions"] = pos;
+    add_single_axis(s, j);
   }
-  // The full covariance as correlations, in parameter_names order (SI names).
-  const bool have_cov =
-      s.covariance.rows() == static_cast<Eigen::Index>(s.parameter_names.size()) && s.covariance.rows() > 0;
-  j["parameter_names"] = have_cov ? json(s.parameter_names) : null;
-  json corr = json::array();
-  const Eigen::Index np = s.covariance.rows();
-  for (Eigen::Index a = 0; a < np; ++a) {
-    json row = json::array();
-    for (Eigen::Index b = 0; b < np; ++b) {
-      const double d = std::sqrt(s.covariance(a, a) * s.covariance(b, b));
-      row.push_back(d > 0 ? json(s.covariance(a, b) / d) : json(nullptr));
-    }
-    corr.push_back(row);
-  }
-  j["correlation"] = have_cov ? corr : null;
+  add_correlation(s, j);
   j["horizontal_rate_ratio"] = s.horizontal_rate_ratio ? json(*s.horizontal_rate_ratio) : null;
-  json dist = json::array();
-  for (const auto& d : s.disturbances)
-    dist.push_back({{"t_start_s", d.t_start_s},
-                    {"t_end_s", d.t_end_s},
-                    {"line_first", d.line_first},
-                    {"line_last", d.line_last},
-                    {"deviation_sigma", d.deviation_sigma},
-                    {"excluded", d.excluded},
-                    {"channel", d.channel}});
-  j["disturbances"] = dist;
+  j["disturbances"] = disturbances_json(s);
   j["warnings"] = s.warnings;
   j["heading_t0_s"] = j["heading_interval_s"] = j["heading_deg"] = j["heading_sigma_deg"] = null;
   j["heading_forward_deg"] = j["heading_forward_sigma_deg"] = j["target_sigma_arcsec"] = j["time_to_target_s"] = null;
