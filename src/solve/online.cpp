@@ -102,7 +102,7 @@ struct OnlineSolver::Impl {
         return from_solution(ix.solve_finished_dwells(n, last_line));
       }
       if (single) return from_solution(CarouselSolver(*single->carousel()).finish(n, last_line));
-      if (still) return from_solution(StrapdownSolver(*still).finish(n, last_line));
+      if (still) return from_solution(still->finish(n, last_line));  // finish() leaves the solver as it is
       if (forward && forward->ready()) {
         OnlineEstimate e;
         e.method = "kalman-forward";

@@ -2,6 +2,7 @@
 #include "meridian/solve/strapdown.hpp"
 
 #include <array>
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <vector>
@@ -89,7 +90,10 @@ struct StrapdownSolver::Impl {
       dt = s.dt_s;
     }
     const double t = s.t_mid_s - t_origin;
-    if (!windows.started()) windows.start(std::max(cfg.window_s, dt));
+    if (!windows.started()) {
+      windows.start(std::max(cfg.window_s, dt));
+      windows.reserve_bound();
+    }
     Window& w = windows.at(t);
     if (w.n == 0) {
       w.t_first = t;
@@ -349,23 +353,31 @@ void add_diagnostics(const Impl& I, const Heading& h, AzimuthSolution& sol) {
 
 }  // namespace
 
-AzimuthSolution StrapdownSolver::finish(long rows_read, long last_line) {
-  Impl& I = *impl_;
+AzimuthSolution StrapdownSolver::finish(long rows_read, long last_line) const {
+  const Impl& I = *impl_;
   AzimuthSolution sol;
   sol.method = "strapdown";
   sol.rows_read = rows_read;
-  std::vector<Window> ws;
-  for (const auto& w : I.windows.windows())
-    if (w.n > 0) ws.push_back(w);
+  // The windows that hold samples, and those used: the store itself where nothing is left out (no
+  // copy: a live estimate calls this every update).
+  const std::vector<Window>& all = I.windows.windows();
+  const bool gaps = std::any_of(all.begin(), all.end(), [](const Window& w) { return w.n == 0; });
+  std::vector<Window> nonempty;
+  if (gaps)
+    for (const auto& w : all)
+      if (w.n > 0) nonempty.push_back(w);
+  const std::vector<Window>& ws = gaps ? nonempty : all;
   if (ws.empty()) throw Error(fmt::format("{}:{}: no samples in the chosen window", I.source, last_line));
   const std::vector<char> bad = flag_windows(I, ws, sol);
+  const bool leave_out = I.cfg.exclude_disturbed && std::any_of(bad.begin(), bad.end(), [](char b) { return b != 0; });
   Window tot;
-  std::vector<Window> used;
+  std::vector<Window> kept;
   for (std::size_t i = 0; i < ws.size(); ++i) {
     if (bad[i] && I.cfg.exclude_disturbed) continue;
     tot.merge(ws[i]);
-    used.push_back(ws[i]);
+    if (leave_out) kept.push_back(ws[i]);
   }
+  const std::vector<Window>& used = leave_out ? kept : ws;
   if (tot.n == 0) throw Error(fmt::format("{}: every window is disturbed; nothing left to solve", I.source));
   const double Ttot = double(tot.T);
   check_units(I, tot, last_line);

@@ -71,7 +71,8 @@ class StrapdownSolver {
   /// window store is bounded at 4096 windows, so the copy is too).
   StrapdownSolver(const StrapdownSolver& other);
   void add(const LogSample& s);
-  AzimuthSolution finish(long rows_read, long last_line);
+  /// Does not change the solver: it may be called again as samples arrive (a live estimate).
+  AzimuthSolution finish(long rows_read, long last_line) const;
   struct Impl;  ///< opaque: the accumulated state (src/solve/strapdown.cpp)
 
  private:

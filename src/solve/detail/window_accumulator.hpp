@@ -21,13 +21,20 @@ class WindowAccumulator {
     length_ = length_s;
   }
   bool started() const { return length_ > 0; }
+  /// Allocates the bound at once (a record solved live: one allocation for its whole life, no
+  /// regrowth); only where one accumulator serves the whole record.
+  void reserve_bound() { windows_.reserve(kMaxWindows); }
   /// The window holding time t_s (s from the start; t < 0 counts as the first window).
   W& at(double t_s) {
     std::size_t i = index(t_s);
-    while (i >= kMaxWindows) {
-      std::vector<W> half((windows_.size() + 1) / 2);
-      for (std::size_t k = 0; k < windows_.size(); ++k) half[k / 2].merge(windows_[k]);
-      windows_.swap(half);
+    while (i >= kMaxWindows) {  // merge neighbours in place (k / 2 <= k: no sum is read after it is overwritten)
+      const std::size_t n = windows_.size();
+      for (std::size_t k = 0; k < n; k += 2) {
+        W w = windows_[k];
+        if (k + 1 < n) w.merge(windows_[k + 1]);
+        windows_[k / 2] = w;
+      }
+      windows_.resize((n + 1) / 2);
       length_ *= 2;
       i = index(t_s);
     }
