@@ -232,52 +232,6 @@ const char* end_name(LiveEnd e) {
   }
 }
 
-// The log opened in follow mode for every open the library makes, its look at the header (for the
-// time column) included: solve_log_live (solve_request.cpp prepare_solve) sets the follow options
-// only on the reader, so that look would find a file the logger has just created empty ("no data")
-// and would not hear a signal while a pipe's header is awaited. The reading settings are the
-// library's own: the request's, under the scenario's [log] (merge_log_settings, log_format).
-// Without the library's change this is the one place the CLI opens the log itself.
-// The reader also keeps the message of a bad row (`bad_row`): when too little was read before it
-// for any solve, solve_log_live throws the solve's complaint ("the record is 0.0 s long"), and the
-// bad row is what the user must hear about (a serial line's cut first line, say).
-class RowErrorSource final : public ColumnSource {
- public:
-  RowErrorSource(std::unique_ptr<ColumnSource> s, std::shared_ptr<std::string> bad_row)
-      : s_(std::move(s)), bad_row_(std::move(bad_row)) {}
-  const std::string& path() const override { return s_->path(); }
-  const std::vector<std::string>& columns() const override { return s_->columns(); }
-  std::string kind() const override { return s_->kind(); }
-  long line() const override { return s_->line(); }
-  std::string where(long line) const override { return s_->where(line); }
-  bool next(std::span<const std::size_t> cols, std::span<double> values) override {
-    try {
-      return s_->next(cols, values);
-    } catch (const Error& e) {
-      if (bad_row_->empty()) *bad_row_ = e.what();
-      throw;
-    }
-  }
-
- private:
-  std::unique_ptr<ColumnSource> s_;
-  std::shared_ptr<std::string> bad_row_;
-};
-
-void open_log_following(SolveRequest& req, const FollowOptions& follow, std::shared_ptr<std::string> bad_row) {
-  if (req.source) return;
-  LogSettings s = req.settings;
-  if (req.scenario_data)
-    merge_log_settings(s, req.scenario_data->log);
-  else if (!req.scenario.empty())
-    merge_log_settings(s, load_scenario(req.scenario).log);
-  LogFormat format = log_format(s);
-  format.follow = follow;
-  req.source = [log = req.log, format, bad_row]() -> std::unique_ptr<ColumnSource> {
-    return std::make_unique<RowErrorSource>(open_log(log, format), bad_row);
-  };
-}
-
 int run_follow(const SolveOpts& o, const CLI::App* cmd) {
   SolveRequest req = request_of(o, cmd);
   req.follow = true;
@@ -288,12 +242,6 @@ int run_follow(const SolveOpts& o, const CLI::App* cmd) {
   live.until_sigma_arcsec = o.until_sigma_arcsec;
   live.max_duration_s = o.max_duration_s;
   live.stop = [] { return g_signal.load() != 0; };
-  const auto bad_row = std::make_shared<std::string>();
-  try {
-    open_log_following(req, FollowOptions{true, req.idle_timeout_s, live.stop}, bad_row);
-  } catch (const Error& e) {
-    throw Error(o.flags.message(e));
-  }
   bool head = false;
   const SolveContext update_ctx{o.req.log, 0, std::nullopt, "", ""};
   live.on_update = [&](const OnlineEstimate& e) {
@@ -312,8 +260,6 @@ int run_follow(const SolveOpts& o, const CLI::App* cmd) {
   try {
     lo = solve_log_live(req, live);
   } catch (const Error& e) {
-    if (g_signal.load() == 0 && !bad_row->empty())  // a bad row before anything could be solved
-      throw Error(*bad_row + " (nothing could be solved before it: " + o.flags.message(e) + ")");
     if (g_signal.load() == 0) throw Error(o.flags.message(e));
     // Stopped before there was anything to solve (e.g. before the header arrived).
     std::cerr << "meridian: stopped by a signal: " << o.flags.message(e) << "\n";

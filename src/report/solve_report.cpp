@@ -328,7 +328,10 @@ std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s, const
       line(fmt::format("time to north: forward 1σ {:.4g}″ at the end of the record (give a target to time it)",
                        h.forward_sigma_rad.back() / u::arcsec));
   }
-  if (!std::isnan(s.sigma_residual_rad) || !s.sigma_model_rad)
+  // The inertial fit and the filter state no residual sigma beside a noise model's (the field stays 0).
+  const bool alignment_with_model =
+      s.sigma_model_rad && s.sigma_residual_rad == 0.0 && s.method.rfind("strapdown-", 0) == 0;
+  if ((!std::isnan(s.sigma_residual_rad) || !s.sigma_model_rad) && !alignment_with_model)
     line(fmt::format("  1σ from the residuals {:.4f}″", s.sigma_residual_rad / u::arcsec));
   if (s.sigma_model_rad)
     line(fmt::format("  1σ from the noise model {:.4f}″{}", *s.sigma_model_rad / u::arcsec,

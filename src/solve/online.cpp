@@ -277,7 +277,13 @@ LiveOutcome solve_log_live(const SolveRequest& request, const LiveOptions& live)
     lo.end = LiveEnd::input_error;
     lo.input_error = e.what();
   }
-  p.out.solution = solver.finish(reader.rows_read(), reader.line());
+  try {
+    p.out.solution = solver.finish(reader.rows_read(), reader.line());
+  } catch (const Error& e) {
+    if (lo.end != LiveEnd::input_error) throw;
+    // Too little before the bad line to solve anything: the bad line is the error to report.
+    throw Error(lo.input_error + " (nothing could be solved before it: " + e.what() + ")");
+  }
   p.out.heading = solver.heading();
   reduce_solution(request.reduction, p.out);
   lo.outcome = std::move(p.out);

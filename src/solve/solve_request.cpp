@@ -361,11 +361,11 @@ PreparedSolve prepare_solve(const SolveRequest& request, const FollowOptions& fo
   if (r.scenario) merge_log_settings(r.s, r.scenario->log);
   split_sensor_columns(r.s, request.log);
   r.table = table_options(r.s);
+  r.table.follow = follow;  // resolve_time's look at the header waits for it too (a log just created)
   resolve_site(r);
   resolve_time(r);
   resolve_noise(r);
   check_detection_settings(r);
-  r.table.follow = follow;  // the reader's; resolve_time's look at the header does not wait
   PreparedSolve p;
   if (r.s.strapdown.value_or(false))
     setup_strapdown(r, p);
