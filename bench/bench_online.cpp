@@ -45,19 +45,7 @@ const std::vector<LogSample>& imu_block() {
     c.sensor.vrw_m_s_sqrt_s = 0.01 / 60;
     const ImuRecord rec = simulate_imu_motion(c);
     std::vector<LogSample> out;
-    long i = 0;
-    for (const auto& r : rec.increments) {
-      LogSample s;
-      s.dt_s = rec.dt_s;
-      s.t_mid_s = (i + 0.5) * rec.dt_s;
-      s.t_s = s.t_mid_s;
-      for (int k = 0; k < 3; ++k) {
-        s.gyro_rad_s[k] = r[k] / rec.dt_s;
-        s.accel_m_s2[k] = r[3 + k] / rec.dt_s;
-      }
-      s.line = ++i;
-      out.push_back(s);
-    }
+    for (std::size_t i = 0; i < rec.increments.size(); ++i) out.push_back(imu_record_sample(rec, i));
     return out;
   }();
   return block;

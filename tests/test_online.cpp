@@ -165,19 +165,7 @@ std::vector<LogSample> strapdown_record(unsigned seed, double duration_s, double
   }
   const ImuRecord rec = simulate_imu_motion(c);
   std::vector<LogSample> out;
-  long i = 0;
-  for (const auto& r : rec.increments) {
-    LogSample ls;
-    ls.dt_s = rec.dt_s;
-    ls.t_mid_s = rec.t0_s + (i + 0.5) * rec.dt_s;
-    ls.t_s = ls.t_mid_s + 0.5 * rec.dt_s;
-    for (int k = 0; k < 3; ++k) {
-      ls.gyro_rad_s[k] = r[k] / rec.dt_s;
-      ls.accel_m_s2[k] = r[3 + k] / rec.dt_s;
-    }
-    ls.line = ++i;
-    out.push_back(ls);
-  }
+  for (std::size_t i = 0; i < rec.increments.size(); ++i) out.push_back(imu_record_sample(rec, i));
   return out;
 }
 
@@ -206,7 +194,9 @@ void expect_same_solution(const AzimuthSolution& a, const AzimuthSolution& b, co
   EXPECT_TRUE(same(total_sigma(a), total_sigma(b))) << what;
   EXPECT_TRUE(same(a.sigma_residual_rad, b.sigma_residual_rad)) << what;
   EXPECT_EQ(a.sigma_model_rad.has_value(), b.sigma_model_rad.has_value()) << what;
-  if (a.sigma_model_rad && b.sigma_model_rad) EXPECT_TRUE(same(*a.sigma_model_rad, *b.sigma_model_rad)) << what;
+  if (a.sigma_model_rad && b.sigma_model_rad) {
+    EXPECT_TRUE(same(*a.sigma_model_rad, *b.sigma_model_rad)) << what;
+  }
   EXPECT_TRUE(same(a.chi2, b.chi2)) << what;
   EXPECT_EQ(a.dof, b.dof) << what;
   EXPECT_TRUE(same(a.sigma_inflation, b.sigma_inflation)) << what;
@@ -428,7 +418,9 @@ TEST(Online, StrapdownAlignmentFinalEqualsBatch) {
         EXPECT_EQ(online.heading()->t_s, b.heading.t_s) << what;
         EXPECT_EQ(online.heading()->heading_rad, b.heading.heading_rad) << what;
         for (const auto& e : p.estimates) {
-          if (e.t_s < 59.0) EXPECT_EQ(e.state, OnlineState::warming_up) << what << " t " << e.t_s;
+          if (e.t_s < 59.0) {
+            EXPECT_EQ(e.state, OnlineState::warming_up) << what << " t " << e.t_s;
+          }
           if (e.t_s > 62.0) {
             EXPECT_TRUE(e.valid) << what << " t " << e.t_s;
             EXPECT_EQ(e.method, "kalman-forward") << what;
@@ -494,7 +486,9 @@ TEST(Online, SolveLogLiveEqualsSolveLogStrapdown) {
     LiveOptions lo;
     lo.on_update = [&](const OnlineEstimate& e) {
       ++updates;
-      if (e.t_s > 61.0) EXPECT_TRUE(e.valid) << method << " " << e.t_s;
+      if (e.t_s > 61.0) {
+        EXPECT_TRUE(e.valid) << method << " " << e.t_s;
+      }
     };
     const LiveOutcome live = solve_log_live(q, lo);
     EXPECT_EQ(live.end, LiveEnd::input_end);

@@ -1208,21 +1208,10 @@ AlignmentSolution align_record(const ImuRecord& rec, const StrapdownConfig& conf
   const Mat3 T_fb = frd_R_body(config.axes);  // the declared axes, as for a log
   if (options.method == AlignmentMethod::static_base) {
     StrapdownSolver s(config, "record");
-    LogSample ls;
-    long i = 0;
-    for (const auto& r : rec.increments) {
-      ls.dt_s = rec.dt_s;
-      ls.t_mid_s = rec.t0_s + (i + 0.5) * rec.dt_s;
-      ls.t_s = ls.t_mid_s + 0.5 * rec.dt_s;
-      for (int k = 0; k < 3; ++k) {
-        ls.gyro_rad_s[k] = r[k] / rec.dt_s;
-        ls.accel_m_s2[k] = r[3 + k] / rec.dt_s;
-      }
-      ls.line = ++i;
-      s.add(ls);
-    }
+    const long n = static_cast<long>(rec.increments.size());
+    for (std::size_t i = 0; i < rec.increments.size(); ++i) s.add(imu_record_sample(rec, i));
     AlignmentSolution out;
-    out.azimuth = s.finish(i, i);
+    out.azimuth = s.finish(n, n);
     out.heading.interval_s = 0;
     out.heading.t_s = {out.azimuth.epoch_s};
     out.heading.heading_rad = {out.azimuth.azimuth_rad};

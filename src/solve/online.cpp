@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "meridian/core/enum_names.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
 #include "solve/detail/alignment_detail.hpp"
@@ -17,19 +18,14 @@ namespace meridian::inline solve {
 
 namespace u = units;
 
-const char* online_state_name(OnlineState s) {
-  switch (s) {
-    case OnlineState::warming_up:
-      return "warming_up";
-    case OnlineState::converging:
-      return "converging";
-    case OnlineState::disturbed:
-      return "disturbed";
-    case OnlineState::target_met:
-      return "target_met";
-  }
-  return "warming_up";
-}
+namespace {
+constexpr EnumName<OnlineState> kStateNames[] = {{OnlineState::warming_up, "warming_up"},
+                                                 {OnlineState::converging, "converging"},
+                                                 {OnlineState::disturbed, "disturbed"},
+                                                 {OnlineState::target_met, "target_met"}};
+}  // namespace
+
+const char* online_state_name(OnlineState s) { return enum_name(kStateNames, s).data(); }
 
 struct OnlineSolver::Impl {
   enum class Kind { single_axis, strapdown_static, alignment } kind;
