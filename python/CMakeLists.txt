@@ -2,7 +2,8 @@
 # meridian::meridian, laid out in <build>/python/meridian beside the package's pure-Python modules,
 # so that PYTHONPATH=<build>/python imports it. setup.py drives this same build for pip.
 pybind11_add_module(_meridian MODULE NO_EXTRAS  # no LTO: the glue is thin, the link stays quick
-  src/module.cpp src/allan.cpp src/gyrocompass.cpp src/solve.cpp src/online.cpp src/geodesy.cpp)
+  src/module.cpp src/allan.cpp src/gyrocompass.cpp src/solve.cpp src/simulate_imu.cpp src/online.cpp
+  src/geodesy.cpp)
 target_link_libraries(_meridian PRIVATE meridian::meridian fmt::fmt)
 set(MERIDIAN_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/meridian)
 set_target_properties(_meridian PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MERIDIAN_PYTHON_PACKAGE_DIR})

@@ -11,6 +11,7 @@ Entry points
     budget(scenario)              every error term (arcsec), RSS, the dominant term
     montecarlo(scenario, trials, seed)   Monte Carlo of the azimuth error beside the exact sigma
     design(scenario, target_arcsec)      2-, 4-, 8-position and carousel schedules against a target
+    simulate_imu(output, latitude_deg=..., ...)   a strapdown IMU record (static or on a moving base)
     solve(t_s, rate_rad_s, ...), solve_strapdown(t_s, gyro, accel, ...), solve_file(path, ...)
     OnlineSolver.strapdown(...) / .single_axis(...)   live: push(t_s, gyro, accel), estimate(), finish()
     allan(data, rate_hz, ...)     SP 1065 deviations, confidence bounds, EDF, noise type, IEEE 952 fit
@@ -42,6 +43,7 @@ from ._api import (  # noqa: E402
     montecarlo,
     reduce,
     simulate,
+    simulate_imu,
     solve,
     solve_file,
     solve_strapdown,
@@ -65,6 +67,7 @@ __all__ = [
     "montecarlo",
     "reduce",
     "simulate",
+    "simulate_imu",
     "solve",
     "solve_file",
     "solve_strapdown",

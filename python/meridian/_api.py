@@ -153,26 +153,86 @@ def simulate(scenario: ScenarioLike, seed: int = 1, noise: bool = True, samples:
     return _meridian._simulate(_scenario(scenario), int(seed), bool(noise), bool(samples))
 
 
-def budget(scenario: ScenarioLike) -> dict:
-    """Error budget (arcsec): ``first_order`` (e1..e5), ``noise_terms`` (exact 1 sigma per [gyro.noise]
-    component, the report's N T/16 beside it), ``terms``, ``total_rss_arcsec`` and ``dominant``."""
-    return _meridian._budget(_scenario(scenario))
+def budget(scenario: ScenarioLike, estimator: Optional[str] = None) -> dict:
+    """Error budget (arcsec), as ``meridian budget``: ``first_order`` (e1..e5), ``noise_terms`` (exact
+    1 sigma per [gyro.noise] component, the report's N T/16 beside it), ``terms``, ``total_rss_arcsec``
+    and ``dominant``. ``estimator``: "report" (the four positions only), "ols" or "gls"; None: the
+    schedule's default (the report's for its four positions, else OLS)."""
+    return _meridian._budget(_scenario(scenario), estimator or "")
 
 
 def montecarlo(scenario: ScenarioLike, trials: int, seed: int, threads: int = 1, method: str = "samples",
-               confidence: float = 0.95) -> dict:
-    """Monte Carlo of the azimuth error (``method`` "samples" or "dwell-means"): mean and sigma with
-    confidence intervals (arcsec) beside the exact sigma. Bit-identical for any ``threads``."""
-    return _meridian._montecarlo(_scenario(scenario), int(trials), int(seed), int(threads), method, float(confidence))
+               confidence: float = 0.95, estimator: Optional[str] = None) -> dict:
+    """Monte Carlo of the azimuth error (``method`` "samples" or "dwell-means"), as ``meridian
+    montecarlo``: mean and sigma with confidence intervals (arcsec) beside the exact sigma.
+    Bit-identical for any ``threads``. ``estimator`` as for :func:`budget`."""
+    return _meridian._montecarlo(_scenario(scenario), int(trials), int(seed), int(threads), method, float(confidence),
+                                 estimator or "")
 
 
 def design(scenario: ScenarioLike, target_arcsec: float, estimator: str = "ols",
-           families: Optional[Sequence[str]] = None, min_total_s: float = 40.0, max_total_s: float = 4 * 3600.0) -> dict:
-    """Schedule design: sigma (arcsec) against total time for the 2-, 4-, 8-position and carousel
-    families (``curves``: arrays ``total_s``, ``sigma_arcsec``, ``crb_sigma_arcsec``), the shortest
-    schedule meeting ``target_arcsec`` (``best``) or the ``reason`` none does."""
+           families: Optional[Sequence[str]] = None, min_total_s: float = 40.0, max_total_s: float = 4 * 3600.0,
+           total_s: Optional[float] = None, carousel_period_s: float = 60.0) -> dict:
+    """Schedule design, as ``meridian design``: sigma (arcsec) against total time for the 2-, 4-,
+    8-position and carousel families (``curves``: arrays ``total_s``, ``sigma_arcsec``,
+    ``crb_sigma_arcsec``), the shortest schedule meeting ``target_arcsec`` (``best``) or the
+    ``reason`` none does. ``total_s`` fixes the length (every family at it, the lowest sigma wins);
+    ``carousel_period_s`` is the carousel's nominal revolution time."""
     return _meridian._design(_scenario(scenario), float(target_arcsec), estimator, list(families or []),
-                             float(min_total_s), float(max_total_s))
+                             float(min_total_s), float(max_total_s), None if total_s is None else float(total_s),
+                             float(carousel_period_s))
+
+
+# The per-axis and list fields of the IMU request: one value (all three written axes) or a sequence.
+_IMU_LIST_FIELDS = frozenset((
+    "arw_dpsh", "bias_instability_dph", "bias_instability_tau_s", "rrw_dph_per_sqrt_h", "gm_sigma_dph", "gm_tau_s",
+    "angle_quantum_arcsec", "bias_dph", "scale_factor_error_ppm", "misalignment_arcsec", "vrw_m_s_sqrt_h",
+    "accel_bias_instability_ug", "accel_bias_instability_tau_s", "accel_random_walk_ug_per_sqrt_h",
+    "velocity_quantum_m_s", "accel_bias_ug", "accel_scale_factor_error_ppm", "accel_misalignment_arcsec",
+    "sway_amplitude_deg", "sway_period_s", "vibration_band_hz", "bump_at_s", "bump_tilt_deg", "lever_arm_m"))
+
+
+def simulate_imu(output: Union[str, os.PathLike], *, latitude_deg: float, longitude_deg: float = 0.0,
+                 height_m: float = 0.0, heading_deg: float = 0.0, pitch_deg: float = 0.0, roll_deg: float = 0.0,
+                 axes: str = "RFU", duration_s: float = 1800.0, sample_rate_hz: float = 100.0, seed: int = 1,
+                 imu_grade: Optional[str] = None, noise_file: Optional[Union[str, os.PathLike]] = None,
+                 no_noise: bool = False, truth: Optional[Union[str, os.PathLike]] = None, **fields: Any) -> None:
+    """Writes a strapdown IMU record (``time_s``, ``dtheta_[xyz]_rad``, ``dv_[xyz]_m_s``) for
+    :func:`solve_file` with ``strapdown=True``, as ``meridian simulate-imu`` (docs/alignment.md).
+
+    The sensor errors: ``imu_grade`` ("navigation", "tactical", "industrial", "consumer"),
+    ``noise_file`` (TOML) and any field of the library's request given as a keyword of the same name
+    (``arw_dpsh``, ``vrw_m_s_sqrt_h``, ``bias_instability_dph``, ``gm_sigma_dph`` with ``gm_tau_s``,
+    ``bias_dph``, ``accel_bias_ug``, ...; per-axis fields take one value for all axes or x, y, z);
+    ``no_noise=True`` states a record without random noise. Base motion (which also writes the true
+    attitude to ``truth``, default OUTPUT.truth.csv): ``sway_amplitude_deg`` with ``sway_period_s``
+    (roll, pitch, yaw), ``vibration_rate_psd_rad2_s2_hz``, ``vibration_accel_psd_g2_hz``,
+    ``vibration_band_hz``, ``bump_at_s`` with ``bump_tilt_deg`` and ``bump_relax_s``,
+    ``lever_arm_m``, ``seismic``, ``seismic_db_above_nlnm``. The same seed gives the same file as
+    the CLI with the same settings."""
+    q = _meridian.SimulateImuRequest()
+    q.output = os.fspath(output)
+    q.latitude_deg = float(latitude_deg)
+    q.longitude_deg = float(longitude_deg)
+    q.height_m = float(height_m)
+    q.heading_deg = float(heading_deg)
+    q.pitch_deg = float(pitch_deg)
+    q.roll_deg = float(roll_deg)
+    q.axes = axes
+    q.duration_s = float(duration_s)
+    q.sample_rate_hz = float(sample_rate_hz)
+    q.seed = int(seed)
+    q.imu_grade = imu_grade or ""
+    q.noise_file = "" if noise_file is None else os.fspath(noise_file)
+    q.no_noise = bool(no_noise)
+    q.truth = "" if truth is None else os.fspath(truth)
+    for name, value in fields.items():
+        if name.startswith("_") or not hasattr(q, name) or name == "progress":
+            raise TypeError(f"simulate_imu() got an unexpected keyword argument '{name}'")
+        if name in _IMU_LIST_FIELDS:
+            value = [float(x) for x in np.atleast_1d(np.asarray(value, dtype=np.float64))]
+        setattr(q, name, value)
+    _meridian._simulate_imu(q)
 
 
 def _opt_scenario(s: Optional[ScenarioLike]):

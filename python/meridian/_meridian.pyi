@@ -72,10 +72,11 @@ class _StreamingDeviation:
 def _analyse(data: npt.ArrayLike, rate_hz: float, input: str, estimators: Sequence[str], taus: str,
              confidence: float, gm_terms: int) -> dict[str, Any]: ...
 def _simulate(scenario: Scenario, seed: int, noise: bool, samples: bool) -> dict[str, Any]: ...
-def _budget(scenario: Scenario) -> dict[str, Any]: ...
-def _montecarlo(scenario: Scenario, trials: int, seed: int, threads: int, method: str, confidence: float) -> dict[str, Any]: ...
+def _budget(scenario: Scenario, estimator: str = ...) -> dict[str, Any]: ...
+def _montecarlo(scenario: Scenario, trials: int, seed: int, threads: int, method: str, confidence: float,
+                estimator: str = ...) -> dict[str, Any]: ...
 def _design(scenario: Scenario, target_arcsec: float, estimator: str, families: Sequence[str], min_total_s: float,
-            max_total_s: float) -> dict[str, Any]: ...
+            max_total_s: float, total_s: Optional[float] = ..., carousel_period_s: float = ...) -> dict[str, Any]: ...
 class LogSettings:
     time_column: Optional[str]
     time_unit: Optional[str]
@@ -132,6 +133,55 @@ class _OnlineSolver:
     def push(self, t_s: Any, gyro: Any, accel: Any = ..., position: Any = ..., table_angle_deg: Any = ...) -> None: ...
     def estimate(self) -> dict[str, Any]: ...
     def finish(self) -> dict[str, Any]: ...
+class SimulateImuRequest:
+    output: str
+    truth: str
+    latitude_deg: Optional[float]
+    longitude_deg: float
+    height_m: float
+    heading_deg: float
+    pitch_deg: float
+    roll_deg: float
+    pitch_rate_arcsec_per_h: float
+    roll_rate_arcsec_per_h: float
+    axes: str
+    duration_s: float
+    sample_rate_hz: float
+    seed: int
+    noise_file: str
+    imu_grade: str
+    no_noise: bool
+    arw_dpsh: list[float]
+    bias_instability_dph: list[float]
+    bias_instability_tau_s: list[float]
+    rrw_dph_per_sqrt_h: list[float]
+    gm_sigma_dph: list[float]
+    gm_tau_s: list[float]
+    angle_quantum_arcsec: list[float]
+    bias_dph: list[float]
+    scale_factor_error_ppm: list[float]
+    misalignment_arcsec: list[float]
+    vrw_m_s_sqrt_h: list[float]
+    accel_bias_instability_ug: list[float]
+    accel_bias_instability_tau_s: list[float]
+    accel_random_walk_ug_per_sqrt_h: list[float]
+    velocity_quantum_m_s: list[float]
+    accel_bias_ug: list[float]
+    accel_scale_factor_error_ppm: list[float]
+    accel_misalignment_arcsec: list[float]
+    sway_amplitude_deg: list[float]
+    sway_period_s: list[float]
+    vibration_rate_psd_rad2_s2_hz: float
+    vibration_accel_psd_g2_hz: float
+    vibration_band_hz: list[float]
+    bump_at_s: list[float]
+    bump_tilt_deg: list[float]
+    bump_relax_s: float
+    lever_arm_m: list[float]
+    seismic: bool
+    seismic_db_above_nlnm: float
+    def __init__(self) -> None: ...
+def _simulate_imu(request: SimulateImuRequest) -> None: ...
 def _simulate_imu_log(path: str, latitude_deg: float, heading_deg: float, pitch_deg: float, roll_deg: float,
                       duration_s: float, sample_rate_hz: float, arw_dpsh: float, axes: str, seed: int) -> None: ...
 def _eop(file: str, at: str, bulletin: str) -> dict[str, Any]: ...

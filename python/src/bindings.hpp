@@ -52,6 +52,7 @@ void bind_allan(py::module_& m);
 void bind_online(py::module_& m);
 void bind_gyrocompass(py::module_& m);
 void bind_solve(py::module_& m);
+void bind_simulate_imu(py::module_& m);
 void bind_geodesy(py::module_& m);
 
 }  // namespace meridian::python

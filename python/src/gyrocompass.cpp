@@ -1,19 +1,13 @@
-// Scenario, simulation, budget, Monte Carlo and schedule design bindings. Results are dicts whose
-// keys carry their unit (the CLI's JSON names); sample streams are NumPy arrays (moved, no copy).
+// Scenario, simulation, budget, Monte Carlo and schedule design bindings: one library request each
+// (design/requests.hpp), as the CLI's commands. Results are dicts whose keys carry their unit (the
+// CLI's JSON names); sample streams are NumPy arrays (moved, no copy).
 #include <cmath>
 
 #include "bindings.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
-#include "meridian/design/budget.hpp"
-#include "meridian/design/design.hpp"
-#include "meridian/design/error_budget.hpp"
-#include "meridian/design/gyrocompass.hpp"
-#include "meridian/design/montecarlo.hpp"
-#include "meridian/design/noise_budget.hpp"
+#include "meridian/design/requests.hpp"
 #include "meridian/model/scenario.hpp"
-#include "meridian/sim/simulate.hpp"
-#include "meridian/sim/stochastic_noise.hpp"
 
 namespace meridian::python {
 
@@ -34,22 +28,36 @@ py::dict first_order_dict(const FirstOrderBudget& b) {
   return d;
 }
 
-py::dict simulate(const Scenario& sc, std::uint64_t seed, bool noise, bool samples) {
-  SimulationOptions opt;
-  opt.keep_samples = samples;
-  std::unique_ptr<GyroNoise> source;
-  const bool noisy = noise && !sc.noise.empty();
-  if (noisy) {
-    source = make_gyro_noise(sc.noise, seed);
-    opt.noise = source.get();
+py::dict samples_dict(SampleStream& samples) {
+  py::dict s;
+  s["t_s"] = to_numpy(std::move(samples.t_s));
+  s["position"] = to_numpy(std::move(samples.position));
+  s["rate_rad_s"] = to_numpy(std::move(samples.rate_rad_s));
+  s["truth_rate_rad_s"] = to_numpy(std::move(samples.truth_rate_rad_s));
+  s["input_rate_rad_s"] = to_numpy(std::move(samples.input_rate_rad_s));
+  if (!samples.tilt_north_rad.empty()) {  // [platform.disturbance]: the true tilt at t_s
+    s["tilt_north_rad"] = to_numpy(std::move(samples.tilt_north_rad));
+    s["tilt_east_rad"] = to_numpy(std::move(samples.tilt_east_rad));
   }
-  GyrocompassRun run;
+  return s;
+}
+
+// `meridian simulate` (SimulationRequest -> run_simulation); the samples kept in memory instead of
+// a log file.
+py::dict simulate(const Scenario& sc, std::uint64_t seed, bool noise, bool samples) {
+  SimulationRequest q;
+  q.scenario_data = sc;
+  q.seed = seed;
+  q.no_noise = !noise;
+  q.keep_samples = samples;
+  SimulationOutcome out;
   {
     py::gil_scoped_release release;
-    run = run_gyrocompass(sc, opt);
+    out = run_simulation(q);
   }
+  GyrocompassRun& run = out.run;
   py::dict d;
-  d["seed"] = noisy ? py::object(py::int_(seed)) : py::object(py::none());
+  d["seed"] = out.seed ? py::object(py::int_(*out.seed)) : py::object(py::none());
   d["position_rates_rad_s"] = to_numpy(std::move(run.sim.position_rates_rad_s));
   d["position_truth_rates_rad_s"] = to_numpy(std::move(run.sim.position_truth_rates_rad_s));
   d["midpoint_s"] = run.sim.midpoint_s;
@@ -67,35 +75,12 @@ py::dict simulate(const Scenario& sc, std::uint64_t seed, bool noise, bool sampl
   if (run.estimate) b["second_order_residual_arcsec"] = (run.error_exact_rad - run.budget.total_rad) / as;
   d["budget"] = b;
   d["e2_sigma_arcsec"] = run.e2_sigma_rad ? py::object(py::float_(*run.e2_sigma_rad / as)) : py::object(py::none());
-  d["warnings"] = run.warnings;
-  if (samples) {
-    py::dict s;
-    s["t_s"] = to_numpy(std::move(run.sim.samples.t_s));
-    s["position"] = to_numpy(std::move(run.sim.samples.position));
-    s["rate_rad_s"] = to_numpy(std::move(run.sim.samples.rate_rad_s));
-    s["truth_rate_rad_s"] = to_numpy(std::move(run.sim.samples.truth_rate_rad_s));
-    s["input_rate_rad_s"] = to_numpy(std::move(run.sim.samples.input_rate_rad_s));
-    if (!run.sim.samples.tilt_north_rad.empty()) {  // [platform.disturbance]: the true tilt at t_s
-      s["tilt_north_rad"] = to_numpy(std::move(run.sim.samples.tilt_north_rad));
-      s["tilt_east_rad"] = to_numpy(std::move(run.sim.samples.tilt_east_rad));
-    }
-    d["samples"] = s;
-  }
+  d["warnings"] = out.warnings;
+  if (samples) d["samples"] = samples_dict(run.sim.samples);
   return d;
 }
 
-py::dict budget(const Scenario& sc) {
-  NoiseBudget nb;
-  FirstOrderBudget fb;
-  ErrorBudget eb;
-  {
-    py::gil_scoped_release release;
-    fb = first_order_budget(sc);
-    eb = error_budget(sc);
-    if (!sc.noise.empty()) nb = noise_budget(sc);
-  }
-  py::dict d;
-  d["first_order"] = first_order_dict(fb);
+py::list noise_terms_list(const NoiseBudget& nb) {
   py::list noise;
   for (const auto& t : nb.terms) {
     py::dict x;
@@ -111,8 +96,24 @@ py::dict budget(const Scenario& sc) {
                                                : py::object(py::none());
     noise.append(x);
   }
-  d["noise_terms"] = noise;
-  d["random_total_sigma_arcsec"] = nb.random_total_sigma_rad / as;
+  return noise;
+}
+
+// `meridian budget` (BudgetRequest -> run_budget).
+py::dict budget(const Scenario& sc, const std::string& estimator) {
+  BudgetRequest q;
+  q.scenario_data = sc;
+  q.estimator = estimator;
+  BudgetOutcome out;
+  {
+    py::gil_scoped_release release;
+    out = run_budget(q);
+  }
+  const ErrorBudget& eb = out.error;
+  py::dict d;
+  d["first_order"] = first_order_dict(out.first_order);
+  d["noise_terms"] = noise_terms_list(out.noise);
+  d["random_total_sigma_arcsec"] = out.noise.random_total_sigma_rad / as;
   py::list terms;
   for (const auto& t : eb.terms) {
     py::dict x;
@@ -130,20 +131,23 @@ py::dict budget(const Scenario& sc) {
   return d;
 }
 
+// `meridian montecarlo` (MonteCarloRequest -> run_montecarlo).
 py::dict montecarlo(const Scenario& sc, std::uint64_t trials, std::uint64_t seed, unsigned threads,
-                    const std::string& method, double confidence) {
-  MonteCarloOptions o;
-  o.trials = trials;
-  o.seed = seed;
-  o.threads = threads;
-  o.method = parse_mc_method(method);
-  o.confidence = confidence;
-  if (!(confidence > 0 && confidence < 1)) throw Error("confidence must be in (0, 1)");
-  MonteCarloResult r;
+                    const std::string& method, double confidence, const std::string& estimator) {
+  MonteCarloRequest q;
+  q.scenario_data = sc;
+  q.trials = trials;
+  q.seed = seed;
+  q.threads = threads;
+  q.method = method;
+  q.confidence = confidence;
+  q.estimator = estimator;
+  MonteCarloOutcome out;
   {
     py::gil_scoped_release release;
-    r = run_montecarlo(sc, o);
+    out = run_montecarlo(q);
   }
+  const MonteCarloResult& r = out.result;
   py::dict d;
   d["trials"] = r.trials;
   d["seed"] = r.seed;
@@ -173,29 +177,7 @@ py::dict point_dict(const DesignPoint& p) {
   return d;
 }
 
-py::dict design(const Scenario& sc, double target_arcsec, const std::string& estimator,
-                const std::vector<std::string>& families, double min_total_s, double max_total_s) {
-  DesignOptions o;
-  if (estimator == "ols")
-    o.estimator = DesignEstimator::ols;
-  else if (estimator == "gls")
-    o.estimator = DesignEstimator::gls;
-  else
-    throw Error("estimator: expected 'ols' or 'gls', got '" + estimator + "'");
-  if (!families.empty()) {
-    o.families.clear();
-    for (const auto& f : families) o.families.push_back(parse_schedule_family(f));
-  }
-  o.min_total_s = min_total_s;
-  o.max_total_s = max_total_s;
-  if (!(target_arcsec > 0)) throw Error("target_arcsec must be > 0");
-  DesignResult r;
-  {
-    py::gil_scoped_release release;
-    r = design_schedule(sc, target_arcsec * as, o);
-  }
-  py::dict d;
-  d["target_arcsec"] = r.target_rad / as;
+py::dict curves_dict(const DesignResult& r) {
   py::dict curves;
   for (const auto& c : r.curves) {
     if (c.empty()) continue;
@@ -211,7 +193,31 @@ py::dict design(const Scenario& sc, double target_arcsec, const std::string& est
     x["crb_sigma_arcsec"] = to_numpy(std::move(crb));
     curves[py::str(to_string(c.front().family))] = x;
   }
-  d["curves"] = curves;
+  return curves;
+}
+
+// `meridian design` without optimize (DesignRequest -> run_design).
+py::dict design(const Scenario& sc, double target_arcsec, const std::string& estimator,
+                const std::vector<std::string>& families, double min_total_s, double max_total_s,
+                std::optional<double> total_s, double carousel_period_s) {
+  DesignRequest q;
+  q.scenario_data = sc;
+  q.target_arcsec = target_arcsec;
+  q.estimator = estimator;
+  q.families = families;
+  q.min_total_s = min_total_s;
+  q.max_total_s = max_total_s;
+  q.total_s = total_s;
+  q.carousel_period_s = carousel_period_s;
+  DesignOutcome out;
+  {
+    py::gil_scoped_release release;
+    out = run_design(q);
+  }
+  const DesignResult& r = out.result;
+  py::dict d;
+  d["target_arcsec"] = r.target_rad / as;
+  d["curves"] = curves_dict(r);
   d["best"] = r.best ? py::object(point_dict(*r.best)) : py::object(py::none());
   d["best_rejected"] = r.best_rejected ? py::object(point_dict(*r.best_rejected)) : py::object(py::none());
   d["reason"] = r.reason;
@@ -249,11 +255,12 @@ void bind_gyrocompass(py::module_& m) {
            [](const Scenario& s) { return "<meridian.Scenario " + (s.name.empty() ? s.source : s.name) + ">"; });
   m.def("default_scenario_toml", [] { return std::string(default_scenario_toml()); });
   m.def("_simulate", &simulate, py::arg("scenario"), py::arg("seed"), py::arg("noise"), py::arg("samples"));
-  m.def("_budget", &budget, py::arg("scenario"));
+  m.def("_budget", &budget, py::arg("scenario"), py::arg("estimator") = "");
   m.def("_montecarlo", &montecarlo, py::arg("scenario"), py::arg("trials"), py::arg("seed"), py::arg("threads"),
-        py::arg("method"), py::arg("confidence"));
+        py::arg("method"), py::arg("confidence"), py::arg("estimator") = "");
   m.def("_design", &design, py::arg("scenario"), py::arg("target_arcsec"), py::arg("estimator"), py::arg("families"),
-        py::arg("min_total_s"), py::arg("max_total_s"));
+        py::arg("min_total_s"), py::arg("max_total_s"), py::arg("total_s") = py::none(),
+        py::arg("carousel_period_s") = 60.0);
 }
 
 }  // namespace meridian::python

@@ -32,6 +32,7 @@ PYBIND11_MODULE(_meridian, m) {
   meridian::python::bind_allan(m);
   meridian::python::bind_gyrocompass(m);
   meridian::python::bind_solve(m);
+  meridian::python::bind_simulate_imu(m);
   meridian::python::bind_online(m);
   meridian::python::bind_geodesy(m);
 }

@@ -10,12 +10,10 @@
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
 #include "meridian/io/log.hpp"
-#include "meridian/model/earth.hpp"
 #include "meridian/model/scenario.hpp"
 #include "meridian/model/schedule.hpp"
 #include "meridian/solve/solve.hpp"
 #include "meridian/solve/solve_request.hpp"
-#include "meridian/sim/imu_sim.hpp"
 #include "meridian/solve/strapdown.hpp"
 #include "meridian/io/column_source.hpp"
 #include "meridian/solve/solve_request.hpp"
@@ -273,26 +271,6 @@ void bind_solve(py::module_& m) {
             std::move(q));
       },
       py::arg("t_s"), py::arg("gyro_rad_s"), py::arg("accel_m_s2"), py::arg("request"));
-  m.def(
-      "_simulate_imu_log",
-      [](const std::string& path, double lat_deg, double heading_deg, double pitch_deg, double roll_deg,
-         double duration_s, double rate_hz, double arw_dpsh, const std::string& axes, unsigned long long seed) {
-        ImuSimConfig c;
-        c.latitude_rad = lat_deg * u::deg;
-        c.gravity_m_s2 = normal_gravity(c.latitude_rad, 0.0);
-        c.heading_rad = heading_deg * u::deg;
-        c.pitch_rad = pitch_deg * u::deg;
-        c.roll_rad = roll_deg * u::deg;
-        c.duration_s = duration_s;
-        c.sample_rate_hz = rate_hz;
-        c.arw_rad_sqrt_s = arw_dpsh * u::deg_per_sqrt_h;
-        c.axes = axes;
-        c.seed = seed;
-        py::gil_scoped_release release;
-        simulate_imu_log(c, path);
-      },
-      py::arg("path"), py::arg("latitude_deg"), py::arg("heading_deg"), py::arg("pitch_deg"), py::arg("roll_deg"),
-      py::arg("duration_s"), py::arg("sample_rate_hz"), py::arg("arw_dpsh"), py::arg("axes"), py::arg("seed"));
 }
 
 }  // namespace meridian::python

@@ -35,6 +35,7 @@ SimulationOutcome run_simulation(const SimulationRequest& r) {
     out.warnings.push_back(fmt::format("{}: predicted (P) polar motion used at {}", sc.earth_orientation.eop_file,
                                        sc.earth_orientation.epoch_utc));
   SimulationOptions opt;
+  opt.keep_samples = r.keep_samples;
   std::unique_ptr<GyroNoise> noise;
   if (!sc.noise.empty() && !r.no_noise) {
     noise = make_gyro_noise(sc.noise, r.seed);
@@ -71,6 +72,8 @@ BudgetOutcome run_budget(const BudgetRequest& r) {
 }
 
 MonteCarloOutcome run_montecarlo(const MonteCarloRequest& r) {
+  if (!(r.confidence > 0 && r.confidence < 1))
+    throw Error::about("confidence", fmt::format("confidence {:g}: expected a level in (0, 1)", r.confidence));
   MonteCarloOutcome out;
   out.scenario = scenario_of(r.scenario_data, r.scenario);
   MonteCarloOptions opt;
@@ -78,6 +81,7 @@ MonteCarloOutcome run_montecarlo(const MonteCarloRequest& r) {
   opt.seed = r.seed;
   opt.threads = r.threads;
   opt.estimator = estimator_of(r.estimator);
+  opt.confidence = r.confidence;
   opt.progress = r.progress;
   opt.method = parse_mc_method(r.method);
   out.result = run_montecarlo(out.scenario, opt);
@@ -97,6 +101,7 @@ DesignOutcome run_design(const DesignRequest& r) {
   const Scenario& sc = out.scenario;
   DesignOptions& opt = out.options;
   opt.estimator = r.estimator == "gls" ? DesignEstimator::gls : DesignEstimator::ols;
+  opt.min_total_s = r.min_total_s;
   opt.max_total_s = r.max_total_s;
   opt.carousel_period_s = r.carousel_period_s;
   opt.total_s = r.total_s;

@@ -2,6 +2,7 @@
 (`meridian ... --json`), plus NumPy in/out, errors as ValueError, and the GIL released."""
 import json
 import math
+import os
 import subprocess
 import threading
 import time
@@ -126,6 +127,77 @@ def test_design_matches_cli(cli):
         assert r["best"]["sigma_arcsec"] == pytest.approx(j["best"]["sigma_arcsec"], rel=1e-12)
     for fam, c in r["curves"].items():
         assert c["total_s"].shape == c["sigma_arcsec"].shape
+
+
+def test_request_fields_match_cli(cli):
+    # The keywords that reach a request field the CLI also sets: the same request, the same numbers.
+    path = EXAMPLES / "rhoades-production-45.toml"
+    j = run_json(cli, "budget", path, "--estimator", "gls")
+    b = meridian.budget(path, estimator="gls")
+    assert b["random_total_sigma_arcsec"] == pytest.approx(j["random_total_sigma_arcsec"], rel=1e-12)
+    assert b["total_rss_arcsec"] == pytest.approx(j["total_rss_arcsec"], rel=1e-12)
+    j = run_json(cli, "montecarlo", path, "--trials", 500, "--seed", 2, "--method", "dwell-means", "--estimator", "ols")
+    r = meridian.montecarlo(path, trials=500, seed=2, method="dwell-means", estimator="ols")
+    for k in ["error_mean_arcsec", "error_sigma_arcsec", "random_total_sigma_arcsec", "noise_free_error_arcsec"]:
+        assert r[k] == pytest.approx(j[k], rel=1e-12), k
+    j = run_json(cli, "design", path, "--target-arcsec", 30, "--total-s", 1800, "--carousel-period-s", 30)
+    d = meridian.design(path, 30.0, total_s=1800.0, carousel_period_s=30.0)
+    assert d["best"] is not None and j["best"] is not None
+    assert d["best"]["family"] == j["best"]["family"]
+    assert d["best"]["total_s"] == pytest.approx(j["best"]["total_s"], rel=1e-12)
+    assert d["best"]["sigma_arcsec"] == pytest.approx(j["best"]["sigma_arcsec"], rel=1e-12)
+
+
+def test_montecarlo_confidence_sets_the_interval():
+    # The same trials at two levels: the mean's normal-theory half-width scales with the quantile
+    # z(1 - alpha/2): z(0.995) / z(0.75) = 2.5758293 / 0.6744898 (standard normal tables).
+    path = EXAMPLES / "rhoades-production-45.toml"
+    a = meridian.montecarlo(path, trials=300, seed=9, method="dwell-means", confidence=0.99)
+    b = meridian.montecarlo(path, trials=300, seed=9, method="dwell-means", confidence=0.5)
+    assert a["error_mean_arcsec"] == b["error_mean_arcsec"] and (a["confidence"], b["confidence"]) == (0.99, 0.5)
+    half = [(r["error_mean_ci_arcsec"][1] - r["error_mean_ci_arcsec"][0]) / 2 for r in (a, b)]
+    assert half[0] / half[1] == pytest.approx(2.5758293 / 0.6744898, rel=1e-6)
+    with pytest.raises(meridian.MeridianError) as e:
+        meridian.montecarlo(path, trials=10, seed=1, confidence=1.0)
+    assert e.value.field == "confidence"
+
+
+def test_simulate_warns_as_the_cli(cli):
+    # A predicted IERS polar motion: the scenario's warning, as `meridian simulate` prints it.
+    path = DATA / "scenario_eop_predicted.toml"
+    p = subprocess.run([cli, "simulate", str(path)], capture_output=True, text=True, check=True)
+    r = meridian.simulate(path, samples=False)
+    assert any("predicted (P) polar motion" in w for w in r["warnings"])
+    assert all(w in p.stderr for w in r["warnings"])
+
+
+def test_simulate_imu_writes_the_cli_record(cli, tmp_path, monkeypatch):
+    # The same request from keywords and from flags: byte-identical record and truth file.
+    args = ["--latitude-deg", "34", "--duration-s", "30", "--sample-rate-hz", "50", "--imu-grade", "tactical",
+            "--bias-dph", "0.1,0.2,0.3", "--sway-amplitude-deg", "0.5", "0.4", "0.1", "--sway-period-s", "5", "6", "7",
+            "--bump-at-s", "12", "--bump-tilt-deg", "0.2", "0.1", "0", "--seed", "11"]
+    (tmp_path / "cli").mkdir()
+    (tmp_path / "py").mkdir()
+    cli = os.path.abspath(cli)
+    subprocess.run([cli, "simulate-imu", "r.csv", *args], check=True, capture_output=True, cwd=tmp_path / "cli")
+    monkeypatch.chdir(tmp_path / "py")
+    meridian.simulate_imu("r.csv", latitude_deg=34, duration_s=30, sample_rate_hz=50, imu_grade="tactical",
+                          bias_dph=[0.1, 0.2, 0.3], sway_amplitude_deg=[0.5, 0.4, 0.1], sway_period_s=[5, 6, 7],
+                          bump_at_s=12, bump_tilt_deg=[0.2, 0.1, 0], seed=11)
+    for name in ["r.csv", "r.csv.truth.csv"]:  # (the record names its truth file as given: the same "r.csv...")
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
+    # the positional form: a static base with white gyro noise, as --arw-dpsh
+    subprocess.run([cli, "simulate-imu", str(tmp_path / "s.csv"), "--latitude-deg", "45", "--heading-deg", "30",
+                    "--pitch-deg", "1", "--roll-deg", "-2", "--duration-s", "20", "--sample-rate-hz", "50",
+                    "--arw-dpsh", "0.01", "--seed", "7"], check=True, capture_output=True)
+    meridian._meridian._simulate_imu_log(str(tmp_path / "p.csv"), 45.0, 30.0, 1.0, -2.0, 20.0, 50.0, 0.01, "RFU", 7)
+    assert (tmp_path / "p.csv").read_bytes() == (tmp_path / "s.csv").read_bytes()
+    with pytest.raises(meridian.MeridianError) as e:
+        meridian.simulate_imu(tmp_path / "x.csv", latitude_deg=34, no_noise=True, sway_amplitude_deg=[1, 1, 1])
+    assert e.value.field == "sway_amplitude_deg" and "--" not in str(e.value)
+    assert not (tmp_path / "x.csv").exists()
+    with pytest.raises(TypeError, match="sway_deg"):
+        meridian.simulate_imu(tmp_path / "x.csv", latitude_deg=34, no_noise=True, sway_deg=1)
 
 
 # ------------------------------------------------------------------------------------------------

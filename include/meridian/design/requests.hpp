@@ -10,8 +10,8 @@
 /// already parsed (e.g. the embedded default scenario), which wins.
 ///
 /// Errors: meridian::Error; a message about a field names the field (Error::about: target_arcsec,
-/// write_scenario, method, trials, threads, estimator, ...) so that a front end can name its own
-/// spelling of it; the scenario's own errors name its file, line and key.
+/// write_scenario, method, trials, threads, confidence, estimator, ...) so that a front end can
+/// name its own spelling of it; the scenario's own errors name its file, line and key.
 
 #include <cstdint>
 #include <functional>
@@ -41,6 +41,7 @@ struct SimulationRequest {
   std::uint64_t seed = 1;                 ///< of the noise realisation (same seed, same samples)
   bool no_noise = false;                  ///< ignore [gyro.noise]
   std::string log;                        ///< also stream the samples to this CSV (atomically); "" = none
+  bool keep_samples = false;              ///< keep every sample in the outcome (run.sim.samples), as well
   SampleProgress progress;                ///< with a log: called as samples are simulated
 };
 
@@ -84,6 +85,7 @@ struct MonteCarloRequest {
   unsigned threads = 1;
   std::string method = "samples";                              ///< samples or dwell-means
   std::string estimator;                                       ///< report, ols, gls; "" = the schedule's default
+  double confidence = 0.95;                                    ///< of both intervals, in (0, 1)
   std::function<void(std::uint64_t, std::uint64_t)> progress;  ///< (trials done, total)
 };
 
@@ -102,6 +104,7 @@ struct DesignRequest {
   double target_arcsec = 0;           ///< azimuth 1 sigma to reach, > 0
   std::string estimator = "ols";      ///< ols or gls
   std::vector<std::string> families;  ///< two-position, four-position, eight-position, carousel; {} = all
+  double min_total_s = 40.0;          ///< shortest sequence considered
   double max_total_s = 4 * 3600.0;    ///< longest sequence considered
   std::optional<double> total_s;      ///< fix the total time
   double carousel_period_s = 60.0;    ///< nominal carousel revolution time
