@@ -245,9 +245,10 @@ py::dict fit_dict(const allan::GyroNoiseFit& f) {
   return d;
 }
 
-/// The whole analysis of `meridian allan` on an array: SI data (rate rad/s or angle rad).
-py::dict analyse(const DoubleArray& data, double rate_hz, const std::string& input,
-                 const std::vector<std::string>& estimators, const std::string& taus, double confidence, int gm_terms) {
+/// The arguments of analyse, checked as `meridian allan` checks its flags; the estimators parsed.
+std::vector<Estimator> checked_analysis_arguments(const DoubleArray& data, double rate_hz, const std::string& input,
+                                                  const std::vector<std::string>& estimators, double confidence,
+                                                  int gm_terms) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw Error("rate_hz must be positive and finite");
   if (input != "rate" && input != "angle") throw Error("input: expected 'rate' or 'angle', got '" + input + "'");
   if (!(confidence > 0 && confidence < 1)) throw Error("confidence must be in (0, 1)");
@@ -256,6 +257,63 @@ py::dict analyse(const DoubleArray& data, double rate_hz, const std::string& inp
   std::vector<Estimator> est;
   for (const auto& s : estimators) est.push_back(allan::parse_estimator(s));
   if (est.empty()) throw Error("estimators: give at least one");
+  return est;
+}
+
+/// Per estimator: deviations with their bounds, EDF, term counts, tau and factors (NaN where none).
+py::dict curves_dict(const allan::AllanAnalysis& a) {
+  py::dict curves;
+  for (const auto& c : a.curves) {
+    py::dict d;
+    d["deviation"] = to_numpy(opt_array(c.deviation));
+    d["lo"] = to_numpy(opt_array(c.lo));
+    d["hi"] = to_numpy(opt_array(c.hi));
+    d["edf"] = to_numpy(opt_array(c.edf));
+    std::vector<long long> nt(c.n_terms.begin(), c.n_terms.end());
+    d["n_terms"] = to_numpy(std::move(nt));
+    d["tau_s"] = to_numpy(std::vector<double>(c.tau_s));
+    std::vector<long long> f(c.factor.begin(), c.factor.end());
+    d["factor"] = to_numpy(std::move(f));
+    d["angle"] = allan::is_angle_statistic(c.estimator);
+    curves[py::str(std::string(allan::estimator_name(c.estimator)))] = d;
+  }
+  return curves;
+}
+
+/// The analysis as a dict: the averaging times, the noise type at each, the curves and the fit.
+py::dict analysis_dict(const allan::AllanAnalysis& a, const std::optional<allan::GyroNoiseFit>& fit) {
+  py::dict out;
+  out["tau0_s"] = a.tau0_s;
+  out["n_phase"] = a.n_phase;
+  out["confidence"] = a.confidence;
+  std::vector<long long> m(a.m.begin(), a.m.end());
+  out["m"] = to_numpy(std::move(m));
+  out["tau_s"] = to_numpy(std::vector<double>(a.tau_s));
+  std::vector<long long> alpha;
+  py::list names, methods;
+  for (const auto& n : a.noise) {
+    alpha.push_back(n.alpha);
+    names.append(allan::noise_name(n.alpha));
+    methods.append(std::string(allan::noise_id_method_name(n.method)));
+  }
+  out["noise_alpha"] = to_numpy(std::move(alpha));
+  out["noise_type"] = names;
+  out["noise_id_method"] = methods;
+  out["curves"] = curves_dict(a);
+  if (fit) {
+    out["gyro"] = fit_dict(*fit);
+    out["noise_block_toml"] = allan::noise_block_toml(*fit, "Gyro noise identified by meridian.allan (Python)");
+  } else {
+    out["gyro"] = py::none();
+    out["noise_block_toml"] = py::none();
+  }
+  return out;
+}
+
+/// The whole analysis of `meridian allan` on an array: SI data (rate rad/s or angle rad).
+py::dict analyse(const DoubleArray& data, double rate_hz, const std::string& input,
+                 const std::vector<std::string>& estimators, const std::string& taus, double confidence, int gm_terms) {
+  const std::vector<Estimator> est = checked_analysis_arguments(data, rate_hz, input, estimators, confidence, gm_terms);
   const allan::TauSet set = allan::parse_tau_set(taus);
   std::vector<double> v = to_vector(data);
   for (std::size_t i = 0; i < v.size(); ++i)
@@ -276,52 +334,11 @@ py::dict analyse(const DoubleArray& data, double rate_hz, const std::string& inp
     fo.confidence = confidence;
     fit = allan::fit_gyro_noise(x, a, fo);
   }
-  py::dict out;
-  out["tau0_s"] = a.tau0_s;
-  out["n_phase"] = a.n_phase;
-  out["confidence"] = a.confidence;
-  std::vector<long long> m(a.m.begin(), a.m.end());
-  out["m"] = to_numpy(std::move(m));
-  out["tau_s"] = to_numpy(std::vector<double>(a.tau_s));
-  std::vector<long long> alpha;
-  py::list names, methods;
-  for (const auto& n : a.noise) {
-    alpha.push_back(n.alpha);
-    names.append(allan::noise_name(n.alpha));
-    methods.append(std::string(allan::noise_id_method_name(n.method)));
-  }
-  out["noise_alpha"] = to_numpy(std::move(alpha));
-  out["noise_type"] = names;
-  out["noise_id_method"] = methods;
-  py::dict curves;
-  for (const auto& c : a.curves) {
-    py::dict d;
-    d["deviation"] = to_numpy(opt_array(c.deviation));
-    d["lo"] = to_numpy(opt_array(c.lo));
-    d["hi"] = to_numpy(opt_array(c.hi));
-    d["edf"] = to_numpy(opt_array(c.edf));
-    std::vector<long long> nt(c.n_terms.begin(), c.n_terms.end());
-    d["n_terms"] = to_numpy(std::move(nt));
-    d["tau_s"] = to_numpy(std::vector<double>(c.tau_s));
-    std::vector<long long> f(c.factor.begin(), c.factor.end());
-    d["factor"] = to_numpy(std::move(f));
-    d["angle"] = allan::is_angle_statistic(c.estimator);
-    curves[py::str(std::string(allan::estimator_name(c.estimator)))] = d;
-  }
-  out["curves"] = curves;
-  if (fit) {
-    out["gyro"] = fit_dict(*fit);
-    out["noise_block_toml"] = allan::noise_block_toml(*fit, "Gyro noise identified by meridian.allan (Python)");
-  } else {
-    out["gyro"] = py::none();
-    out["noise_block_toml"] = py::none();
-  }
-  return out;
+  return analysis_dict(a, fit);
 }
 
-}  // namespace
-
-void bind_allan(py::module_& m) {
+/// The estimators' variances at given factors and their term counts (meridian.allantools' deviations).
+void bind_variances(py::module_& m) {
   m.def("_phase_variances", &phase_variances, py::arg("estimator"), py::arg("phase"), py::arg("tau0_s"), py::arg("m"),
         "Variances of one SP 1065 estimator at factors m on a phase record (GIL released).");
   m.def("_series_variances", &series_variances, py::arg("estimator"), py::arg("data"), py::arg("is_rate"),
@@ -352,6 +369,11 @@ void bind_allan(py::module_& m) {
   m.def("_term_count", [](const std::string& e, std::size_t n, std::size_t mm) {
     return allan::term_count(allan::parse_estimator(e), n, mm);
   });
+}
+
+/// Equivalent degrees of freedom, chi-square intervals, bias ratios and the estimator table
+/// (allantools' ci / edf functions).
+void bind_confidence(py::module_& m) {
   m.def(
       "_edf",
       [](const std::string& e, int alpha, std::size_t mm, std::size_t n) {
@@ -396,11 +418,6 @@ void bind_allan(py::module_& m) {
     const allan::Interval i = allan::deviation_interval(variance, nu, confidence);
     return py::make_tuple(i.lo, i.hi);
   });
-  m.def("_identify_noise", [](const DoubleArray& phase, double tau0, std::size_t mm) {
-    allan::PhaseRecord x = allan::phase_from_angle(to_vector(phase), tau0);
-    const allan::NoiseId id = allan::identify_noise(x, mm);
-    return py::make_tuple(id.alpha, id.alpha_raw);
-  });
   m.def(
       "_edf_greenhall",
       [](int alpha, int d, std::size_t mm, std::size_t n, bool overlapping, bool modified) {
@@ -408,6 +425,21 @@ void bind_allan(py::module_& m) {
       },
       py::arg("alpha"), py::arg("d"), py::arg("m"), py::arg("n_phase"), py::arg("overlapping"), py::arg("modified"),
       "EDF by Greenhall's algorithm (Greenhall 2004; as Stable32).");
+  m.def("_edf_table5_oadev", &allan::edf_table5_oadev, py::arg("n_phase"), py::arg("m"), py::arg("alpha"),
+        "SP 1065 Table 5 EDF of the overlapping Allan variance (NaN for an alpha it lacks).");
+  m.def("_edf_table7_totdev", &allan::edf_table7_totdev, py::arg("alpha"), py::arg("t_over_tau"),
+        "SP 1065 Table 7 EDF of TOTDEV, b T/tau - c (NaN for an alpha it lacks).");
+  m.def("_edf_table8_mtotdev", &allan::edf_table8_mtotdev, py::arg("alpha"), py::arg("t_over_tau"),
+        "SP 1065 Table 8 EDF of MTOT, b T/tau - c (NaN for an alpha it lacks).");
+}
+
+/// Power-law noise identification (lag-1 autocorrelation, B1/R(n)) and the detrending it uses.
+void bind_noise_identification(py::module_& m) {
+  m.def("_identify_noise", [](const DoubleArray& phase, double tau0, std::size_t mm) {
+    allan::PhaseRecord x = allan::phase_from_angle(to_vector(phase), tau0);
+    const allan::NoiseId id = allan::identify_noise(x, mm);
+    return py::make_tuple(id.alpha, id.alpha_raw);
+  });
   m.def(
       "_lag1_noise_id",
       [](const DoubleArray& data, std::size_t af, bool frequency, int dmin, int dmax) {
@@ -438,6 +470,11 @@ void bind_allan(py::module_& m) {
         return to_numpy(std::move(out));
       },
       py::arg("x"), py::arg("deg"));
+}
+
+/// Sums over records with gaps (NaN) and between two records (allantools' gap-robust and
+/// covariance deviations).
+void bind_gap_sums(py::module_& m) {
   m.def(
       "_gap_oadev_sum",
       [](const DoubleArray& x, std::size_t mm) {
@@ -453,6 +490,10 @@ void bind_allan(py::module_& m) {
         return py::make_tuple(g.sum, g.n);
       },
       py::arg("phase1"), py::arg("phase2"), py::arg("m"), "Allan covariance sum: (sum of products, number).");
+}
+
+/// The running deviations of allantools.realtime.
+void bind_streaming(py::module_& m) {
   py::class_<allan::StreamingDeviation>(m, "_StreamingDeviation")
       .def(py::init([](const std::string& kind, double tau0, const std::vector<std::size_t>& afs) {
              using K = allan::StreamingDeviation::Kind;
@@ -473,6 +514,10 @@ void bind_allan(py::module_& m) {
       .def("outer_sums", [](const allan::StreamingDeviation& s) { return to_numpy(s.outer_sums()); })
       .def("phase", [](const allan::StreamingDeviation& s) { return s.phase(); })
       .def("n_points", [](const allan::StreamingDeviation& s) { return s.phase().size(); });
+}
+
+/// Conversions between a frequency PSD and Allan variances (allantools' noise models).
+void bind_spectral(py::module_& m) {
   m.def(
       "_psd_to_allan_variance",
       [](const DoubleArray& s_y, double df, const DoubleArray& taus, bool modified) {
@@ -510,12 +555,17 @@ void bind_allan(py::module_& m) {
                               to_numpy(std::move(p.h)), to_numpy(std::move(p.alpha)));
       },
       py::arg("tau_s"), py::arg("deviation"), py::arg("d"));
-  m.def("_edf_table5_oadev", &allan::edf_table5_oadev, py::arg("n_phase"), py::arg("m"), py::arg("alpha"),
-        "SP 1065 Table 5 EDF of the overlapping Allan variance (NaN for an alpha it lacks).");
-  m.def("_edf_table7_totdev", &allan::edf_table7_totdev, py::arg("alpha"), py::arg("t_over_tau"),
-        "SP 1065 Table 7 EDF of TOTDEV, b T/tau - c (NaN for an alpha it lacks).");
-  m.def("_edf_table8_mtotdev", &allan::edf_table8_mtotdev, py::arg("alpha"), py::arg("t_over_tau"),
-        "SP 1065 Table 8 EDF of MTOT, b T/tau - c (NaN for an alpha it lacks).");
+}
+
+}  // namespace
+
+void bind_allan(py::module_& m) {
+  bind_variances(m);
+  bind_confidence(m);
+  bind_noise_identification(m);
+  bind_gap_sums(m);
+  bind_streaming(m);
+  bind_spectral(m);
   m.def("_analyse", &analyse, py::arg("data"), py::arg("rate_hz"), py::arg("input"), py::arg("estimators"),
         py::arg("taus"), py::arg("confidence"), py::arg("gm_terms"));
 }
