@@ -268,111 +268,153 @@ json solve_json_value(const SolveContext& ctx, const AzimuthSolution& s, const H
 }
 }  // namespace
 
-std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s, const HeadingHistory* heading) {
-  std::string o;
-  auto line = [&](const std::string& x) { o += x + "\n"; };
-  line(fmt::format("Meridian solve — {} ({})", ctx.log, s.method));
-  if (!s.method_reason.empty()) line("method: " + s.method_reason);
-  line(fmt::format("site: latitude {:.6f}°{};  {}", ctx.latitude_rad / u::deg,
-                   ctx.longitude_rad ? fmt::format(", longitude {:.6f}°", *ctx.longitude_rad / u::deg) : "",
-                   ctx.schedule));
-  line(fmt::format("data: {} samples used of {} rows, t = {:.3f} … {:.3f} s, estimate epoch {:.3f} s", s.samples_used,
-                   s.rows_read, s.t_first_s, s.t_last_s, s.epoch_s));
-  if (is_strapdown(s)) {
-    line(fmt::format(
-        "level: pitch {:+.6f}°, roll {:+.6f}°;  implied latitude {}", *s.pitch_rad / u::deg, *s.roll_rad / u::deg,
-        s.implied_latitude_rad ? fmt::format("{:+.4f}°", *s.implied_latitude_rad / u::deg) : std::string("n/a")));
-    if (s.tilt_rate_b_rad_s)
-      line(fmt::format("tilt rate removed (FRD): {:+.4g} {:+.4g} {:+.4g} ″/h",
-                       s.tilt_rate_b_rad_s->x() / u::arcsec_per_h, s.tilt_rate_b_rad_s->y() / u::arcsec_per_h,
-                       s.tilt_rate_b_rad_s->z() / u::arcsec_per_h));
-  } else {
-    line("");
-    line(" pos  table°     samples   start_s     end_s    mean rate °/h      predicted °/h   residual meru");
-    for (const auto& d : s.dwells)
-      line(fmt::format(" {:>3} {:>8.3f} {:>11} {:>9.2f} {:>9.2f}  {:>+16.10f} {:>+16.10f}  {:>+12.5f}", d.index,
-                       d.table_angle_rad / u::deg, d.n, d.t_first_s, d.t_last_s, d.mean_rate_rad_s / u::deg_per_h,
-                       d.predicted_rate_rad_s / u::deg_per_h, d.residual_rad_s / u::meru));
-    for (std::size_t k = 1; k < s.parameter_names.size(); ++k) {
-      const double v = s.parameters(static_cast<Eigen::Index>(k));
-      const double e =
-          std::sqrt(std::max(0.0, s.covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k))));
-      const std::string& n = s.parameter_names[k];
-      if (n == "bias_rad_s")
-        line(fmt::format("bias        {:+.6f} ± {:.6f} °/h", v / u::deg_per_h, e / u::deg_per_h));
-      else if (n == "drift_rad_s2")
-        line(fmt::format("drift       {:+.6g} ± {:.3g} °/h per h", v / u::deg_per_h * u::hour,
-                         e / u::deg_per_h * u::hour));
-      else
-        line(fmt::format("{:<11} {:+.4f} ± {:.4f} meru/g", n == "k_sra_rad_s_per_m_s2" ? "P_SRA g/H" : "P_IRA g/H",
-                         v / u::meru_per_g, e / u::meru_per_g));
-    }
-    line(fmt::format("sample noise {:.4g} °/h per sample (ARW-equivalent {:.4g} °/√h)",
-                     s.sample_sigma_rad_s / u::deg_per_h,
-                     s.sample_sigma_rad_s * std::sqrt(s.sample_interval_s) / u::deg_per_sqrt_h));
-    if (s.method != "carousel") line(fmt::format("chi-square {:.4g} for {} dof ({})", s.chi2, s.dof, s.chi2_basis));
-  }
-  line("");
-  const double sig = primary_sigma(s);
-  line(fmt::format("azimuth {:.9f}°  = {:+.4f}″   1σ {:.4f}″ ({})", s.azimuth_rad / u::deg,
-                   wrap_pi(s.azimuth_rad) / u::arcsec, sig / u::arcsec, sigma_basis(s)));
-  if (heading && !heading->forward_sigma_rad.empty()) {
-    const auto& h = *heading;
-    if (h.target_sigma_rad > 0)
-      line(h.time_to_target_s
-               ? fmt::format("time to north: the forward 1σ reached {:.4g}″ at t = {:.1f} s from the start",
-                             h.target_sigma_rad / u::arcsec, *h.time_to_target_s)
-               : fmt::format("time to north: the forward 1σ did not reach {:.4g}″ (at the end {:.4g}″)",
-                             h.target_sigma_rad / u::arcsec, h.forward_sigma_rad.back() / u::arcsec));
+namespace {
+
+// The table of `meridian solve` by parts, each appending its lines to `o` (solve_table).
+void add_line(std::string& o, const std::string& x) { o += x + "\n"; }
+
+// The method (and why it was chosen), the site and schedule, and the samples used.
+void add_table_head(std::string& o, const SolveContext& ctx, const AzimuthSolution& s) {
+  add_line(o, fmt::format("Meridian solve — {} ({})", ctx.log, s.method));
+  if (!s.method_reason.empty()) add_line(o, "method: " + s.method_reason);
+  add_line(o, fmt::format("site: latitude {:.6f}°{};  {}", ctx.latitude_rad / u::deg,
+                          ctx.longitude_rad ? fmt::format(", longitude {:.6f}°", *ctx.longitude_rad / u::deg) : "",
+                          ctx.schedule));
+  add_line(o, fmt::format("data: {} samples used of {} rows, t = {:.3f} … {:.3f} s, estimate epoch {:.3f} s",
+                          s.samples_used, s.rows_read, s.t_first_s, s.t_last_s, s.epoch_s));
+}
+
+// Strapdown: the level (pitch, roll), the latitude the record implies and the tilt rate removed.
+void add_strapdown_level(std::string& o, const AzimuthSolution& s) {
+  add_line(
+      o, fmt::format(
+             "level: pitch {:+.6f}°, roll {:+.6f}°;  implied latitude {}", *s.pitch_rad / u::deg, *s.roll_rad / u::deg,
+             s.implied_latitude_rad ? fmt::format("{:+.4f}°", *s.implied_latitude_rad / u::deg) : std::string("n/a")));
+  if (s.tilt_rate_b_rad_s)
+    add_line(o, fmt::format("tilt rate removed (FRD): {:+.4g} {:+.4g} {:+.4g} ″/h",
+                            s.tilt_rate_b_rad_s->x() / u::arcsec_per_h, s.tilt_rate_b_rad_s->y() / u::arcsec_per_h,
+                            s.tilt_rate_b_rad_s->z() / u::arcsec_per_h));
+}
+
+// Single-axis: the fitted parameters after the azimuth (bias, drift, g-sensitivities) with 1 sigma.
+void add_single_axis_parameters(std::string& o, const AzimuthSolution& s) {
+  for (std::size_t k = 1; k < s.parameter_names.size(); ++k) {
+    const double v = s.parameters(static_cast<Eigen::Index>(k));
+    const double e = std::sqrt(std::max(0.0, s.covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k))));
+    const std::string& n = s.parameter_names[k];
+    if (n == "bias_rad_s")
+      add_line(o, fmt::format("bias        {:+.6f} ± {:.6f} °/h", v / u::deg_per_h, e / u::deg_per_h));
+    else if (n == "drift_rad_s2")
+      add_line(o, fmt::format("drift       {:+.6g} ± {:.3g} °/h per h", v / u::deg_per_h * u::hour,
+                              e / u::deg_per_h * u::hour));
     else
-      line(fmt::format("time to north: forward 1σ {:.4g}″ at the end of the record (give a target to time it)",
-                       h.forward_sigma_rad.back() / u::arcsec));
+      add_line(o, fmt::format("{:<11} {:+.4f} ± {:.4f} meru/g", n == "k_sra_rad_s_per_m_s2" ? "P_SRA g/H" : "P_IRA g/H",
+                              v / u::meru_per_g, e / u::meru_per_g));
   }
+}
+
+// Single-axis: one row per dwell (or angle bin), the parameters, the sample noise and the chi-square.
+void add_single_axis_fit(std::string& o, const AzimuthSolution& s) {
+  add_line(o, "");
+  add_line(o, " pos  table°     samples   start_s     end_s    mean rate °/h      predicted °/h   residual meru");
+  for (const auto& d : s.dwells)
+    add_line(o, fmt::format(" {:>3} {:>8.3f} {:>11} {:>9.2f} {:>9.2f}  {:>+16.10f} {:>+16.10f}  {:>+12.5f}", d.index,
+                            d.table_angle_rad / u::deg, d.n, d.t_first_s, d.t_last_s, d.mean_rate_rad_s / u::deg_per_h,
+                            d.predicted_rate_rad_s / u::deg_per_h, d.residual_rad_s / u::meru));
+  add_single_axis_parameters(o, s);
+  add_line(o, fmt::format("sample noise {:.4g} °/h per sample (ARW-equivalent {:.4g} °/√h)",
+                          s.sample_sigma_rad_s / u::deg_per_h,
+                          s.sample_sigma_rad_s * std::sqrt(s.sample_interval_s) / u::deg_per_sqrt_h));
+  if (s.method != "carousel")
+    add_line(o, fmt::format("chi-square {:.4g} for {} dof ({})", s.chi2, s.dof, s.chi2_basis));
+}
+
+// The forward heading's time to reach the target 1 sigma (or its 1 sigma at the end).
+void add_time_to_north(std::string& o, const HeadingHistory& h) {
+  if (h.target_sigma_rad > 0)
+    add_line(o, h.time_to_target_s
+                    ? fmt::format("time to north: the forward 1σ reached {:.4g}″ at t = {:.1f} s from the start",
+                                  h.target_sigma_rad / u::arcsec, *h.time_to_target_s)
+                    : fmt::format("time to north: the forward 1σ did not reach {:.4g}″ (at the end {:.4g}″)",
+                                  h.target_sigma_rad / u::arcsec, h.forward_sigma_rad.back() / u::arcsec));
+  else
+    add_line(o, fmt::format("time to north: forward 1σ {:.4g}″ at the end of the record (give a target to time it)",
+                            h.forward_sigma_rad.back() / u::arcsec));
+}
+
+// The azimuth with its 1 sigma, then each sigma beside it and the report's difference estimate.
+void add_azimuth(std::string& o, const AzimuthSolution& s, const HeadingHistory* heading) {
+  const double sig = primary_sigma(s);
+  add_line(o, fmt::format("azimuth {:.9f}°  = {:+.4f}″   1σ {:.4f}″ ({})", s.azimuth_rad / u::deg,
+                          wrap_pi(s.azimuth_rad) / u::arcsec, sig / u::arcsec, sigma_basis(s)));
+  if (heading && !heading->forward_sigma_rad.empty()) add_time_to_north(o, *heading);
   // The inertial fit and the filter state no residual sigma beside a noise model's (the field stays 0).
   const bool alignment_with_model =
       s.sigma_model_rad && s.sigma_residual_rad == 0.0 && s.method.rfind("strapdown-", 0) == 0;
   if ((!std::isnan(s.sigma_residual_rad) || !s.sigma_model_rad) && !alignment_with_model)
-    line(fmt::format("  1σ from the residuals {:.4f}″", s.sigma_residual_rad / u::arcsec));
+    add_line(o, fmt::format("  1σ from the residuals {:.4f}″", s.sigma_residual_rad / u::arcsec));
   if (s.sigma_model_rad)
-    line(fmt::format("  1σ from the noise model {:.4f}″{}", *s.sigma_model_rad / u::arcsec,
-                     s.crb_rad || s.method == "strapdown"
-                         ? fmt::format(", Cramér–Rao bound {:.4f}″", s.crb_rad.value_or(NAN) / u::arcsec)
-                         : ""));
+    add_line(o, fmt::format("  1σ from the noise model {:.4f}″{}", *s.sigma_model_rad / u::arcsec,
+                            s.crb_rad || s.method == "strapdown"
+                                ? fmt::format(", Cramér–Rao bound {:.4f}″", s.crb_rad.value_or(NAN) / u::arcsec)
+                                : ""));
   if (s.sigma_bias_rad)
-    line(fmt::format("  1σ of the constant gyro and accelerometer biases {:.4f}″ (not in the residuals)",
-                     *s.sigma_bias_rad / u::arcsec));
+    add_line(o, fmt::format("  1σ of the constant gyro and accelerometer biases {:.4f}″ (not in the residuals)",
+                            *s.sigma_bias_rad / u::arcsec));
   if (s.report_difference_azimuth_rad) {
-    line(fmt::format(
-        "  report's difference asin(−W/(Ω cos L)) {:+.4f}″{}", *s.report_difference_azimuth_rad / u::arcsec,
-        s.report_difference_sigma_rad
-            ? fmt::format(", its 1σ under the noise model {:.4f}″", *s.report_difference_sigma_rad / u::arcsec)
-            : ""));
+    add_line(o, fmt::format("  report's difference asin(−W/(Ω cos L)) {:+.4f}″{}",
+                            *s.report_difference_azimuth_rad / u::arcsec,
+                            s.report_difference_sigma_rad ? fmt::format(", its 1σ under the noise model {:.4f}″",
+                                                                        *s.report_difference_sigma_rad / u::arcsec)
+                                                          : ""));
   }
+}
+
+// The disturbances found (and whether left out), and the instrument constant subtracted.
+void add_disturbances_and_calibration(std::string& o, const AzimuthSolution& s) {
   for (const auto& d : s.disturbances)
-    line(fmt::format("disturbance: {} t = {:.2f} … {:.2f} s (lines {}-{}), {:.1f}σ{}", d.channel, d.t_start_s,
-                     d.t_end_s, d.line_first, d.line_last, d.deviation_sigma, d.excluded ? ", excluded" : ""));
+    add_line(o, fmt::format("disturbance: {} t = {:.2f} … {:.2f} s (lines {}-{}), {:.1f}σ{}", d.channel, d.t_start_s,
+                            d.t_end_s, d.line_first, d.line_last, d.deviation_sigma, d.excluded ? ", excluded" : ""));
   if (s.reductions.instrument_constant_rad)
-    line(fmt::format("instrument constant E {:+.4f}″ ± {:.4f}″ subtracted ({})",
-                     *s.reductions.instrument_constant_rad / u::arcsec,
-                     s.sigma_calibration_rad.value_or(0.0) / u::arcsec, s.reductions.calibration_source));
+    add_line(o, fmt::format("instrument constant E {:+.4f}″ ± {:.4f}″ subtracted ({})",
+                            *s.reductions.instrument_constant_rad / u::arcsec,
+                            s.sigma_calibration_rad.value_or(0.0) / u::arcsec, s.reductions.calibration_source));
+}
+
+// The reduction chain (docs/geodesy.md): instantaneous -> conventional pole -> geodetic -> grid.
+void add_reductions(std::string& o, const AzimuthSolution& s) {
+  if (!s.reductions.azimuth_astronomic_conventional_rad) return;
   auto pm = [](const std::optional<double>& sg) {
     return sg ? fmt::format("  ± {:.4f}″", *sg / u::arcsec) : std::string();
   };
-  if (s.reductions.azimuth_astronomic_conventional_rad) {
-    line("");
-    line(fmt::format("azimuth, astronomic (instantaneous pole)  {:14.8f}°",
-                     s.reductions.azimuth_astronomic_instantaneous_rad / u::deg));
-    line(fmt::format("azimuth, astronomic (conventional pole)   {:14.8f}°{}   x_p {:+.4f}″, y_p {:+.4f}″ ({})",
-                     *s.reductions.azimuth_astronomic_conventional_rad / u::deg,
-                     pm(s.reductions.sigma_conventional_rad), s.xp_rad / u::arcsec, s.yp_rad / u::arcsec,
-                     s.polar_motion_source));
-    if (s.reductions.azimuth_geodetic_rad)
-      line(fmt::format("azimuth, geodetic (Laplace)               {:14.8f}°{}",
-                       *s.reductions.azimuth_geodetic_rad / u::deg, pm(s.reductions.sigma_geodetic_rad)));
-    if (s.reductions.azimuth_grid_rad)
-      line(fmt::format("azimuth, grid                             {:14.8f}°{}", *s.reductions.azimuth_grid_rad / u::deg,
-                       pm(s.reductions.sigma_grid_rad)));
-  }
+  add_line(o, "");
+  add_line(o, fmt::format("azimuth, astronomic (instantaneous pole)  {:14.8f}°",
+                          s.reductions.azimuth_astronomic_instantaneous_rad / u::deg));
+  add_line(o, fmt::format("azimuth, astronomic (conventional pole)   {:14.8f}°{}   x_p {:+.4f}″, y_p {:+.4f}″ ({})",
+                          *s.reductions.azimuth_astronomic_conventional_rad / u::deg,
+                          pm(s.reductions.sigma_conventional_rad), s.xp_rad / u::arcsec, s.yp_rad / u::arcsec,
+                          s.polar_motion_source));
+  if (s.reductions.azimuth_geodetic_rad)
+    add_line(o, fmt::format("azimuth, geodetic (Laplace)               {:14.8f}°{}",
+                            *s.reductions.azimuth_geodetic_rad / u::deg, pm(s.reductions.sigma_geodetic_rad)));
+  if (s.reductions.azimuth_grid_rad)
+    add_line(o, fmt::format("azimuth, grid                             {:14.8f}°{}",
+                            *s.reductions.azimuth_grid_rad / u::deg, pm(s.reductions.sigma_grid_rad)));
+}
+
+}  // namespace
+
+std::string solve_table(const SolveContext& ctx, const AzimuthSolution& s, const HeadingHistory* heading) {
+  std::string o;
+  add_table_head(o, ctx, s);
+  if (is_strapdown(s))
+    add_strapdown_level(o, s);
+  else
+    add_single_axis_fit(o, s);
+  add_line(o, "");
+  add_azimuth(o, s, heading);
+  add_disturbances_and_calibration(o, s);
+  add_reductions(o, s);
   return checked_text(o);
 }
 
