@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "bindings.hpp"
-#include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
 #include "meridian/design/requests.hpp"
 #include "meridian/model/scenario.hpp"

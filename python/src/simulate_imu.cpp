@@ -13,9 +13,8 @@ void simulate_released(const SimulateImuRequest& q) {
   simulate_imu(q);
 }
 
-}  // namespace
-
-void bind_simulate_imu(py::module_& m) {
+// The request's fields under their own names (units in the names; per-axis fields are lists).
+void bind_request(py::module_& m) {
   using Q = SimulateImuRequest;
   py::class_<Q>(m, "SimulateImuRequest")
       .def(py::init<>())
@@ -65,6 +64,13 @@ void bind_simulate_imu(py::module_& m) {
       .def_readwrite("lever_arm_m", &Q::lever_arm_m)
       .def_readwrite("seismic", &Q::seismic)
       .def_readwrite("seismic_db_above_nlnm", &Q::seismic_db_above_nlnm);
+}
+
+}  // namespace
+
+void bind_simulate_imu(py::module_& m) {
+  using Q = SimulateImuRequest;
+  bind_request(m);
   m.def("_simulate_imu", &simulate_released, py::arg("request"),
         "Writes the record (and, with base motion, its truth file) of a SimulateImuRequest (GIL released).");
   // The earlier positional form (a static base, white gyro noise only): the same request, with a
