@@ -74,17 +74,19 @@ const std::vector<LogSample>& indexed_block() {
   return block;
 }
 
-enum Kind { kStatic, kInertial, kKalman, kAuto, kIndexed };
+enum Kind { kStatic, kInertial, kKalman, kAuto, kIndexed, kIndexedGls };
 const char* kind_name(int k) {
-  static const char* n[] = {"static", "inertial", "kalman", "auto", "indexed"};
+  static const char* n[] = {"static", "inertial", "kalman", "auto", "indexed", "indexed-gls"};
   return n[k];
 }
 
 OnlineSolver make(int kind) {
-  if (kind == kIndexed) {
+  if (kind >= kIndexed) {
     SingleAxisConfig c;
     c.latitude_rad = 45 * u::deg;
     c.triads = schedule_preset_triads("four-position");
+    if (kind == kIndexedGls)  // GLS on the dwell means: ARW and a Gauss-Markov drift
+      c.noise_model = white_gauss_markov_rrw_model(0.002 * u::deg_per_sqrt_h, 0.003 * u::deg / 3600, 300, 0);
     return OnlineSolver(c, "bench");
   }
   StrapdownConfig c;
@@ -105,7 +107,7 @@ struct Feeder {
   const std::vector<LogSample>& block;
   std::vector<LogSample> buf;
   long b = 0;
-  explicit Feeder(int kind) : block(kind == kIndexed ? indexed_block() : imu_block()), buf(block) {}
+  explicit Feeder(int kind) : block(kind >= kIndexed ? indexed_block() : imu_block()), buf(block) {}
   void next_block() {
     const double shift = kBlock * double(b);
     const long lines = static_cast<long>(block.size()) * b;
@@ -163,7 +165,7 @@ void BM_Update(benchmark::State& state) {
   state.SetLabel(kind_name(kind));
   state.counters["sigma_arcsec"] = sigma / u::arcsec;
 }
-BENCHMARK(BM_Update)->DenseRange(kStatic, kIndexed)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Update)->DenseRange(kStatic, kIndexedGls)->Unit(benchmark::kMicrosecond);
 
 // estimate() alone, an hour in (static: the copy of the window store and the finish; indexed: the
 // finish of the finished dwells, forced by a dwell just finished).
@@ -176,7 +178,7 @@ void BM_Estimate(benchmark::State& state) {
     s.push(std::span<const LogSample>(f.buf));
   }
   for (auto _ : state) {
-    if (kind == kIndexed) {  // recomputed only when a dwell finishes: start a new one each time
+    if (kind >= kIndexed) {  // recomputed only when a dwell finishes: start a new one each time
       state.PauseTiming();
       f.next_block();
       s.push(std::span<const LogSample>(f.buf.data(), static_cast<std::size_t>(15 * kRate) + 1));
@@ -186,7 +188,7 @@ void BM_Estimate(benchmark::State& state) {
   }
   state.SetLabel(kind_name(kind));
 }
-BENCHMARK(BM_Estimate)->DenseRange(kStatic, kIndexed)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Estimate)->DenseRange(kStatic, kIndexedGls)->Unit(benchmark::kMicrosecond);
 
 double rss_mb() {
   std::ifstream f("/proc/self/status");
@@ -207,23 +209,29 @@ int memory() {
   for (int kind : {kStatic, kIndexed, kInertial, kKalman, kAuto}) {
     OnlineSolver s = make(kind);
     Feeder f(kind);
-    double rss1 = 0, rss12 = 0;
+    double rss1 = 0, rss12 = 0, est1_us = 0, est24_us = 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (int m = 1; m <= 24 * 60; ++m) {
       f.next_block();
       s.push(std::span<const LogSample>(f.buf));
       if (m == 60) rss1 = rss_mb();
       if (m == 12 * 60) rss12 = rss_mb();
-      if (m % 60 == 0) benchmark::DoNotOptimize(s.estimate().sigma_rad);
+      if (m % 60 == 0) {  // hourly: a recompute (indexed: dwells finished since the last one)
+        const auto e0 = std::chrono::steady_clock::now();
+        benchmark::DoNotOptimize(s.estimate().sigma_rad);
+        const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - e0).count();
+        (m == 60 ? est1_us : est24_us) = us;
+      }
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rss24 = rss_mb();
     const OnlineEstimate e = s.estimate();
     std::printf(
         "%-8s 24 h at 1 kHz (8.64e7 samples) in %.1f s (%.3g samples/s): RSS %.1f MB at 1 h, %.1f MB at 12 h, "
-        "%.1f MB at 24 h (%+.1f %% from 1 h, %+.1f %% from 12 h); estimate %s, sigma %.3g arcsec\n",
+        "%.1f MB at 24 h (%+.1f %% from 1 h, %+.1f %% from 12 h); estimate() %.0f us at 1 h, %.0f us at 24 h; "
+        "estimate %s, sigma %.3g arcsec\n",
         kind_name(kind), secs, 8.64e7 / secs, rss1, rss12, rss24, 100 * (rss24 / rss1 - 1), 100 * (rss24 / rss12 - 1),
-        online_state_name(e.state), e.sigma_rad / u::arcsec);
+        est1_us, est24_us, online_state_name(e.state), e.sigma_rad / u::arcsec);
     std::fflush(stdout);
   }
   const std::size_t per_epoch = sizeof(alignment_detail::Epoch) + 2 * 6 * sizeof(double);

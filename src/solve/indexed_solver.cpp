@@ -71,6 +71,12 @@ struct IndexedSolver::State : detail::SingleAxisCore {
     pending = PendingTilt{};
   }
   std::vector<Dwell> dwells;
+  // The quadratic-form matrix M = sum z z' over the kept dwells' samples, their tilt corrections
+  // and sample count, summed as each dwell closes (in dwell order: the same sums, bit for bit, as
+  // summing at the end), so a solve of the finished dwells does no work per dwell on M.
+  LMat M_sum;
+  std::vector<double> tilt_corr;
+  long n_sum = 0;
   std::vector<DisturbedSegment> disturbances;
   int dropped_dwells = 0;
 
@@ -170,6 +176,7 @@ struct IndexedSolver::State : detail::SingleAxisCore {
       return;
     }
     dwells.push_back(std::move(d));
+    accumulate(dwells.back());
   }
 
   // Indexed schedule: a new dwell where the position index (or the table angle) changes; the
@@ -199,6 +206,29 @@ struct IndexedSolver::State : detail::SingleAxisCore {
     if (cfg.tilt_rate == TiltRate::integrated) integrate_tilt(s, t - cur.m.t_first);
   }
 
+  // The dwell's rows z_i = v + t_i e_d + y_i e_y (v: the regressor at t = 0 with the known rate and
+  // tilt correction in the data entry) add sum z z' to M, from the moments (exact).
+  void accumulate(const Dwell& d) {
+    if (M_sum.size() == 0) M_sum = LMat::Zero(nz, nz);
+    double off = 0;
+    const Eigen::VectorXd zc = regressor(d.triad, 0.0, off);
+    const double corr = tilt_correction(d);
+    tilt_corr.push_back(corr);
+    LVec v = zc.cast<long double>();
+    v(iy) = static_cast<long double>(off) - corr;
+    const Moments& m = d.m;
+    const long double nn = m.n;
+    LVec ed = LVec::Zero(nz), ey = LVec::Zero(nz);
+    ey(iy) = 1;
+    M_sum += nn * v * v.transpose() + m.Sy * (v * ey.transpose() + ey * v.transpose()) + m.Syy * ey * ey.transpose();
+    if (i_d >= 0) {
+      ed(i_d) = 1;
+      M_sum += m.St * (v * ed.transpose() + ed * v.transpose()) + m.Stt * ed * ed.transpose() +
+               m.Sty * (ed * ey.transpose() + ey * ed.transpose());
+    }
+    n_sum += m.n;
+  }
+
   // Tiltmeter correction of a dwell's mean rate (first order; docs/solve.md "Tiltmeter"): the tilt
   // eps_N (about platform x) and eps_E (about y) turn the vertical Earth rate into the platform's
   // horizontal axes, dw_p = (eps_E Omega sin L, -eps_N Omega sin L, 0), and the tilt rates add
@@ -224,37 +254,12 @@ IndexedSolver::IndexedSolver(SingleAxisConfig config, std::string source) {
 IndexedSolver::~IndexedSolver() = default;
 void IndexedSolver::add(const LogSample& s) { s_->add_indexed(s, s_->begin(s)); }
 
-// The dwell in progress is moved aside while the rest of the state is copied (its windows are
-// the only large part: up to 4096), then put back; finish() runs on the copy.
-AzimuthSolution IndexedSolver::solve_finished_dwells(long rows_read, long last_line) const {
-  State& S = *s_;
-  IndexedSolver copy(S.cfg, S.source);
-  State::Dwell cur = std::move(S.cur);
-  const bool have_cur = S.have_cur;
-  const State::PendingTilt pending = S.pending;
-  S.cur = State::Dwell{};
-  S.have_cur = false;
-  S.pending = State::PendingTilt{};
-  try {
-    *copy.s_ = S;
-  } catch (...) {
-    S.cur = std::move(cur);
-    S.have_cur = have_cur;
-    S.pending = pending;
-    throw;
-  }
-  S.cur = std::move(cur);
-  S.have_cur = have_cur;
-  S.pending = pending;
-  return copy.finish(rows_read, last_line);
-}
 int IndexedSolver::finished_dwells() const { return static_cast<int>(s_->dwells.size()) + s_->dropped_dwells; }
 int IndexedSolver::current_position() const { return s_->have_cur ? s_->cur.index : 0; }
 
 namespace {
 
-Assembled assemble_dwells(IndexedSolver::State& I, long last_line) {
-  I.close_dwell();
+Assembled assemble_dwells(const IndexedSolver::State& I, long last_line) {
   if (I.dwells.empty()) throw Error(fmt::format("{}:{}: no samples in the chosen window", I.source, last_line));
   if (I.dwells.size() < 2) {
     const auto& d = I.dwells.front();
@@ -263,31 +268,12 @@ Assembled assemble_dwells(IndexedSolver::State& I, long last_line) {
                     "least two positions",
                     I.source, last_line, d.index, d.m.line_first, d.m.line_last));
   }
-  const int nz = I.nz, iy = I.iy;
   Assembled a;
-  a.M = LMat::Zero(nz, nz);
+  a.M = I.M_sum;
   a.t_first = I.dwells.front().m.t_first;
   a.t_last = I.dwells.back().m.t_last;
-  for (const auto& d : I.dwells) {
-    double off = 0;
-    const Eigen::VectorXd zc = I.regressor(d.triad, 0.0, off);
-    const double corr = I.tilt_correction(d);
-    a.tilt_corr.push_back(corr);
-    LVec v = zc.cast<long double>();
-    v(iy) = static_cast<long double>(off) - corr;
-    // rows of the dwell: z_i = v + t_i e_d + y_i e_y; sum z z' from the moments (exact).
-    const Moments& m = d.m;
-    const long double nn = m.n;
-    LVec ed = LVec::Zero(nz), ey = LVec::Zero(nz);
-    ey(iy) = 1;
-    a.M += nn * v * v.transpose() + m.Sy * (v * ey.transpose() + ey * v.transpose()) + m.Syy * ey * ey.transpose();
-    if (I.i_d >= 0) {
-      ed(I.i_d) = 1;
-      a.M += m.St * (v * ed.transpose() + ed * v.transpose()) + m.Stt * ed * ed.transpose() +
-             m.Sty * (ed * ey.transpose() + ey * ed.transpose());
-    }
-    a.n += m.n;
-  }
+  a.tilt_corr = I.tilt_corr;
+  a.n = I.n_sum;
   return a;
 }
 
@@ -403,10 +389,8 @@ void report_difference(const IndexedSolver::State& I, const DwellMeans& dm, cons
       std::sqrt(sandwich_variance(w, *C)) / (I.H * std::cos(*sol.report_difference_azimuth_rad));
 }
 
-}  // namespace
-
-AzimuthSolution IndexedSolver::finish(long rows_read, long last_line) {
-  State& I = *s_;
+// Steps 1-5 on the finished dwells (the dwell in progress, if any, is not among them).
+AzimuthSolution solve_dwells(const IndexedSolver::State& I, long rows_read, long last_line) {
   AzimuthSolution sol;
   sol.method = "least-squares";
   const Assembled a = assemble_dwells(I, last_line);
@@ -433,6 +417,19 @@ AzimuthSolution IndexedSolver::finish(long rows_read, long last_line) {
   detail::add_diagnostics(I, f.o, I.disturbances, I.dropped_dwells, sd, C.has_value(), sol);
   detail::inflate_rejected_sigma(sol);
   return sol;
+}
+
+}  // namespace
+
+AzimuthSolution IndexedSolver::finish(long rows_read, long last_line) {
+  s_->close_dwell();
+  return solve_dwells(*s_, rows_read, last_line);
+}
+
+// The live view reads the finished dwells in place: no copy of the state, whose size grows with
+// the number of dwells.
+AzimuthSolution IndexedSolver::solve_finished_dwells(long rows_read, long last_line) const {
+  return solve_dwells(*s_, rows_read, last_line);
 }
 
 }  // namespace meridian::inline solve

@@ -204,8 +204,8 @@ class IndexedSolver {
   /// Solves; throws meridian::Error (naming the source and last line) when the data cannot
   /// determine the unknowns (too few positions, unobservable parameters).
   AzimuthSolution finish(long rows_read, long last_line);
-  /// The live view (online.hpp): finish() of the dwells finished so far, on a copy of their state
-  /// (the dwell in progress left out); the solver itself is unchanged. Throws as finish() does.
+  /// The live view (online.hpp): finish() of the dwells finished so far (the dwell in progress left
+  /// out), read in place; the solver itself is unchanged. Throws as finish() does.
   AzimuthSolution solve_finished_dwells(long rows_read, long last_line) const;
   /// Dwells finished so far (kept or dropped), and the position index of the dwell in progress (0: none).
   int finished_dwells() const;
