@@ -17,6 +17,7 @@
 #include "meridian/model/scenario.hpp"
 #include "meridian/sim/carousel.hpp"
 #include "meridian/sim/imu_motion.hpp"
+#include "meridian/sim/imu_request.hpp"
 #include "meridian/sim/imu_sim.hpp"
 #include "meridian/sim/simulate.hpp"
 #include "meridian/sim/stochastic_noise.hpp"
@@ -460,6 +461,54 @@ TEST(Online, ForwardFilterSigmaIsHonest) {
   }
   EXPECT_GT(z2 / S, chi_square_quantile(0.001, S) / S);
   EXPECT_LT(z2 / S, chi_square_quantile(0.999, S) / S);
+}
+
+// Tactical and industrial grades (turn-on gyro biases of degrees per hour, near the 10.6 deg/h
+// horizontal Earth rate at 45 deg): the warm-up fit can be degrees to tens of degrees off. The live
+// filter's prior then follows the warm-up fit's own error and it relinearises as the estimate moves,
+// so every live estimate it states lies within 4 sigma of the truth (a chi-square(1) value of 16 has
+// p = 6e-5; 4 records x 15 correlated updates). Industrial: the heading stays the prior's (the
+// bias exceeds what 15 min can separate), so no estimate is stated and the batch sigma says so.
+TEST(Online, ForwardFilterIsHonestAtTacticalAndIndustrialGrade) {
+  for (const char* grade : {"tactical", "industrial"}) {
+    int stated = 0;
+    for (int seed = 1; seed <= (std::string(grade) == "tactical" ? 4 : 1); ++seed) {
+      SimulateImuRequest sim;
+      sim.output = tmp(std::string(grade) + std::to_string(seed) + ".csv");
+      sim.latitude_deg = 45.0;
+      sim.heading_deg = 37.0 * seed;
+      sim.duration_s = 900;
+      sim.sample_rate_hz = 20;
+      sim.seed = 40 + seed;
+      sim.imu_grade = grade;
+      simulate_imu(sim);
+      SolveRequest q;
+      q.log = sim.output;
+      q.latitude_deg = 45.0;
+      q.method = "kalman";
+      q.imu_grade = grade;
+      LiveOptions lo;
+      lo.every_s = 60;
+      lo.on_update = [&](const OnlineEstimate& e) {
+        if (!e.valid) return;
+        ++stated;
+        EXPECT_LT(std::abs(wrap_pi(e.azimuth_rad - sim.heading_deg * u::deg)), 4.0 * e.sigma_rad)
+            << grade << " seed " << seed << " t " << e.t_s << " sigma " << e.sigma_rad / u::deg;
+      };
+      const LiveOutcome live = solve_log_live(q, lo);
+      // strapdown is not set: the record's increment columns say so (detect_strapdown)
+      EXPECT_TRUE(live.outcome.schedule.starts_with("strapdown kalman")) << live.outcome.schedule;
+      if (std::string(grade) == "industrial") {
+        EXPECT_GT(total_sigma(live.outcome.solution), 10 * u::deg);
+      }
+      std::filesystem::remove(sim.output);
+    }
+    if (std::string(grade) == "tactical") {
+      EXPECT_GT(stated, 40) << grade;
+    } else {
+      EXPECT_EQ(stated, 0) << grade;
+    }
+  }
 }
 
 // Strapdown logs (static and kalman): solve_log_live == solve_log, heading history included.

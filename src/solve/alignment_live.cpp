@@ -6,9 +6,11 @@
 // the configuration's (gyro noise model ARW, VRW) where given, else the white levels of the
 // increments' second differences over the warm-up (6 sigma^2 per increment for white noise; the
 // batch takes the median over epochs, the live filter the mean); the base velocity sigma from the
-// scatter of the warm-up's velocity steps as the batch does (or velocity_sigma_m_s). The batch
-// differs in what a causal filter cannot do: it relinearises about the smoothed initial attitude,
-// matches R to the innovations over the whole record and smooths backwards.
+// scatter of the warm-up's velocity steps as the batch does (or velocity_sigma_m_s); the attitude
+// prior by the batch's rule. The filter is relinearised about its current estimate when the error
+// grows large (relinearise_if_needed). The batch differs in what a causal filter cannot do: it
+// relinearises about the smoothed initial attitude, matches R to the innovations over the whole
+// record and smooths backwards.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -30,6 +32,7 @@ void LiveFilter::advance(const std::vector<Epoch>& e, const std::array<double, 6
   for (; next_ < e.size(); ++next_) {
     if (started_) {
       step(e[next_ - 1], e[next_]);
+      relinearise_if_needed(e);
       continue;
     }
     B_.noalias() += alpha_n0(w_ie_, cfg_.gravity_m_s2, e[next_].t) * e[next_].beta.transpose();
@@ -51,7 +54,17 @@ void LiveFilter::start(const std::vector<Epoch>& e, const std::array<double, 6>&
     for (const auto& gm : cfg_.gyro_noise_model->gauss_markov) sbg2 += 0.5 * gm.psd_rad2_s3 * gm.correlation_time_s;
   km_.sigma_bg = std::max(std::sqrt(sbg2), 1e-6 * cfg_.earth_rate_rad_s);
   km_.sigma_ba = std::max(cfg_.accel_bias_sigma_m_s2, 1e-7 * g);
-  km_.sigma_att0 = opt_.initial_attitude_sigma_rad;
+  // The prior about the warm-up's fit, by the batch's rule (alignment.cpp kalman_history): ten times
+  // the fit's own heading sigma, within [initial_attitude_sigma_rad, 30 deg]. The fit's sigma is the
+  // gyrocompassing error of the warm-up's mean rates (Titterton & Weston 2004, static alignment):
+  // dpsi = dw_E / (Omega cos L) + df_E tan L / g, with the mean of white noise over the warm-up T
+  // and the bias 1 sigma (the Gauss-Markov drift's stationary sigma included, as above).
+  const double T = e[n].t, H = cfg_.earth_rate_rad_s * std::cos(cfg_.latitude_rad);
+  const double var_w = km_.sigma_bg * km_.sigma_bg + km_.arw * km_.arw / T;
+  const double var_f = km_.sigma_ba * km_.sigma_ba + km_.vrw * km_.vrw / T, tl = std::tan(cfg_.latitude_rad);
+  const double sigma_fit = std::sqrt(var_w / (H * H) + var_f * tl * tl / (g * g));
+  km_.sigma_att0 = std::clamp(10.0 * sigma_fit, opt_.initial_attitude_sigma_rad, 30.0 * units::deg);
+  prior_capped_ = 10.0 * sigma_fit > 30.0 * units::deg;
   // Base velocity: the robust scatter of the steps of u = C0 beta - alpha is the accelerometer's
   // random walk (VRW^2 h) plus twice the white velocity variance.
   if (opt_.velocity_sigma_m_s > 0) {
@@ -73,15 +86,39 @@ void LiveFilter::start(const std::vector<Epoch>& e, const std::array<double, 6>&
   }
   Qc_ = kalman_process_density(km_);
   R_ = Mat3::Identity() * (km_.sigma_v * km_.sigma_v);
-  x_.setZero();
-  P_ = kalman_prior(km_);
   const std::size_t W = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(opt_.nis_window_s / h)));
   nis_ring_.assign(W, 0.0);
   nis_bound_ = chi_square_quantile(0.999, 3.0 * double(W));
   started_ = true;
+  run_from_start(e, n);
+  relinearise_if_needed(e);
+}
+
+// The filter from its prior at epoch 0 through epoch `last` about the current nominal C0.
+void LiveFilter::run_from_start(const std::vector<Epoch>& e, std::size_t last) {
+  x_.setZero();
+  P_ = kalman_prior(km_);
+  std::fill(nis_ring_.begin(), nis_ring_.end(), 0.0);
+  nis_pos_ = nis_count_ = 0;
+  nis_sum_ = 0;
   q_last_ = e[0].q;
   t_last_ = e[0].t;
-  for (std::size_t k = 1; k <= n; ++k) step(e[k - 1], e[k]);
+  for (std::size_t k = 1; k <= last; ++k) step(e[k - 1], e[k]);
+}
+
+// The causal counterpart of the batch's relinearisation: when the attitude error phi about the
+// nominal grows so large that its second-order term (|phi|^2 / 2) exceeds a tenth of the heading
+// sigma, the nominal takes the current estimate (C0 <- exp(-phi) C0: the same attitude now, with
+// phi = 0) and the filter runs again from its prior over the stored epochs. A warm-up fit degrees
+// off (tactical and industrial grades) is so corrected as the data come in; a navigation-grade one
+// rarely needs it. At most kMaxRelinearisations runs (each costs the epochs so far).
+void LiveFilter::relinearise_if_needed(const std::vector<Epoch>& e) {
+  const Vec3 phi = x_.segment<3>(0);
+  const double a = phi.norm();
+  if (relinearisations_ >= kMaxRelinearisations || a < 1e-3 || 0.5 * a * a <= 0.1 * sigma_rad()) return;
+  C0_ = Eigen::AngleAxisd(-a, phi / a).toRotationMatrix() * C0_;
+  ++relinearisations_;
+  run_from_start(e, next_);
 }
 
 void LiveFilter::step(const Epoch& prev, const Epoch& cur) {

@@ -144,7 +144,8 @@ void resolve_noise(Resolved& r) {
                                                                        : "";
   // An IMU grade is a noise model like the explicit figures; what is given explicitly wins.
   if (!q.imu_grade.empty()) {
-    if (!r.s.strapdown.value_or(false)) throw Error("imu_grade applies to strapdown only");
+    if (!r.s.strapdown.value_or(false))
+      throw Error::about("imu_grade", "imu_grade applies to strapdown only", {"strapdown"});
     const ImuGrade& gr = imu_grade(q.imu_grade);
     if (!r.noise)
       r.noise = white_gauss_markov_rrw_model(gr.arw_dpsh * u::deg_per_sqrt_h, gr.gyro_gm_sigma_dph() * u::deg_per_h,
@@ -176,6 +177,17 @@ void resolve_noise(Resolved& r) {
 }
 
 // The time column: as given ("none" = a fixed rate), else time_s or t_s if the log has one.
+// A log with the strapdown record's increment columns (dtheta_{x,y,z}_rad, dv_{x,y,z}_m_s: what
+// simulate_imu writes and the strapdown solver reads by default) is solved as strapdown unless
+// strapdown was set either way or sensor columns were named.
+void detect_strapdown(Resolved& r) {
+  if (r.s.strapdown || !r.open_log || !r.s.gyro_columns.empty() || !r.s.accel_columns.empty()) return;
+  const auto peek = r.req.source ? r.req.source() : open_log(r.req.log, r.table);
+  for (const char* n : {"dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad", "dv_x_m_s", "dv_y_m_s", "dv_z_m_s"})
+    if (!peek->has_column(n)) return;
+  r.s.strapdown = true;
+}
+
 void resolve_time(Resolved& r) {
   r.columns.max_gap_factor = r.s.max_gap_factor.value_or(1.5);
   if (r.s.from_s) r.columns.from_s = *r.s.from_s;
@@ -363,6 +375,7 @@ PreparedSolve prepare_solve(const SolveRequest& request, const FollowOptions& fo
   r.table = table_options(r.s);
   r.table.follow = follow;  // resolve_time's look at the header waits for it too (a log just created)
   resolve_site(r);
+  detect_strapdown(r);
   resolve_time(r);
   resolve_noise(r);
   check_detection_settings(r);

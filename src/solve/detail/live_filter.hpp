@@ -19,7 +19,10 @@ class LiveFilter {
   /// too). d2_mean: the increments' mean squared second differences (AlignmentSolver), dt the
   /// sample interval.
   void advance(const std::vector<Epoch>& epochs, const std::array<double, 6>& d2_mean, double dt);
-  bool ready() const { return started_; }
+  /// After the warm-up, and, where the attitude prior was capped at 30 deg (the warm-up fit's error
+  /// may then exceed it: the gyro bias near the horizontal Earth rate), once the data have brought
+  /// the heading sigma below 0.75 of the prior: before that the estimate is the prior's, not the data's.
+  bool ready() const { return started_ && (!prior_capped_ || sigma_rad() <= 0.75 * km_.sigma_att0); }
   /// After the warm-up: the forward axis' heading at the last epoch and its 1 sigma from the
   /// filter's covariance; disturbed when the NIS over the last nis_window_s rejects the model.
   double heading_rad() const;
@@ -33,6 +36,11 @@ class LiveFilter {
  private:
   void start(const std::vector<Epoch>& epochs, const std::array<double, 6>& d2_mean, double dt);
   void step(const Epoch& prev, const Epoch& cur);
+  void run_from_start(const std::vector<Epoch>& epochs, std::size_t last);
+  void relinearise_if_needed(const std::vector<Epoch>& epochs);
+  static constexpr int kMaxRelinearisations = 32;
+  int relinearisations_ = 0;
+  bool prior_capped_ = false;
 
   StrapdownConfig cfg_;
   AlignmentOptions opt_;
