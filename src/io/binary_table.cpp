@@ -381,25 +381,32 @@ std::vector<std::string_view> quoted_strings(std::string_view s) {
   return out;
 }
 
-std::unique_ptr<ColumnSource> open_npy(const std::string& path, const TextTableOptions& text) {
-  auto r = std::make_unique<RecordReader>(path, "npy");
-  const unsigned char* d = r->map().data();
-  const std::size_t size = r->map().size();
+// The layout an .npy header describes (NumPy format spec: magic, version, header length, a
+// Python dict literal): its fields, record size and the number of records its shape gives.
+struct NpyLayout {
+  std::vector<Field> fields;
+  std::size_t record = 0, rows = 0;
+};
+
+// The length of the preamble before the header dict (10 bytes for version 1, 12 for 2 and 3) and
+// the dict's length, from the first bytes `d` (at least 12, or all the input has); throws on a file
+// that is not .npy or a version that is not read.
+std::size_t npy_preamble(const unsigned char* d, std::size_t size, std::size_t& hlen, const std::string& path) {
   if (size < 10 || std::memcmp(d, "\x93NUMPY", 6) != 0) throw Error(path + ": not a NumPy .npy file");
   const int major = d[6];
-  std::size_t hlen = 0, hstart = 0;
   if (major == 1) {
     hlen = d[8] | (std::size_t{d[9]} << 8);
-    hstart = 10;
-  } else if (major == 2 || major == 3) {
+    return 10;
+  }
+  if (major == 2 || major == 3) {
     if (size < 12) throw Error(path + ": truncated .npy header");
     hlen = d[8] | (std::size_t{d[9]} << 8) | (std::size_t{d[10]} << 16) | (std::size_t{d[11]} << 24);
-    hstart = 12;
-  } else {
-    throw Error(fmt::format("{}: .npy format version {} (1, 2 or 3 are read)", path, major));
+    return 12;
   }
-  if (hstart + hlen > size) throw Error(path + ": truncated .npy header");
-  const std::string_view h(reinterpret_cast<const char*>(d + hstart), hlen);
+  throw Error(fmt::format("{}: .npy format version {} (1, 2 or 3 are read)", path, major));
+}
+
+NpyLayout parse_npy_header(std::string_view h, const std::string& path) {
   if (dict_value(h, "fortran_order", path).substr(0, 4) != "Fals")
     throw Error(path + ": a Fortran-order .npy array; save it in C order (np.ascontiguousarray)");
   const std::string_view descr = dict_value(h, "descr", path);
@@ -425,8 +432,9 @@ std::unique_ptr<ColumnSource> open_npy(const std::string& path, const TextTableO
       throw bad_shape("expected a tuple of non-negative integers");
     }
   }
-  std::vector<Field> fields;
-  std::size_t record = 0;
+  NpyLayout out;
+  std::vector<Field>& fields = out.fields;
+  std::size_t& record = out.record;
   auto bad_type = [&](std::string_view t) {
     return Error(
         fmt::format("{}: .npy dtype '{}': expected little-endian f4, f8, i1..i8 or u1..u8", path, quote_input(t)));
@@ -460,17 +468,156 @@ std::unique_ptr<ColumnSource> open_npy(const std::string& path, const TextTableO
   if (fields.size() > kMaxColumns)
     throw Error(fmt::format("{}: {} fields in the .npy dtype: more than {} columns (the limit)", path, fields.size(),
                             kMaxColumns));
+  out.rows = dims.empty() ? 0 : dims[0];
+  return out;
+}
+
+std::unique_ptr<ColumnSource> open_npy(const std::string& path, const TextTableOptions& text) {
+  auto r = std::make_unique<RecordReader>(path, "npy");
+  const unsigned char* d = r->map().data();
+  const std::size_t size = r->map().size();
+  std::size_t hlen = 0;
+  const std::size_t hstart = npy_preamble(d, size, hlen, path);
+  if (hstart + hlen > size) throw Error(path + ": truncated .npy header");
+  NpyLayout npy = parse_npy_header(std::string_view(reinterpret_cast<const char*>(d + hstart), hlen), path);
   const std::size_t data = hstart + hlen;
   // In floating point first (cannot wrap): rows x record bytes against the bytes the file has.
-  const double rows = dims.empty() ? 0.0 : static_cast<double>(dims[0]);
-  if (rows * static_cast<double>(record) > static_cast<double>(size))
+  const double rows = static_cast<double>(npy.rows);
+  if (rows * static_cast<double>(npy.record) > static_cast<double>(size))
     throw Error(fmt::format("{}: .npy data is {} bytes, the header's shape needs {:.17g}: truncated file?", path,
-                            size - data, rows * static_cast<double>(record)));
-  const std::size_t expect = (dims.empty() ? 0 : dims[0]) * record;
+                            size - data, rows * static_cast<double>(npy.record)));
+  const std::size_t expect = npy.rows * npy.record;
   if (size - data != expect)
     throw Error(fmt::format("{}: .npy data is {} bytes, the header's shape needs {}: truncated file?", path,
                             size - data, expect));
-  r->set_layout(std::move(fields), record, data, text.column_names);
+  r->set_layout(std::move(npy.fields), npy.record, data, text.column_names);
+  return r;
+}
+
+// Records from a stream — a pipe, standard input, a file in follow mode — taken as they arrive:
+// whole records are handed out from a buffer refilled by InputStream::read (which, in follow mode,
+// waits for more); a record cut between two reads is completed by the next. Row numbers are record
+// numbers, as in the mapped reader. The end inside a record is a truncated log, unless the
+// follow-mode wait ended the input (the writer may be in the middle of it: ended_by_wait()).
+class StreamRecordReader final : public ColumnSource {
+ public:
+  StreamRecordReader(std::unique_ptr<InputStream> in, std::string kind)
+      : in_(std::move(in)), path_(in_->path()), kind_(std::move(kind)) {}
+
+  // .npy: the preamble and the header dict, read as soon as they have arrived.
+  void read_npy_header(const TextTableOptions& text) {
+    std::size_t hlen = 0;
+    fill_to(10, "the .npy preamble");
+    if (buf_[6] >= 2) fill_to(12, "the .npy preamble");  // versions 2 and 3: a 4-byte header length
+    const std::size_t hstart = npy_preamble(buf_.data(), end_ - begin_, hlen, path_);
+    fill_to(hstart + hlen, "the .npy header");
+    NpyLayout npy =
+        parse_npy_header(std::string_view(reinterpret_cast<const char*>(buf_.data() + hstart), hlen), path_);
+    begin_ = hstart + hlen;
+    shape_rows_ = npy.rows;
+    npy_ = true;
+    set_layout(std::move(npy.fields), npy.record, text.column_names);
+  }
+
+  void set_layout(std::vector<Field> fields, std::size_t record_bytes, const std::vector<std::string>& names) {
+    fields_ = std::move(fields);
+    record_ = record_bytes;
+    if (!names.empty()) {
+      if (names.size() != fields_.size())
+        throw Error(fmt::format("{}: {} column names given but the records have {} fields", path_, names.size(),
+                                fields_.size()));
+      for (std::size_t i = 0; i < names.size(); ++i) fields_[i].name = names[i];
+    }
+    for (const auto& f : fields_) names_.push_back(f.name);
+    if (record_ == 0) throw Error(path_ + ": empty record layout");
+    // Room for many records per read (a pipe brings up to 64 KiB at a time), at least two.
+    buf_.resize(std::max<std::size_t>(kBufferBytes, 2 * record_));
+  }
+
+  const std::string& path() const override { return path_; }
+  const std::vector<std::string>& columns() const override { return names_; }
+  std::string kind() const override { return kind_; }
+  long line() const override { return static_cast<long>(row_); }
+  std::string where(long line) const override { return fmt::format("{}: record {}", path_, line); }
+
+  bool next(std::span<const std::size_t> cols, std::span<double> values) override {
+    if (end_ - begin_ < record_ && !refill()) return false;
+    const unsigned char* r = buf_.data() + begin_;
+    begin_ += record_;
+    ++row_;
+    if (npy_ && row_ > shape_rows_)
+      fail(fmt::format("more records than the .npy header's shape holds ({})", shape_rows_));
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      const Field& f = fields_[cols[i]];
+      values[i] = value_at(r + f.offset, f.type) * f.scale;
+      if (!std::isfinite(values[i])) fail_column(cols[i], "not a finite number (NaN or Inf)");
+    }
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t kBufferBytes = std::size_t{1} << 18;
+
+  // Moves the unread bytes to the front and reads once more; false at the end of the input.
+  bool read_more() {
+    if (begin_ > 0) {
+      std::memmove(buf_.data(), buf_.data() + begin_, end_ - begin_);
+      end_ -= begin_;
+      begin_ = 0;
+    }
+    if (buf_.size() - end_ < std::max<std::size_t>(record_, 1)) buf_.resize(buf_.size() * 2);
+    const std::size_t got = in_->read(reinterpret_cast<char*>(buf_.data() + end_), buf_.size() - end_);
+    end_ += got;
+    return got > 0;
+  }
+
+  // The header: at least n bytes from the start (it is read before any record).
+  void fill_to(std::size_t n, const char* what) {
+    if (buf_.size() < n) buf_.resize(std::max(n, kBufferBytes));
+    while (end_ < n)
+      if (!read_more()) throw Error(fmt::format("{}: the input ends after {} bytes, inside {}", path_, end_, what));
+  }
+
+  // At least one whole record in the buffer; false at the end of the input (checked).
+  bool refill() {
+    while (end_ - begin_ < record_) {
+      if (read_more()) continue;
+      const std::size_t have = end_ - begin_;
+      if (in_->ended_by_wait()) return false;  // the writer may be inside the next record
+      if (have > 0)
+        throw Error(fmt::format("{}: the input ends inside this record ({} of its {} bytes): truncated log?",
+                                where(static_cast<long>(row_) + 1), have, record_));
+      if (npy_ && row_ != shape_rows_)
+        throw Error(fmt::format("{}: the .npy data end after {} records, the header's shape has {}: truncated file?",
+                                path_, row_, shape_rows_));
+      return false;
+    }
+    return true;
+  }
+
+  std::unique_ptr<InputStream> in_;
+  std::string path_, kind_;
+  std::vector<Field> fields_;
+  std::vector<std::string> names_;
+  std::vector<unsigned char> buf_ = std::vector<unsigned char>(kBufferBytes);
+  std::size_t begin_ = 0, end_ = 0, record_ = 0, row_ = 0, shape_rows_ = 0;
+  bool npy_ = false;
+};
+
+// A stream of records (StreamRecordReader): npy (header first) or binary with the layout given.
+std::unique_ptr<ColumnSource> open_record_stream(std::unique_ptr<InputStream> in, const std::string& kind,
+                                                 const LogFormat& f) {
+  if (in->compressed()) throw Error(in->path() + ": gzip-compressed " + kind + " logs are not read; decompress it");
+  auto r = std::make_unique<StreamRecordReader>(std::move(in), kind);
+  if (kind == "npy") {
+    r->read_npy_header(f.text);
+    return r;
+  }
+  if (f.binary_layout.empty())
+    throw Error("format binary needs binary_layout, e.g. time_s:f64,gx:f32,gy:f32,gz:f32 ([name:]type[*scale])");
+  std::size_t record = 0;
+  auto fields = parse_layout(f.binary_layout, record);
+  r->set_layout(std::move(fields), record, f.text.column_names);
   return r;
 }
 
@@ -493,9 +640,21 @@ std::string sniff_kind(const LogFormat& f, InputStream* in) {
   return in->peek(6) == std::string_view("\x93NUMPY", 6) ? "npy" : "text";
 }
 
-[[noreturn]] void refuse_records_live(const std::string& name, const std::string& kind, bool follow) {
-  throw Error(fmt::format("{}: a {} log is memory-mapped as the file is when opened; {}", name, kind,
-                          follow ? "follow mode reads text logs" : "standard input is read as text"));
+void check_format(const LogFormat& f) {
+  if (f.format != "auto" && f.format != "text" && f.format != "npy" && f.format != "binary")
+    throw Error(fmt::format("format: expected auto, text, npy or binary, got '{}'", quote_input(f.format)));
+}
+
+// A log read from a stream (a pipe, standard input, follow mode): text, or records as they arrive.
+std::unique_ptr<ColumnSource> open_stream(std::unique_ptr<InputStream> in, const LogFormat& f) {
+  // Raw binary records are taken as they are: their first bytes may happen to be the gzip magic.
+  if (f.format == "binary" || !f.binary_layout.empty()) in->set_uncompressed();
+  const std::string kind = sniff_kind(f, in.get());
+  if (kind == "text") {
+    if (!f.binary_layout.empty()) throw Error("binary_layout is given but format is text");
+    return std::make_unique<TextTableReader>(std::move(in), f.text);
+  }
+  return open_record_stream(std::move(in), kind, f);
 }
 
 // A handle on the one standard-input reader of the process (open_log, path "-").
@@ -522,15 +681,11 @@ std::unique_ptr<ColumnSource> open_standard_input(const LogFormat& f) {
   static InputStream* input = nullptr;  // owned by source's reader
   const std::lock_guard<std::mutex> lock(mutex);
   if (!source) {
+    check_format(f);
     auto in = InputStream::standard_input();
     in->set_follow(f.follow);
-    const std::string kind = sniff_kind(f, in.get());
-    if (kind == "npy" || kind == "binary") refuse_records_live(in->path(), kind, false);
-    if (kind != "text")
-      throw Error(fmt::format("format: expected auto, text, npy or binary, got '{}'", quote_input(f.format)));
-    if (!f.binary_layout.empty()) throw Error("binary_layout is given but format is text");
     InputStream* raw = in.get();
-    source = std::make_shared<TextTableReader>(std::move(in), f.text);
+    source = open_stream(std::move(in), f);
     input = raw;
   } else if (f.follow.enabled) {
     input->set_follow(f.follow);  // the latest stop predicate and idle timeout
@@ -542,26 +697,16 @@ std::unique_ptr<ColumnSource> open_standard_input(const LogFormat& f) {
 
 std::unique_ptr<ColumnSource> open_log(const std::string& path, const LogFormat& f) {
   if (path == "-") return open_standard_input(f);
-  std::unique_ptr<InputStream> in;  // text and the sniff: the path is opened once (a pipe reads once)
-  if (f.format == "auto" && f.binary_layout.empty()) {
-    in = std::make_unique<InputStream>(path);
-    in->set_follow(f.follow);
-  }
-  const std::string kind = sniff_kind(f, in.get());
-  if (kind == "npy" && in && !in->regular_file())
-    throw Error(path + ": a .npy log must be a regular file (it is memory-mapped), not a pipe");
-  if ((kind == "npy" || kind == "binary") && f.follow.enabled) refuse_records_live(path, kind, true);
-  if (kind == "text") {
-    if (!f.binary_layout.empty()) throw Error("binary_layout is given but format is text");
-    if (!in) {
-      in = std::make_unique<InputStream>(path);
-      in->set_follow(f.follow);
-    }
-    return std::make_unique<TextTableReader>(std::move(in), f.text);
-  }
-  in.reset();
-  if (kind == "npy") return open_npy(path, f.text);
-  if (kind == "binary") {
+  check_format(f);
+  const bool records = f.format == "npy" || f.format == "binary" || (f.format == "auto" && !f.binary_layout.empty());
+  auto in = std::make_unique<InputStream>(path);  // opened once: a pipe can be read only once
+  in->set_follow(f.follow);
+  // Records in a regular file, not followed: memory-mapped and read by offset (read_all's blocks).
+  // Everything else streams: text, and records from a pipe or a file still being written.
+  if (!f.follow.enabled && in->regular_file() && (records || sniff_kind(f, in.get()) == "npy")) {
+    const std::string kind = sniff_kind(f, in.get());
+    in.reset();
+    if (kind == "npy") return open_npy(path, f.text);
     if (f.binary_layout.empty())
       throw Error("format binary needs binary_layout, e.g. time_s:f64,gx:f32,gy:f32,gz:f32 ([name:]type[*scale])");
     std::size_t record = 0;
@@ -570,7 +715,7 @@ std::unique_ptr<ColumnSource> open_log(const std::string& path, const LogFormat&
     r->set_layout(std::move(fields), record, 0, f.text.column_names);
     return r;
   }
-  throw Error(fmt::format("format: expected auto, text, npy or binary, got '{}'", quote_input(f.format)));
+  return open_stream(std::move(in), f);
 }
 
 }  // namespace meridian::inline io

@@ -88,13 +88,16 @@ class ColumnSource {
 
 /// Opens a log in the format the settings give (or detect); throws meridian::Error naming the
 /// file and what was expected.
-/// Path "-" is standard input ("<stdin>" in messages), read as text. It can be read only once, so
+/// Path "-" is standard input ("<stdin>" in messages). It can be read only once, so
 /// every open of "-" in a process returns a handle on the same reader, which goes on where the last
 /// handle stopped: a first open that read only the header (a look at the column names) leaves all
 /// the rows to the next. The first open's text settings hold; a later open in follow mode sets the
 /// wait's idle timeout and stop predicate.
-/// In follow mode (format.follow) text is read as it arrives; a binary or npy log is refused (it
-/// is memory-mapped at its size when opened).
+/// Standard input, a pipe and follow mode (format.follow) stream: text, binary and npy are read as
+/// they arrive (an .npy header first, then whole records; a record cut between reads is completed
+/// by the next); a regular file not followed is memory-mapped when it holds records. Row numbers
+/// of records are record numbers; the input ending inside a record is a truncated log (an error
+/// naming the record) unless the follow-mode wait ended it.
 std::unique_ptr<ColumnSource> open_log(const std::string& path, const LogFormat& format);
 
 /// An in-memory table (Python arrays, a caller's buffers) read as a log: `columns` names the

@@ -64,6 +64,11 @@ class InputStream {
   std::string_view peek(std::size_t n);
   /// True when the input starts with the gzip magic (decided on the first peek or read).
   bool compressed();
+  /// Hands out the bytes as they are, never inflated (before the first read): raw binary records,
+  /// whose first two bytes may happen to be the gzip magic.
+  void set_uncompressed() {
+    if (mode_ < 0) mode_ = 0;
+  }
   /// Up to n bytes of the (decompressed) content; 0 only at the end. Throws meridian::Error on a
   /// read error, corrupt or truncated gzip data, or data after the last gzip member.
   std::size_t read(char* to, std::size_t n);
