@@ -29,3 +29,7 @@ target_link_libraries(ingest_text PRIVATE meridian::meridian)
 add_executable(bench_online bench_online.cpp)
 target_link_libraries(bench_online PRIVATE meridian::meridian benchmark::benchmark)
 target_include_directories(bench_online PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# bench_pipe: `solve - --follow` fed through a real pipe by `cat` (text, binary, npy; static,
+# inertial, kalman): rows/s over the solve process's wall time, its CPU time (docs/live.md).
+add_executable(bench_pipe bench_pipe.cpp)
+target_link_libraries(bench_pipe PRIVATE meridian::meridian)

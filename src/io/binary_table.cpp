@@ -539,6 +539,7 @@ class StreamRecordReader final : public ColumnSource {
   std::string kind() const override { return kind_; }
   long line() const override { return static_cast<long>(row_); }
   std::string where(long line) const override { return fmt::format("{}: record {}", path_, line); }
+  bool ended_by_wait() const override { return in_->ended_by_wait(); }
 
   bool next(std::span<const std::size_t> cols, std::span<double> values) override {
     if (end_ - begin_ < record_ && !refill()) return false;
@@ -667,6 +668,7 @@ class SharedSource final : public ColumnSource {
   bool next(std::span<const std::size_t> cols, std::span<double> values) override { return s_->next(cols, values); }
   long line() const override { return s_->line(); }
   std::string where(long line) const override { return s_->where(line); }
+  bool ended_by_wait() const override { return s_->ended_by_wait(); }
 
  private:
   std::shared_ptr<ColumnSource> s_;

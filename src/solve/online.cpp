@@ -3,7 +3,6 @@
 // prepared request: solve/detail/request_detail.hpp) with an update every every_s of log time.
 #include "meridian/solve/online.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -228,8 +227,6 @@ LiveOutcome solve_log_live(const SolveRequest& request, const LiveOptions& live)
   bool first = true;
   double t0 = 0, next_update = 0;
   long k = 0;
-  using clock = std::chrono::steady_clock;
-  clock::time_point last_arrival = clock::now();
   try {
     while (true) {
       if (live.stop && live.stop()) {
@@ -240,12 +237,10 @@ LiveOutcome solve_log_live(const SolveRequest& request, const LiveOptions& live)
         lo.end = LiveEnd::input_end;
         if (live.stop && live.stop())
           lo.end = LiveEnd::stopped;
-        else if (request.follow && request.idle_timeout_s > 0 &&
-                 std::chrono::duration<double>(clock::now() - last_arrival).count() >= request.idle_timeout_s)
+        else if (request.follow && reader.ended_by_wait())  // the wait ended it, and not by stop(): idle
           lo.end = LiveEnd::idle_timeout;
         break;
       }
-      if (request.follow) last_arrival = clock::now();
       if (first) {
         first = false;
         t0 = s.t_s;

@@ -64,6 +64,9 @@ class ColumnSource {
   virtual bool next(std::span<const std::size_t> cols, std::span<double> values) = 0;
   /// The 1-based line (text) or record (binary) of the row last returned.
   virtual long line() const = 0;
+  /// True when next() returned false because follow mode's wait ended the input (the idle timeout
+  /// or the stop predicate: InputStream::ended_by_wait), not because the input ended.
+  virtual bool ended_by_wait() const { return false; }
   /// "path:12" (text) or "path: record 12" (binary): where row `line` is, for messages.
   virtual std::string where(long line) const;
   /// Reads every remaining row of the requested columns at once, appending to out[i] (reserving

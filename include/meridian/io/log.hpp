@@ -117,6 +117,9 @@ class LogReader {
   const std::string& path() const { return table_->path(); }
   /// Line of the last row read (also beyond the window).
   long line() const { return table_->line(); }
+  /// True when next() returned false because follow mode's idle timeout or stop predicate ended
+  /// the input (ColumnSource::ended_by_wait).
+  bool ended_by_wait() const { return table_->ended_by_wait(); }
   /// The time unit in use (resolved at the first rows; see resolve_time_unit).
   const TimeUnit& time_unit() const { return time_unit_; }
   /// What the file was read as ("text", "gzip text", "npy", "binary").

@@ -38,6 +38,7 @@ class TextTableReader final : public ColumnSource {
   std::string kind() const override { return compressed_ ? "gzip text" : "text"; }
   bool next(std::span<const std::size_t> cols, std::span<double> values) override;
   long line() const override { return line_no_; }
+  bool ended_by_wait() const override { return in_->ended_by_wait(); }
 
   /// The delimiter in use (',' or ' ' for any run of blanks), detected or given.
   char delimiter() const { return opt_.delimiter; }
