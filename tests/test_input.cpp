@@ -8,12 +8,18 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <random>
 #include <thread>
 
@@ -427,12 +433,243 @@ TEST(FollowMode, APipeClosedInsideALineIsStillATruncatedFile) {
             std::string::npos);
 }
 
-TEST(FollowMode, RecordLogsAreRefused) {
+// --- Binary and .npy records streamed (a pipe, standard input, follow mode) ---
+
+namespace {
+
+// n records of (t_s f64, rate f32, count i16): t = 0.1 i, rate = 1e-5 (i % 7) as float, count = i - 300;
+// 14 bytes each, so records straddle every chunk boundary of a pipe. A structured .npy of the same.
+constexpr const char* kLayout = "t_s:f64,rate:f32,count:i16";
+std::string records(int n) {
+  std::string s;
+  for (int i = 0; i < n; ++i) {
+    const double t = 0.1 * i;
+    const float r = static_cast<float>(1e-5 * (i % 7));
+    const std::int16_t c = static_cast<std::int16_t>(i - 300);
+    s.append(reinterpret_cast<const char*>(&t), 8).append(reinterpret_cast<const char*>(&r), 4);
+    s.append(reinterpret_cast<const char*>(&c), 2);
+  }
+  return s;
+}
+std::string records_npy(int n, int shape_rows = -1) {
+  return npy(fmt::format("{{'descr': [('t_s', '<f8'), ('rate', '<f4'), ('count', '<i2')], 'fortran_order': False, "
+                         "'shape': ({},), }}",
+                         shape_rows < 0 ? n : shape_rows),
+             records(n));
+}
+// The bytes in log-uniform random chunks of 1 B .. 64 kB with random pauses of 0..3 ms.
+std::vector<std::pair<std::string, double>> random_chunks(const std::string& bytes, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> log_size(0.0, std::log(65536.0)), pause(0.0, 0.003);
+  std::vector<std::pair<std::string, double>> steps;
+  for (std::size_t at = 0; at < bytes.size();) {
+    const auto m = static_cast<std::size_t>(std::exp(log_size(rng)));
+    steps.emplace_back(bytes.substr(at, m), pause(rng));
+    at += m;
+  }
+  return steps;
+}
+// Every record of a log, all three columns; the source's kind and last record number.
+std::vector<std::array<double, 3>> all_records(ColumnSource& src) {
+  std::vector<std::array<double, 3>> out;
+  std::array<double, 3> v{};
+  const std::size_t c[3] = {0, 1, 2};
+  while (src.next(c, v)) out.push_back(v);
+  return out;
+}
+void expect_records(const std::vector<std::array<double, 3>>& r, int n) {
+  ASSERT_EQ(r.size(), static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    // The values as written, exactly: f64 as is, f32 and i16 widened to double without rounding.
+    ASSERT_EQ(r[i][0], 0.1 * i) << "record " << i + 1;
+    ASSERT_EQ(r[i][1], static_cast<double>(static_cast<float>(1e-5 * (i % 7)))) << "record " << i + 1;
+    ASSERT_EQ(r[i][2], i - 300.0) << "record " << i + 1;
+  }
+}
+LogFormat binary_format(bool follow, FollowOptions opt = {}) {
+  LogFormat f;
+  f.binary_layout = kLayout;
+  f.follow = std::move(opt);
+  f.follow.enabled = follow;
+  return f;
+}
+
+}  // namespace
+
+TEST(FollowMode, BinaryAndNpyRecordsSplitAcrossRandomReadsAreReassembled) {
+  const int n = 20000;  // 280 kB: several pipe buffers
+  for (const bool follow : {true, false}) {
+    SCOPED_TRACE(follow ? "follow" : "pipe, batch");
+    {
+      ScriptedPipe pipe(random_chunks(records(n), 3));
+      auto src = open_log(pipe.path(), binary_format(follow));
+      EXPECT_EQ(src->kind(), "binary");
+      EXPECT_EQ(src->columns(), (std::vector<std::string>{"t_s", "rate", "count"}));
+      expect_records(all_records(*src), n);
+      EXPECT_EQ(src->line(), n);  // rows are record numbers
+    }
+    {
+      ScriptedPipe pipe(random_chunks(records_npy(n), 4));
+      LogFormat f;
+      f.follow.enabled = follow;
+      auto src = open_log(pipe.path(), f);  // auto: the npy magic
+      EXPECT_EQ(src->kind(), "npy");
+      EXPECT_EQ(src->columns(), (std::vector<std::string>{"t_s", "rate", "count"}));
+      expect_records(all_records(*src), n);
+    }
+  }
+  // One byte per read(2): the npy header and every record arrive a byte at a time.
+  ScriptedPipe pipe({{records_npy(300), 0.0}}, /*one_byte_reads=*/true);
   LogFormat f;
   f.follow.enabled = true;
-  f.binary_layout = "t:f64,g:f64";
-  const std::string p = write("live.bin", std::string(32, '\0'));
-  EXPECT_NE(error_of([&] { open_log(p, f); }).find("follow mode reads text logs"), std::string::npos);
+  auto src = open_log(pipe.path(), f);
+  expect_records(all_records(*src), 300);
+}
+
+TEST(FollowMode, ALateNpyHeaderAndAGrowingBinaryFileAreWaitedFor) {
+  // The magic, then the rest of the header 0.3 s later, then the records in two pieces.
+  const std::string bytes = records_npy(50);
+  ScriptedPipe pipe({{bytes.substr(0, 7), 0.0},
+                     {bytes.substr(7, 100), 0.3},
+                     {bytes.substr(107, 333), 0.1},
+                     {bytes.substr(440), 0.1}});
+  LogFormat f;
+  f.follow.enabled = true;
+  const double t0 = now_s();
+  auto src = open_log(pipe.path(), f);
+  EXPECT_GE(now_s() - t0, 0.25);  // the open waited for the whole header
+  EXPECT_EQ(src->columns(), (std::vector<std::string>{"t_s", "rate", "count"}));
+  expect_records(all_records(*src), 50);
+  // A regular file, empty at the open, appended to in 20 pieces 50 ms apart (records cut anywhere),
+  // followed to the idle timeout.
+  const std::string data = records(400);
+  const std::string p = write("growing.bin", "");
+  std::thread appender([&] {
+    std::ofstream out(p, std::ios::binary | std::ios::app);
+    const std::size_t step = data.size() / 20 + 1;
+    for (std::size_t at = 0; at < data.size(); at += step) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      out << data.substr(at, step) << std::flush;
+    }
+  });
+  auto grown = open_log(p, binary_format(true, {true, 1.0, {}}));
+  const auto r = all_records(*grown);
+  appender.join();
+  expect_records(r, 400);
+  EXPECT_TRUE(grown->ended_by_wait());
+}
+
+TEST(FollowMode, TheIdleTimeoutInsideARecordEndsBeforeIt) {
+  // 10 records and 5 bytes of the 11th; the writer then stays silent with the pipe open.
+  int fd[2];
+  ASSERT_EQ(::pipe(fd), 0);
+  const std::string bytes = records(11).substr(0, 10 * 14 + 5);
+  ASSERT_EQ(::write(fd[1], bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
+  const double t0 = now_s();
+  auto src = open_log(fmt::format("/dev/fd/{}", fd[0]), binary_format(true, {true, 0.4, {}}));
+  const auto r = all_records(*src);
+  const double waited = now_s() - t0;
+  expect_records(r, 10);  // the cut record is not data yet, nor an error
+  EXPECT_TRUE(src->ended_by_wait());
+  EXPECT_GE(waited, 0.4);
+  EXPECT_LT(waited, 3.0);
+  ::close(fd[0]);
+  ::close(fd[1]);
+}
+
+TEST(FollowMode, TheEndInsideARecordNamesIt) {
+  // The writer closes the pipe 5 bytes into record 11: a truncated log, with the record number.
+  {
+    ScriptedPipe pipe({{records(11).substr(0, 10 * 14 + 5), 0.0}});
+    auto src = open_log(pipe.path(), binary_format(true));
+    int got = 0;
+    const std::string e = error_of([&] {
+      std::array<double, 3> v{};
+      const std::size_t c[3] = {0, 1, 2};
+      while (src->next(c, v)) ++got;
+    });
+    EXPECT_EQ(got, 10);
+    EXPECT_NE(e.find(": record 11: the input ends inside this record (5 of its 14 bytes): truncated log?"),
+              std::string::npos)
+        << e;
+  }
+  // An .npy whose records stop short of its shape, or go beyond it; a header cut short.
+  auto npy_error = [](const std::string& bytes) {
+    ScriptedPipe pipe({{bytes, 0.0}});
+    LogFormat f;
+    f.follow.enabled = true;
+    return error_of([&] {
+      auto src = open_log(pipe.path(), f);
+      all_records(*src);
+    });
+  };
+  EXPECT_NE(npy_error(records_npy(30, 40)).find("the .npy data end after 30 records, the header's shape has 40"),
+            std::string::npos);
+  EXPECT_NE(npy_error(records_npy(30, 20)).find(": record 21: more records than the .npy header's shape holds (20)"),
+            std::string::npos);
+  EXPECT_NE(npy_error(records_npy(30).substr(0, 60)).find("the input ends after 60 bytes, inside the .npy header"),
+            std::string::npos);
+  // A value that is not finite names its record and column, as in a file.
+  std::string bad = records(5);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  bad.replace(3 * 14, 8, reinterpret_cast<const char*>(&nan), 8);
+  ScriptedPipe pipe({{bad, 0.0}});
+  auto src = open_log(pipe.path(), binary_format(false));
+  EXPECT_NE(error_of([&] { all_records(*src); }).find(": record 4: column 't_s': not a finite number"),
+            std::string::npos);
+}
+
+// Standard input is one reader per process (open_log): this runs in a child of its own, so that
+// the test of text on standard input (below) gets a fresh one. "" when all is as expected.
+std::string stdin_records_check() {
+  // Records whose first two bytes are the gzip magic (1f 8b) are read as they are, not inflated.
+  std::string data = records(3000);
+  const std::uint16_t magic = 0x8b1f;
+  data.replace(0, 2, reinterpret_cast<const char*>(&magic), 2);  // the low bytes of record 1's time
+  ScriptedPipe pipe(random_chunks(data, 5));
+  if (::dup2(pipe.fd[0], 0) != 0) return "dup2";
+  std::vector<std::string> names;
+  {
+    auto look = open_log("-", binary_format(true));  // a solve's look at the header first
+    names = look->columns();
+  }
+  if (names != std::vector<std::string>{"t_s", "rate", "count"}) return "columns";
+  auto src = open_log("-", binary_format(true));
+  const auto r = all_records(*src);
+  if (r.size() != 3000u) return fmt::format("{} records, expected 3000 (none lost to the first open)", r.size());
+  double t1;
+  std::memcpy(&t1, data.data(), 8);
+  if (std::memcmp(&r[0][0], &t1, 8) != 0) return "record 1 was not read as it is";
+  for (int i = 1; i < 3000; ++i)
+    if (r[i][0] != 0.1 * i) return fmt::format("record {}: time {}", i + 1, r[i][0]);
+  if (src->kind() != "binary") return "kind " + src->kind();
+  if (src->where(5).find("<stdin>: record 5") == std::string::npos) return "where: " + src->where(5);
+  return "";
+}
+
+TEST(StandardInput, BinaryRecordsAreReadAndEveryOpenSharesThem) {
+  EXPECT_EXIT(
+      {
+        const std::string e = stdin_records_check();
+        std::fprintf(stderr, "%s", e.empty() ? "ok" : e.c_str());
+        std::_Exit(e.empty() ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "ok");
+}
+
+TEST(RecordLogs, ARegularFileNotFollowedIsStillMapped) {
+  // Mapped: the whole file is checked at the open (a trailing part record is refused before any
+  // row), where a stream finds it at its end.
+  const std::string p = write("part.bin", records(10) + "abc");
+  EXPECT_NE(error_of([&] { open_log(p, binary_format(false)); }).find("not a whole number of 14-byte records"),
+            std::string::npos);
+  const std::string q = write("whole.npy", records_npy(100));
+  auto src = open_log(q, {});
+  std::vector<std::vector<double>> cols;
+  const std::size_t c[3] = {0, 1, 2};
+  EXPECT_TRUE(src->read_all(c, cols, 0));  // the block reader of a mapped file
+  ASSERT_EQ(cols.at(0).size(), 100u);
+  EXPECT_EQ(cols[2][99], 99 - 300.0);
 }
 
 TEST(StandardInput, DashIsStandardInputAndEveryOpenSharesIt) {

@@ -9,8 +9,9 @@
 /// longer than 1 MiB, more than 10000 columns, a NUL byte ("binary data at byte N") and a last line
 /// without its newline (a truncated file) are errors (io/input_file.hpp). Every error
 /// names the file and the 1-based line, and the column where one is involved: truncated lines, text
-/// in numeric fields, NaN/Inf, a missing column. Numbers are parsed with std::from_chars (exact,
-/// locale-independent).
+/// in numeric fields, NaN/Inf, a missing column. Numbers are parsed exactly and locale-free, as
+/// std::from_chars parses them (the same syntax and the correctly rounded double), by fast_float
+/// (parse_finite_double).
 
 #include <cstdio>
 #include <memory>
