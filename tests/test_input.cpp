@@ -10,6 +10,7 @@
 
 #include <array>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -738,4 +739,63 @@ void rows_delivered_as_they_arrive(bool follow) {
   ::close(fd[0]);
   EXPECT_EQ(rows_seen.load(), 5);
   EXPECT_FALSE(gave_up) << "a row was held back until more input came";
+}
+
+TEST(TextNumbers, ParsedExactlyAsStdFromCharsParsesThem) {
+  // The reference is std::from_chars (correctly rounded, C++17 [charconv]): every text gives the
+  // same double, bit for bit, and the same texts are refused. Random doubles over the whole range
+  // as shortest, 17-digit, 6-digit and fixed text, and the edge cases of the syntax.
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<std::uint64_t> bits;
+  std::vector<std::string> texts = {"0",
+                                    "-0",
+                                    "1.",
+                                    ".5",
+                                    "-.5",
+                                    "5e",
+                                    "1e+",
+                                    "1e-400",
+                                    "2e-324",
+                                    "4.9e-324",
+                                    "1e400",
+                                    "1.7976931348623159e308",
+                                    "inf",
+                                    "nan",
+                                    "0x10",
+                                    "1d5",
+                                    "1E5",
+                                    "-+1",
+                                    "--1",
+                                    "",
+                                    "e5",
+                                    ".",
+                                    "00012.5000",
+                                    "1e-5",
+                                    "9007199254740993",
+                                    "123456789012345678901234567890"};
+  for (int i = 0; i < 20000; ++i) {
+    double v;
+    const std::uint64_t b = bits(rng);
+    std::memcpy(&v, &b, 8);
+    if (!std::isfinite(v)) continue;
+    texts.push_back(fmt::format("{}", v));
+    texts.push_back(fmt::format("{:.17g}", v));
+    texts.push_back(fmt::format("{:.6e}", v));
+    const double small = std::ldexp(static_cast<double>(b >> 11), -80);  // an IMU increment's size
+    texts.push_back(fmt::format("{}", small));
+    texts.push_back(fmt::format("{:.9f}", small * 1e12));
+  }
+  int accepted = 0;
+  for (const std::string& t : texts) {
+    double ours = -7, ref = -7;
+    const bool ok = parse_finite_double(t, ours);
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), ref);
+    const bool ref_ok = r.ec == std::errc() && r.ptr == t.data() + t.size() && std::isfinite(ref);
+    ASSERT_EQ(ok, ref_ok) << "'" << t << "'";
+    if (ok) {
+      ++accepted;
+      ASSERT_EQ(std::memcmp(&ours, &ref, 8), 0) << "'" << t << "': " << ours << " vs " << ref;
+    }
+  }
+  EXPECT_GT(accepted, 90000);
 }

@@ -16,7 +16,11 @@ Each case is one ctest test (cli.live_CASE), a few seconds each:
       as the last line, and no output file half-written;
   malformed: a bad line mid-stream names "<stdin>:LINE", prints the estimate of the lines before
       it (the batch of them) and exits 1; one before anything can be solved is named too;
-  stdin_batch: `solve -` without --follow is the batch solve of standard input.
+  stdin_batch: `solve -` without --follow is the batch solve of standard input;
+  records: the same record as raw f64 records (--binary-layout) and as a structured .npy, piped in
+      random chunks (records and the npy header cut anywhere): the final line equals the batch solve
+      of the file and that of the text, key for key (static, inertial, kalman); a pipe closed inside
+      the last record exits 1 naming "<stdin>: record N" and prints the batch of the records before it.
   usage: MERIDIAN=path/to/meridian check_live.py CASE
 """
 import json
@@ -24,6 +28,7 @@ import math
 import os
 import random
 import signal
+import struct
 import subprocess
 import sys
 import tempfile
@@ -374,6 +379,60 @@ def case_stdin_batch(tmp):
     if rc != 1 or "<stdin>:13: column 'rate_rad_s'" not in err:
         fail(f"stdin_batch: a bad line read from standard input: exit {rc}, {err.strip()}")
     print("stdin_batch: solve - = solve FILE; a bad line is named <stdin>:13")
+
+
+def to_records(csv_path):
+    """The columns of a CSV log as raw little-endian f64 records, a structured .npy of them (NumPy
+    format 1.0, written here without numpy) and the binary layout; Python's float() is correctly
+    rounded, so these are the very doubles the text reader gives."""
+    lines = [l for l in open(csv_path, encoding="utf-8").read().splitlines() if l and not l.startswith("#")]
+    names = lines[0].split(",")
+    values = [float(x) for line in lines[1:] for x in line.split(",")]
+    raw = struct.pack(f"<{len(values)}d", *values)
+    rows = len(values) // len(names)
+    header = ("{'descr': [" + "".join(f"('{n}', '<f8'), " for n in names) +
+              f"], 'fortran_order': False, 'shape': ({rows},), }}")
+    header += " " * (-(10 + len(header) + 1) % 64) + "\n"
+    npy = b"\x93NUMPY\x01\x00" + struct.pack("<H", len(header)) + header.encode() + raw
+    return raw, npy, ",".join(f"{n}:f64" for n in names), rows, len(names) * 8
+
+
+def case_records(tmp):
+    path = simulate_imu(tmp, seconds=200, seed=6)
+    raw, npy, layout, rows, record = to_records(path)
+    paths = {"binary": os.path.join(tmp, "imu.bin"), "npy": os.path.join(tmp, "imu.npy")}
+    open(paths["binary"], "wb").write(raw)
+    open(paths["npy"], "wb").write(npy)
+    for k, method in enumerate(("static", "inertial", "kalman")):
+        args = [a if a != "static" else method for a in STRAPDOWN]
+        _, text_final = final_equals_batch(f"records: text {method}", path, args, 20 + k, every="20")
+        for kind, data in (("binary", raw), ("npy", npy)):
+            flags = args + (["--binary-layout", layout] if kind == "binary" else [])
+            name = f"records: {kind} {method}"
+            rc, lines, err = follow(flags + ["--every-s", "20"], data, 30 + k)
+            if rc != 0:
+                fail(f"{name}: exit {rc}: {err}")
+                continue
+            updates, final = check_updates(name, lines)
+            rc, out, err = run(["solve", paths[kind]] + flags + ["--json"])  # the batch of the mapped file
+            if rc != 0:
+                fail(f"{name}: batch of the file: exit {rc}: {err}")
+                continue
+            want = json.loads(out)
+            want["log"] = "-"
+            if same(name, final, want) and same(name + " (= the text)", final, text_final):
+                print(f"{name}: {len(updates)} updates; final azimuth {final.get('azimuth_deg')} deg = batch of "
+                      f"the file = the text's")
+    # The writer stops 5 bytes into the last record: a truncated log, named by its record number;
+    # the estimate printed is the batch of the records before it.
+    flags = STRAPDOWN + ["--binary-layout", layout]
+    rc, lines, err = follow(flags + ["--every-s", "20"], raw[:-(record - 5)], 40)
+    named = f"<stdin>: record {rows}: the input ends inside this record (5 of its {record} bytes)"
+    if rc != 1 or named not in err:
+        fail(f"records truncated: exit {rc}, expected 1 and '{named}': {err.strip()}")
+    _, final = check_updates("records truncated", lines)
+    same("records truncated (partial estimate)", final, batch(flags, raw[:(rows - 1) * record]))
+    print(f"records truncated: exit {rc}; {err.strip().splitlines()[-1][:150]}")
 
 
 CASES = {k[5:]: v for k, v in globals().items() if k.startswith("case_")}

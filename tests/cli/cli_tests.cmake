@@ -332,11 +332,9 @@ meridian_cli_test(design_scenario_plot_fails --exit 1 --stderr "/nonexistent/p.s
   -- design ${CLI_DATA}/noisy.toml --target-arcsec 300 --optimize --write-scenario w.toml --plot /nonexistent/p.svg)
 # meridian solve --follow (docs/live.md): a log read as it is written; each case a few seconds
 # (tests/cli/check_live.py).
-foreach(case strapdown indexed carousel until_sigma appended signal malformed stdin_batch)
+foreach(case strapdown indexed carousel until_sigma appended signal malformed stdin_batch records)
   add_test(NAME cli.live_${case} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_live.py ${case})
   set_tests_properties(cli.live_${case} PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 60)
 endforeach()
 meridian_cli_test(solve_live_flags_need_follow --exit 2 --stderr "--every-s requires --follow"
   -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --every-s 5)
-meridian_cli_test(solve_follow_binary_refused --exit 1 --stderr "follow mode reads text logs"
-  -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --follow --time-column t_s --format binary --binary-layout t_s:f64,position:f64,rate_rad_s:f64)
