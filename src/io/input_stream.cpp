@@ -24,6 +24,19 @@ constexpr std::size_t kMaxPeek = std::size_t{1} << 16;
 // stop (a signal) and the idle timeout prompt and costs ~20 wake-ups a second while idle.
 constexpr double kFollowStepS = 0.05;
 
+// A pipe's buffer raised from 64 KiB to 1 MiB (the default limit for an unprivileged process,
+// /proc/sys/fs/pipe-max-size; pipe(7)): a writer that is faster than the reader for a while runs
+// ahead instead of blocking, and each read(2) takes up to 1 MiB, so that reader and writer wake
+// each other 16 times less often (on a loaded machine every wake-up waits for a core). Failing is
+// harmless: the pipe keeps its size.
+void widen_pipe(int fd, const struct stat& st) {
+#ifdef F_SETPIPE_SZ
+  if (S_ISFIFO(st.st_mode)) (void)::fcntl(fd, F_SETPIPE_SZ, 1 << 20);
+#else
+  (void)fd, (void)st;
+#endif
+}
+
 double steady_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 }  // namespace
 
@@ -42,6 +55,7 @@ InputStream::InputStream(const std::string& path) : path_(path), raw_(new char[k
     if (::fstat(fd_, &st) != 0) throw Error(fmt::format("{}: cannot read ({})", path_, std::strerror(errno)));
     if (S_ISDIR(st.st_mode)) throw Error(path_ + ": is a directory, not a data file");
     regular_ = S_ISREG(st.st_mode);
+    widen_pipe(fd_, st);
     return;
   }
   check_input_path(path);
@@ -50,6 +64,7 @@ InputStream::InputStream(const std::string& path) : path_(path), raw_(new char[k
   own_ = true;
   struct stat st {};
   regular_ = ::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode);
+  widen_pipe(fd_, st);
 }
 
 InputStream::InputStream(int fd, std::string name, bool own)
@@ -58,6 +73,7 @@ InputStream::InputStream(int fd, std::string name, bool own)
   if (::fstat(fd_, &st) != 0) throw Error(fmt::format("{}: cannot read ({})", path_, std::strerror(errno)));
   if (S_ISDIR(st.st_mode)) throw Error(path_ + ": is a directory, not a data file");
   regular_ = S_ISREG(st.st_mode);
+  widen_pipe(fd_, st);
 }
 
 std::unique_ptr<InputStream> InputStream::standard_input() {
