@@ -9,8 +9,9 @@
 /// longer than 1 MiB, more than 10000 columns, a NUL byte ("binary data at byte N") and a last line
 /// without its newline (a truncated file) are errors (io/input_file.hpp). Every error
 /// names the file and the 1-based line, and the column where one is involved: truncated lines, text
-/// in numeric fields, NaN/Inf, a missing column. Numbers are parsed with std::from_chars (exact,
-/// locale-independent).
+/// in numeric fields, NaN/Inf, a missing column. Numbers are parsed exactly and locale-free, as
+/// std::from_chars parses them (the same syntax and the correctly rounded double), by fast_float
+/// (parse_finite_double).
 
 #include <cstdio>
 #include <memory>
@@ -38,6 +39,7 @@ class TextTableReader final : public ColumnSource {
   std::string kind() const override { return compressed_ ? "gzip text" : "text"; }
   bool next(std::span<const std::size_t> cols, std::span<double> values) override;
   long line() const override { return line_no_; }
+  bool ended_by_wait() const override { return in_->ended_by_wait(); }
 
   /// The delimiter in use (',' or ' ' for any run of blanks), detected or given.
   char delimiter() const { return opt_.delimiter; }
