@@ -21,7 +21,8 @@ GyrocompassRun run_gyrocompass(const Scenario& sc, const SimulationOptions& opti
       run.budget.e2_rad = *run.e2_realised_rad;
       run.budget.total_rad += *run.e2_realised_rad;
     }
-    if (!sc.noise.empty()) run.e2_sigma_rad = noise_budget(sc).random_total_sigma_rad;
+    if (!sc.noise.empty())
+      run.e2_sigma_rad = noise_budget(sc, default_estimator(sc.schedule), &run.sim).random_total_sigma_rad;
   } else {
     run.warnings.push_back(
         "the schedule is not the report's four positions: the report's estimator does not "

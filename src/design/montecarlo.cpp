@@ -135,16 +135,17 @@ McPlan make_plan(const Scenario& sc, const MonteCarloOptions& opt, MonteCarloRes
   p.opt = &opt;
   const Schedule& sched = sc.schedule;
   const AzimuthEstimator estimator = opt.estimator.value_or(default_estimator(sched));
-  const NoiseBudget budget = noise_budget(sc, estimator);  // the estimator's weights and exact variance
+  // Deterministic part, once: the exact noise-free samples and their dwell means, which the budget
+  // (the estimator's weights and exact variance) reads too.
+  SimulationOptions so;
+  so.keep_samples = opt.method == McMethod::samples;
+  p.det = simulate(sc, so);
+  const NoiseBudget budget = noise_budget(sc, estimator, &p.det);
   p.w = budget.weights;
   p.npos = sched.size();
   p.c = budget.azimuth_per_rate_s;
   // A_hat = offset + c w^T m (least_squares.hpp); the error is c w^T m - (truth - offset).
   p.truth = sc.platform.attitude_mid.eps_D - budget.offset_rad;
-  // Deterministic part, once: the exact noise-free samples and their dwell means.
-  SimulationOptions so;
-  so.keep_samples = opt.method == McMethod::samples;
-  p.det = simulate(sc, so);
   for (std::size_t k = 0; k < p.npos; ++k) p.W0 += p.w[k] * p.det.position_truth_rates_rad_s[k];
   res.trials = opt.trials;
   res.seed = opt.seed;

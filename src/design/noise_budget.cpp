@@ -55,7 +55,7 @@ NoiseBudgetTerm component_term(const Scenario& sc, const NoiseComponent& comp, c
 
 NoiseBudget noise_budget(const Scenario& sc) { return noise_budget(sc, default_estimator(sc.schedule)); }
 
-NoiseBudget noise_budget(const Scenario& sc, AzimuthEstimator estimator) {
+NoiseBudget noise_budget(const Scenario& sc, AzimuthEstimator estimator, const SimulationResult* noise_free) {
   NoiseBudget b;
   b.estimator = estimator;
   b.dwell_mean_covariance = schedule_mean_covariance(sc.noise, sc.schedule);
@@ -65,8 +65,10 @@ NoiseBudget noise_budget(const Scenario& sc, AzimuthEstimator estimator) {
   b.offset_rad = aw.offset_rad;
   b.crb_variance_rad2 = aw.crb_variance_rad2;
   for (const NoiseComponent& comp : additive_components(sc.noise)) b.terms.push_back(component_term(sc, comp, b));
-  std::optional<SimulationResult> sim;  // the exact noise-free dwell means d, when needed
-  if (estimator != AzimuthEstimator::report || sc.noise.scale_factor_sigma > 0) sim = simulate(sc);
+  std::optional<SimulationResult> own;  // the exact noise-free dwell means d, when needed
+  const SimulationResult* sim = noise_free;
+  if (!sim && (estimator != AzimuthEstimator::report || sc.noise.scale_factor_sigma > 0))
+    sim = &own.emplace(simulate(sc));
   if (estimator != AzimuthEstimator::report) {
     double wd = 0;
     for (std::size_t k = 0; k < b.weights.size(); ++k) wd += b.weights[k] * sim->position_truth_rates_rad_s[k];

@@ -29,6 +29,10 @@
 #include "meridian/estimate/least_squares.hpp"
 #include "meridian/model/scenario.hpp"
 
+namespace meridian::inline sim {
+struct SimulationResult;
+}
+
 namespace meridian::inline design {
 
 struct NoiseBudgetTerm {
@@ -69,7 +73,9 @@ AzimuthEstimator default_estimator(const Schedule& schedule);
 NoiseBudget noise_budget(const Scenario& sc);
 /// The same for a named estimator; `report` throws meridian::Error unless the schedule is the
 /// report's four positions; every schedule must observe azimuth and bias (>= 2 input axes).
-NoiseBudget noise_budget(const Scenario& sc, AzimuthEstimator estimator);
+/// `noise_free`: the scenario's simulation when the caller has run it already (its noise-free
+/// dwell means are used; without it the budget simulates when it needs them).
+NoiseBudget noise_budget(const Scenario& sc, AzimuthEstimator estimator, const SimulationResult* noise_free = nullptr);
 
 /// Var e2 (rad^2) of the default estimator for a model (all components, scale factor too).
 double azimuth_noise_variance(const Scenario& sc, const NoiseModel& model);
