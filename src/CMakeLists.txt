@@ -80,7 +80,7 @@ target_link_libraries(meridian_design PRIVATE fmt::fmt tomlplusplus::tomlplusplu
 # (the one gnuplot launcher), sample logs. nlohmann_json is used privately (header-only, build
 # interface only), so it is not part of the installed library's link line or package config.
 meridian_module(report DEPENDS core io geodesy model sim estimate solve allan design
-  SOURCES report/run_report.cpp report/solve_report.cpp report/noise_report.cpp report/geodesy_report.cpp
+  SOURCES report/run_report.cpp report/solve_report.cpp report/solve_output.cpp report/noise_report.cpp report/geodesy_report.cpp
           report/allan_report.cpp report/allan_channels.cpp report/budget_sweep.cpp report/design_report.cpp report/reproduction_report.cpp report/plot.cpp report/output.cpp)
 target_link_libraries(meridian_report PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 

@@ -5,7 +5,6 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
-#include "field_flags.hpp"
 #include "log_flags.hpp"
 #include "progress.hpp"
 #include "meridian/allan/allan_request.hpp"
@@ -21,17 +20,15 @@ struct AllanOpts {
   allan::AllanRequest req;
   std::string plot, noise_block, yaml;
   bool json = false;
-  FieldFlags flags;
 };
 
 }  // namespace
 
-Runner register_allan(CLI::App& app) {
+Runner register_allan(CLI::App& app, FieldFlags& f) {
   auto* cmd = app.add_subcommand("allan",
                                  "Allan/modified/Hadamard/total deviations of a log's gyro and accelerometer channels "
                                  "(NIST SP 1065), IEEE Std 952 noise parameters, [gyro.noise]/[accel.noise] blocks");
   auto o = std::make_shared<AllanOpts>();
-  FieldFlags& f = o->flags;
   cmd->add_option("file", o->req.file, "log file: CSV or whitespace text (also .gz), ROS CSV, .npy or binary")
       ->required();
   add_log_read_flags(cmd, o->req.log, f,
@@ -68,19 +65,15 @@ Runner register_allan(CLI::App& app) {
       if (f >= 0) read_progress.fraction(f);
     };
     q.analysis_progress = [&](double f) { analysis_progress.fraction(f); };
-    try {
-      const allan::AllanResult r = allan::run_allan(q);
-      read_progress.clear();
-      analysis_progress.clear();
-      const std::string block = o->noise_block.empty() ? "" : allan::allan_noise_block(r, q.file);
-      const std::string yaml = o->yaml.empty() ? "" : allan::allan_kalibr_yaml(r, q.file);
-      if (!o->noise_block.empty()) write_file_atomic(o->noise_block, block);
-      if (!o->yaml.empty()) write_file_atomic(o->yaml, yaml);
-      if (!o->plot.empty()) allan_plots(o->plot, r, q.file, q.estimators);
-      std::cout << (o->json ? allan_result_json(r, q.file) + "\n" : allan_result_table(r, q.file));
-    } catch (const Error& e) {
-      throw Error(o->flags.message(e));
-    }
+    const allan::AllanResult r = allan::run_allan(q);
+    read_progress.clear();
+    analysis_progress.clear();
+    const std::string block = o->noise_block.empty() ? "" : allan::allan_noise_block(r, q.file);
+    const std::string yaml = o->yaml.empty() ? "" : allan::allan_kalibr_yaml(r, q.file);
+    if (!o->noise_block.empty()) write_file_atomic(o->noise_block, block);
+    if (!o->yaml.empty()) write_file_atomic(o->yaml, yaml);
+    if (!o->plot.empty()) allan_plots(o->plot, r, q.file, q.estimators);
+    std::cout << (o->json ? allan_result_json(r, q.file) + "\n" : allan_result_table(r, q.file));
     return 0;
   };
 }

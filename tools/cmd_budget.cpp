@@ -13,7 +13,7 @@
 
 namespace meridian::cli {
 
-Runner register_budget(CLI::App& app) {
+Runner register_budget(CLI::App& app, FieldFlags&) {
   auto* cmd = app.add_subcommand(
       "budget", "Error budget of a scenario: exact 1σ of each gyro-noise term, the report's N T/16 and table, e1..e5");
   struct Opts {

@@ -7,7 +7,7 @@
 
 namespace meridian::cli {
 
-Runner register_calibrate(CLI::App& app) {
+Runner register_calibrate(CLI::App& app, FieldFlags&) {
   auto* cmd =
       app.add_subcommand("calibrate", "Estimate a gyro's instrument constant from azimuths of a known baseline");
   struct Opts {

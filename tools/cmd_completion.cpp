@@ -198,7 +198,7 @@ std::string zsh_script(const CLI::App& app) {
 
 }  // namespace
 
-Runner register_completion(CLI::App& app) {
+Runner register_completion(CLI::App& app, FieldFlags&) {
   auto* cmd = app.add_subcommand(
       "completion",
       "Print a shell completion script generated from this CLI: source <(meridian completion bash), or zsh");

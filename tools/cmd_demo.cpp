@@ -9,7 +9,7 @@
 
 namespace meridian::cli {
 
-Runner register_demo(CLI::App& app) {
+Runner register_demo(CLI::App& app, FieldFlags&) {
   auto* cmd =
       app.add_subcommand("demo", "Run the embedded default scenario: Rhoades (1972) four-position gyrocompass at 45°");
   auto json = std::make_shared<bool>(false);

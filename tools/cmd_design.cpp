@@ -3,13 +3,12 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "field_flags.hpp"
 #include "meridian/design/requests.hpp"
 #include "meridian/report/design_report.hpp"
 
 namespace meridian::cli {
 
-Runner register_design(CLI::App& app) {
+Runner register_design(CLI::App& app, FieldFlags& flags) {
   auto* cmd = app.add_subcommand("design",
                                  "Compare 2-, 4-, 8-position schedules and carouseling for the scenario's noise model; "
                                  "return the shortest that meets a target");
@@ -17,7 +16,6 @@ Runner register_design(CLI::App& app) {
     DesignRequest req;
     std::string plot;
     bool json = false;
-    FieldFlags flags;
   };
   auto o = std::make_shared<Opts>();
   DesignRequest& r = o->req;
@@ -43,14 +41,9 @@ Runner register_design(CLI::App& app) {
   cmd->add_option("--write-scenario", r.write_scenario, "with --optimize: write the scenario with the winner")
       ->needs(cmd->get_option("--optimize"));
   cmd->add_flag("--json", o->json, "print one JSON object");
-  o->flags.register_options(*cmd);
+  flags.register_options(*cmd);
   return [o]() {
-    DesignOutcome d;
-    try {
-      d = run_design(o->req);
-    } catch (const Error& e) {
-      throw Error(o->flags.message(e));
-    }
+    const DesignOutcome d = run_design(o->req);
     const OptimizedSchedule* best = d.optimized ? &*d.optimized : nullptr;
     const std::string& est = o->req.estimator;
     if (!o->plot.empty()) design_plot(o->plot, d.scenario, d.result, d.options, est, best);

@@ -135,7 +135,7 @@ std::string man_page(const CLI::App& app) {
 
 }  // namespace
 
-Runner register_man(CLI::App& app) {
+Runner register_man(CLI::App& app, FieldFlags&) {
   app.add_subcommand("man", "Print the manual page meridian(1), generated from this CLI: meridian man | man -l -");
   return [&app]() {
     std::cout << man_page(app);

@@ -4,21 +4,19 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
-#include "field_flags.hpp"
 #include "meridian/design/requests.hpp"
 #include "progress.hpp"
 #include "meridian/report/noise_report.hpp"
 
 namespace meridian::cli {
 
-Runner register_montecarlo(CLI::App& app) {
+Runner register_montecarlo(CLI::App& app, FieldFlags& flags) {
   auto* cmd = app.add_subcommand(
       "montecarlo",
       "Monte Carlo of the azimuth error with gyro noise: mean, variance with confidence intervals, exact variance");
   struct Opts {
     MonteCarloRequest req;
     bool json = false;
-    FieldFlags flags;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("scenario", o->req.scenario, "scenario file (TOML; noise in [gyro.noise], docs/noise.md)")
@@ -37,17 +35,12 @@ Runner register_montecarlo(CLI::App& app) {
                   "otherwise) or gls: the spread of this estimator beside its exact sigma")
       ->check(CLI::IsMember({"report", "ols", "gls"}));
   cmd->add_flag("--json", o->json, "print one JSON object instead of a table");
-  o->flags.register_options(*cmd);
+  flags.register_options(*cmd);
   return [o]() {
     MonteCarloRequest q = o->req;
     TerminalProgress progress("montecarlo", "trials");  // on a terminal only, with an ETA
     q.progress = progress.callback();
-    MonteCarloOutcome r;
-    try {
-      r = run_montecarlo(q);
-    } catch (const Error& e) {
-      throw Error(o->flags.message(e));
-    }
+    const MonteCarloOutcome r = run_montecarlo(q);
     std::cout << (o->json ? montecarlo_json(r.scenario, r.result) + "\n" : montecarlo_table(r.scenario, r.result));
     return 0;
   };

@@ -11,17 +11,15 @@
 
 namespace meridian::cli {
 
-Runner register_reduce(CLI::App& app) {
+Runner register_reduce(CLI::App& app, FieldFlags& f) {
   auto* cmd = app.add_subcommand("reduce",
                                  "Reduce a gyro azimuth: instantaneous pole -> conventional pole -> geodetic -> grid");
   struct Opts {
     ReduceRequest req;
-    FieldFlags flags;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   ReduceRequest& r = o->req;
-  FieldFlags& f = o->flags;
   cmd->add_option(f("--azimuth-deg", "azimuth_deg"), r.azimuth_deg,
                   "observed astronomic azimuth (instantaneous pole), deg clockwise from north")
       ->check(in_range(-360, 360));
@@ -41,12 +39,7 @@ Runner register_reduce(CLI::App& app) {
       ->check(in_range(-360, 360));
   cmd->add_flag("--json", o->json, "print one JSON object");
   return [o]() {
-    ReduceResult res;
-    try {
-      res = reduce(o->req);
-    } catch (const Error& e) {
-      throw Error(o->flags.message(e));
-    }
+    const ReduceResult res = reduce(o->req);
     std::cerr << warning_lines(res.prep.warnings);
     std::cout << (o->json ? reduce_json(res) + "\n" : reduce_table(res));
     return 0;

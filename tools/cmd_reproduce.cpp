@@ -7,7 +7,7 @@
 
 namespace meridian::cli {
 
-Runner register_reproduce(CLI::App& app) {
+Runner register_reproduce(CLI::App& app, FieldFlags&) {
   auto* cmd = app.add_subcommand(
       "reproduce", "Regenerate every number of the 1972 report (printed / own formula / exact) as Markdown with plots");
   struct Opts {

@@ -11,7 +11,7 @@
 
 namespace meridian::cli {
 
-Runner register_simulate(CLI::App& app) {
+Runner register_simulate(CLI::App& app, FieldFlags&) {
   auto* cmd = app.add_subcommand(
       "simulate", "Simulate a scenario file exactly, estimate the azimuth, and set the error beside e1..e5");
   struct Opts {

@@ -5,7 +5,6 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
-#include "field_flags.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/sim/imu_request.hpp"
 #include "progress.hpp"
@@ -17,11 +16,10 @@ struct Opts {
   SimulateImuRequest req;
   std::deque<std::pair<std::string, std::vector<double>*>> lists;  // a flag's text and the field it fills
   std::vector<std::string> accel_bias_ug;                          // V, X,Y,Z or X Y Z
-  FieldFlags flags;
 };
 }  // namespace
 
-Runner register_simulate_imu(CLI::App& app) {
+Runner register_simulate_imu(CLI::App& app, FieldFlags& flags) {
   auto* cmd = app.add_subcommand(
       "simulate-imu",
       "Write a strapdown IMU log (time_s, dtheta_[xyz]_rad, dv_[xyz]_m_s) for solve --strapdown: a static base, or "
@@ -115,8 +113,8 @@ Runner register_simulate_imu(CLI::App& app) {
   cmd->add_flag("--no-noise", r.no_noise,
                 "no random sensor noise (otherwise give --arw-dpsh, --vrw-m-s-sqrt-h, ... or --noise FILE); the "
                 "constant biases, scale factors and misalignments still apply");
-  o->flags.register_options(*cmd);
-  o->flags("--noise", "noise_file");
+  flags.register_options(*cmd);
+  flags("--noise", "noise_file");
   return [o]() {
     for (const auto& [text, field] : o->lists)
       if (!text.empty()) *field = parse_number_list(text);
@@ -131,11 +129,7 @@ Runner register_simulate_imu(CLI::App& app) {
     }
     TerminalProgress progress("simulate-imu");
     q.progress = progress.callback();
-    try {
-      simulate_imu(q);
-    } catch (const Error& e) {
-      throw Error(o->flags.message(e));
-    }
+    simulate_imu(q);
     return 0;
   };
 }

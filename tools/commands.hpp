@@ -1,5 +1,6 @@
 #pragma once
-// Each subcommand registers itself on the app and returns a function to run when it was chosen.
+// Each subcommand registers itself on the app and returns a function to run when it was chosen;
+// `flags` is its field -> flag table, with which meridian.cpp tells a library error in flags.
 #include <CLI/CLI.hpp>
 #include <array>
 #include <functional>
@@ -7,24 +8,26 @@
 #include <string_view>
 #include <vector>
 
+#include "field_flags.hpp"
+
 namespace meridian::cli {
 
 using Runner = std::function<int()>;
 
-Runner register_demo(CLI::App& app);
-Runner register_simulate(CLI::App& app);
-Runner register_reproduce(CLI::App& app);
-Runner register_design(CLI::App& app);
-Runner register_solve(CLI::App& app);
-Runner register_simulate_imu(CLI::App& app);
-Runner register_budget(CLI::App& app);
-Runner register_montecarlo(CLI::App& app);
-Runner register_eop(CLI::App& app);
-Runner register_reduce(CLI::App& app);
-Runner register_calibrate(CLI::App& app);
-Runner register_allan(CLI::App& app);
-Runner register_completion(CLI::App& app);
-Runner register_man(CLI::App& app);
+Runner register_demo(CLI::App& app, FieldFlags& flags);
+Runner register_simulate(CLI::App& app, FieldFlags& flags);
+Runner register_reproduce(CLI::App& app, FieldFlags& flags);
+Runner register_design(CLI::App& app, FieldFlags& flags);
+Runner register_solve(CLI::App& app, FieldFlags& flags);
+Runner register_simulate_imu(CLI::App& app, FieldFlags& flags);
+Runner register_budget(CLI::App& app, FieldFlags& flags);
+Runner register_montecarlo(CLI::App& app, FieldFlags& flags);
+Runner register_eop(CLI::App& app, FieldFlags& flags);
+Runner register_reduce(CLI::App& app, FieldFlags& flags);
+Runner register_calibrate(CLI::App& app, FieldFlags& flags);
+Runner register_allan(CLI::App& app, FieldFlags& flags);
+Runner register_completion(CLI::App& app, FieldFlags& flags);
+Runner register_man(CLI::App& app, FieldFlags& flags);
 
 /// The exit statuses of every subcommand, defined once: the help footer (meridian.cpp), the man
 /// page's EXIT STATUS (cmd_man.cpp) and the README's table say the same.

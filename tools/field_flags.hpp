@@ -19,16 +19,18 @@ class FieldFlags {
     map_[field] = flag;
     return map_[field];
   }
+  /// Records that `flag` sets the field of its name ("--duration-s" sets duration_s).
+  const std::string& operator()(const std::string& flag) {
+    std::string field = flag.substr(2);
+    std::replace(field.begin(), field.end(), '-', '_');
+    return (*this)(flag, field);
+  }
   /// Records every long option of `cmd` as setting the field of its name ("--duration-s" sets
   /// duration_s); a flag of another name registers with operator(). App: a CLI::App.
   template <class App>
   void register_options(const App& cmd) {
     for (const auto* opt : cmd.get_options())
-      for (std::string name : opt->get_lnames()) {
-        const std::string flag = "--" + name;
-        std::replace(name.begin(), name.end(), '-', '_');
-        (*this)(flag, name);
-      }
+      for (const std::string& name : opt->get_lnames()) (*this)("--" + name);
   }
   /// The flag of `field`, or nullptr when no flag of this command sets it.
   const std::string* flag_of(const std::string& field) const {

@@ -8,6 +8,7 @@
 
 #include <cctype>
 #include <cstring>
+#include <deque>
 #include <exception>
 #include <iostream>
 #include <new>
@@ -41,13 +42,19 @@ int main(int argc, char** argv) {
     exit_statuses += fmt::format("{}{} {}", exit_statuses.empty() ? "" : ", ", s.code, s.brief);
   app.footer("Exit status: " + exit_statuses +
              ".\nmeridian help CMD (or meridian CMD --help) describes one subcommand.");
-  std::vector<std::pair<CLI::App*, cli::Runner>> commands;
+  struct Command {
+    CLI::App* sub;
+    cli::Runner run;
+    cli::FieldFlags flags;  // a library error is told in the command's flags
+  };
+  std::deque<Command> commands;  // stable addresses: a runner keeps its flags
   for (auto reg : {cli::register_demo, cli::register_simulate, cli::register_reproduce, cli::register_design,
                    cli::register_solve, cli::register_simulate_imu, cli::register_budget, cli::register_montecarlo,
                    cli::register_eop, cli::register_reduce, cli::register_calibrate, cli::register_allan,
                    cli::register_completion, cli::register_man}) {
-    cli::Runner run = reg(app);
-    commands.emplace_back(app.get_subcommands({}).back(), std::move(run));
+    Command& c = commands.emplace_back();
+    c.run = reg(app, c.flags);
+    c.sub = app.get_subcommands({}).back();
   }
   cli::make_numbers_strict(app);
 
@@ -82,15 +89,16 @@ int main(int argc, char** argv) {
   std::ostringstream held;
   std::streambuf* const console = std::cout.rdbuf(held.rdbuf());
   int rc = 0;
+  const Command* ran = nullptr;
   try {
     meridian::io::OutputGroup outputs;  // a command's files are renamed into place together, at its end
-    for (auto& [sub, run] : commands)
-      if (sub->parsed()) rc = run();
+    for (const Command& c : commands)
+      if (c.sub->parsed()) rc = (ran = &c)->run();
     outputs.commit();
   } catch (const meridian::Error& e) {
     std::cout.rdbuf(console);
     // Messages quote at most ~120 bytes of input (io::quote_input); this cap catches any that do not.
-    std::string msg = e.what();
+    std::string msg = ran ? ran->flags.message(e) : e.what();
     if (msg.size() > 2000) msg = msg.substr(0, 2000) + fmt::format("… ({} bytes)", msg.size());
     std::cerr << "meridian: error: " << msg << "\n";
     return kExitInput;

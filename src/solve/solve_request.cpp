@@ -133,12 +133,16 @@ void resolve_site(Resolved& r) {
 
 void resolve_noise(Resolved& r) {
   const SolveRequest& q = r.req;
-  const bool given = q.gyro_noise && !q.gyro_noise->empty();
+  std::optional<NoiseModel> gyro_noise = q.gyro_noise;  // as given, else from the figures in everyday units
+  if (!gyro_noise)
+    gyro_noise = white_gauss_markov_rrw_model(q.arw_dpsh * u::deg_per_sqrt_h, q.gm_sigma_dph * u::deg_per_h, q.gm_tau_s,
+                                              q.rrw_dph_sqrt_h * u::deg_per_h_sqrt_h);
+  const bool given = gyro_noise && !gyro_noise->empty();
   if (r.noise && given)
     throw Error::about("gyro_noise",
                        fmt::format("{} has a [gyro.noise] model and gyro_noise was given too: use one or the other",
                                    r.scenario->source));
-  if (given) r.noise = q.gyro_noise;
+  if (given) r.noise = gyro_noise;
   r.out.noise_source = (r.scenario && !r.scenario->noise.empty())      ? r.scenario->source + " [gyro.noise]"
                        : (given || r.s.vrw_m_s_sqrt_h.value_or(0) > 0) ? q.gyro_noise_source
                                                                        : "";
@@ -169,7 +173,7 @@ void resolve_noise(Resolved& r) {
       throw Error::about(std::string(key),
                          fmt::format("{}: expected a 1-sigma value in [0, {:g}] {}, got {:g}", key, hi, unit, v));
   };
-  if (given) in_range("arw_dpsh", q.gyro_noise->arw_rad_sqrt_s / u::deg_per_sqrt_h, 100.0, "deg/sqrt(h)");
+  if (given) in_range("arw_dpsh", gyro_noise->arw_rad_sqrt_s / u::deg_per_sqrt_h, 100.0, "deg/sqrt(h)");
   in_range("vrw_m_s_sqrt_h", r.s.vrw_m_s_sqrt_h.value_or(0), 100.0, "m/s/sqrt(h)");
   in_range("gyro_bias_sigma_dph", sbg, 1e4, "deg/h");
   in_range("accel_bias_sigma_ug", sba, 1e5, "micro-g");
