@@ -1,12 +1,12 @@
 # The thin CLI: one subcommand per job, each in its own cmd_*.cpp, registered in meridian.cpp.
 add_executable(meridian_cli
-  meridian.cpp cli_checks.cpp progress.cpp
+  meridian.cpp options.cpp
   cmd_demo.cpp
   cmd_simulate.cpp
   cmd_reproduce.cpp
   cmd_design.cpp
   cmd_budget.cpp cmd_montecarlo.cpp
-  cmd_eop.cpp cmd_reduce.cpp cmd_calibrate.cpp reduction_options.cpp
+  cmd_eop.cpp cmd_reduce.cpp cmd_calibrate.cpp
   cmd_allan.cpp
   cmd_solve.cpp cmd_simulate_imu.cpp
   cmd_completion.cpp cmd_man.cpp

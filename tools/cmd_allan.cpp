@@ -1,12 +1,7 @@
 // meridian allan: flags -> AllanRequest -> run_allan (allan_request.hpp) -> print; NIST SP 1065
 // stability analysis of one or several channels of a log (gyros and accelerometers), IEEE Std 952
 // noise parameters, the [gyro.noise] / [accel.noise] blocks and the Kalibr YAML.
-#include <iostream>
-
-#include "cli_checks.hpp"
 #include "commands.hpp"
-#include "log_flags.hpp"
-#include "progress.hpp"
 #include "meridian/allan/allan_request.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/io/atomic_file.hpp"
@@ -60,7 +55,8 @@ Runner register_allan(CLI::App& app, FieldFlags& f) {
     allan::AllanRequest q = o->req;
     // On a terminal only, with an ETA; the row reader (gzip, a text log it must read row by row)
     // reports rows read (negative), not a fraction.
-    TerminalProgress read_progress("allan: reading " + q.file), analysis_progress("allan: analysing");
+    ProgressLine read_progress = terminal_progress("allan: reading " + q.file);
+    ProgressLine analysis_progress = terminal_progress("allan: analysing");
     q.read_progress = [&](double f) {
       if (f >= 0) read_progress.fraction(f);
     };

@@ -2,7 +2,6 @@
 // (report/budget_sweep.hpp) -> report. The random-error budget of the schedule's estimator (exact, per noise component,
 // beside the report's formula and table) and the deterministic e1..e5 (report's four positions) or
 // the noise-free error (other schedules).
-#include <iostream>
 
 #include "meridian/core/error.hpp"
 

@@ -1,6 +1,4 @@
 // meridian calibrate: flags -> calibrate_file (geodesy/calibration.hpp) -> print: the instrument constant of a gyro from repeated azimuths of a known baseline.
-#include <iostream>
-
 #include "commands.hpp"
 #include "meridian/geodesy/calibration.hpp"
 #include "meridian/report/geodesy_report.hpp"

@@ -1,7 +1,6 @@
 // meridian completion bash|zsh: a shell completion script generated from the CLI definition itself
 // (every subcommand, its options with their help, the values of options that take one of a set), so
 // it cannot drift from it. The man page (cmd_man.cpp) is generated from the same definition.
-#include <iostream>
 #include <sstream>
 
 #include "commands.hpp"

@@ -1,7 +1,5 @@
 // meridian demo: demo_request -> run_simulation (design/requests.hpp) -> report: the embedded
 // default scenario (the report's four positions at 45 deg, production gyro), noise from a fixed seed.
-#include <iostream>
-
 #include "commands.hpp"
 #include "meridian/design/requests.hpp"
 #include "meridian/report/output.hpp"

@@ -1,7 +1,5 @@
 // meridian design: flags -> DesignRequest -> run_design (design/requests.hpp) -> report: the
 // shortest schedule that meets an azimuth-uncertainty target for the scenario's gyro noise.
-#include <iostream>
-
 #include "commands.hpp"
 #include "meridian/design/requests.hpp"
 #include "meridian/report/design_report.hpp"

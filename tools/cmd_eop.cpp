@@ -1,7 +1,5 @@
 // meridian eop: flags -> lookup_eop (geodesy/reduction_request.hpp) -> print: polar motion and
 // UT1-UTC at one UTC epoch from an IERS EOP file (14 C04, 20 C04, finals2000A).
-#include <iostream>
-
 #include "commands.hpp"
 #include "meridian/report/geodesy_report.hpp"
 #include "meridian/report/output.hpp"

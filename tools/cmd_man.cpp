@@ -3,7 +3,6 @@
 // their help — and the one exit-status table (commands.hpp), so it cannot drift from --help.
 // Read it with `meridian man | man -l -`; install it as share/man/man1/meridian.1.
 #include <cstdio>
-#include <iostream>
 #include <sstream>
 #include <utility>
 

@@ -1,11 +1,7 @@
 // meridian montecarlo: flags -> MonteCarloRequest -> run_montecarlo (design/requests.hpp) -> report:
 // many noisy sequences, each solved; error statistics beside the exact variance.
-#include <iostream>
-
-#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "meridian/design/requests.hpp"
-#include "progress.hpp"
 #include "meridian/report/noise_report.hpp"
 
 namespace meridian::cli {
@@ -38,7 +34,7 @@ Runner register_montecarlo(CLI::App& app, FieldFlags& flags) {
   flags.register_options(*cmd);
   return [o]() {
     MonteCarloRequest q = o->req;
-    TerminalProgress progress("montecarlo", "trials");  // on a terminal only, with an ETA
+    ProgressLine progress = terminal_progress("montecarlo", "trials");  // on a terminal only, with an ETA
     q.progress = progress.callback();
     const MonteCarloOutcome r = run_montecarlo(q);
     std::cout << (o->json ? montecarlo_json(r.scenario, r.result) + "\n" : montecarlo_table(r.scenario, r.result));

@@ -1,13 +1,9 @@
 // meridian reduce: a gyro (astronomic, instantaneous-pole) azimuth to the conventional pole, the
 // ellipsoid (Laplace) and a map grid (UTM/TM), side by side. The work is meridian::reduce().
-#include <iostream>
-
-#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/report/geodesy_report.hpp"
 #include "meridian/report/output.hpp"
-#include "reduction_options.hpp"
 
 namespace meridian::cli {
 

@@ -1,7 +1,5 @@
 // meridian reproduce: flags -> write_reproduction (report/reproduction_report.hpp) -> print: every
 // number of Rhoades (1972) — printed, its own formula, exact — as Markdown with plots. The committed docs/reproduction.md is this command's output (a test keeps it current).
-#include <iostream>
-
 #include "commands.hpp"
 #include "meridian/report/reproduction_report.hpp"
 

@@ -1,13 +1,10 @@
 // meridian simulate: flags -> SimulationRequest -> run_simulation (design/requests.hpp) -> report:
 // exact simulation of a scenario file, the report's estimator and the budget; with a [gyro.noise]
 // model the run draws one noise realisation from --seed.
-#include <iostream>
-
 #include "commands.hpp"
 #include "meridian/design/requests.hpp"
 #include "meridian/report/output.hpp"
 #include "meridian/report/run_report.hpp"
-#include "progress.hpp"
 
 namespace meridian::cli {
 
@@ -26,7 +23,7 @@ Runner register_simulate(CLI::App& app, FieldFlags&) {
   cmd->add_option("--seed", o->req.seed, "64-bit seed of the noise realisation (default 1; same seed, same samples)");
   cmd->add_flag("--no-noise", o->req.no_noise, "ignore [gyro.noise] (noise-free run)");
   return [o]() {
-    TerminalProgress progress("simulate");
+    ProgressLine progress = terminal_progress("simulate");
     SimulationRequest q = o->req;
     q.progress = progress.callback();
     const SimulationOutcome r = run_simulation(q);

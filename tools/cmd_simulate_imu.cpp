@@ -3,11 +3,9 @@
 #include <deque>
 #include <fmt/format.h>
 
-#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/sim/imu_request.hpp"
-#include "progress.hpp"
 
 namespace meridian::cli {
 
@@ -127,7 +125,7 @@ Runner register_simulate_imu(CLI::App& app, FieldFlags& flags) {
         throw Error("simulate-imu: --accel-bias-ug takes one value (all axes) or three (x, y, z), got '" + joined +
                     "'");
     }
-    TerminalProgress progress("simulate-imu");
+    ProgressLine progress = terminal_progress("simulate-imu");
     q.progress = progress.callback();
     simulate_imu(q);
     return 0;

@@ -1,6 +1,5 @@
 // meridian solve: flags -> SolveRequest -> solve_print (report/solve_output.hpp) -> print; with
 // --follow, solve_live_print: an update line every --every-s of log time (docs/live.md).
-#include <iostream>
 #include <signal.h>
 #include <unistd.h>
 
@@ -9,10 +8,7 @@
 #include <atomic>
 #include <cstdio>
 
-#include "cli_checks.hpp"
 #include "commands.hpp"
-#include "log_flags.hpp"
-#include "reduction_options.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/report/solve_output.hpp"
 
@@ -28,51 +24,47 @@ struct SolveOpts {
 };
 
 void add_site_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
+  const FieldOptions opt{cmd, f};
   SolveRequest& r = o.req;
   LogSettings& s = r.settings;
   cmd->add_option("log", r.log, "log file (CSV or whitespace-separated text); - for standard input")->required();
   cmd->add_option("--scenario", r.scenario,
                   "TOML scenario file: [site], [schedule] (the triads of each position index), [gyro.noise] and [log] "
                   "(these flags as keys; a flag given here wins)");
-  cmd->add_option(f("--schedule"), r.schedule, "schedule preset: four-position, two-position, eight-position");
-  cmd->add_option(f("--latitude-deg"), r.latitude_deg, "astronomic latitude (deg); overrides the scenario's")
+  opt("--schedule", r.schedule, "schedule preset: four-position, two-position, eight-position");
+  opt("--latitude-deg", r.latitude_deg, "astronomic latitude (deg); overrides the scenario's")
       ->check(in_range(-90, 90));
-  cmd->add_option(f("--longitude-deg"), r.longitude_deg, "east longitude (deg)")->check(in_range(-360, 360));
+  opt("--longitude-deg", r.longitude_deg, "east longitude (deg)")->check(in_range(-360, 360));
   cmd->add_option("--height-m", r.height_m, "ellipsoidal height (m), for normal gravity");
-  cmd->add_flag(f("--strapdown"), o.strapdown,
-                "3-axis IMU record: level from accelerometers, azimuth from the Earth rate");
-  cmd->add_option(f("--axes"), s.axes, "body axes of the IMU's x y z: three of R L F B U D, or NED, ENU (default RFU)");
-  cmd->add_option(
-         f("--method"), r.method,
-         "strapdown: auto (default: static on a still base, kalman where the record shows base motion; decided "
-         "from the data), static, inertial (inertial-frame fit), kalman (filter + smoother) — docs/alignment.md")
+  opt("--strapdown", o.strapdown, "3-axis IMU record: level from accelerometers, azimuth from the Earth rate");
+  opt("--axes", s.axes, "body axes of the IMU's x y z: three of R L F B U D, or NED, ENU (default RFU)");
+  opt("--method", r.method,
+      "strapdown: auto (default: static on a still base, kalman where the record shows base motion; decided "
+      "from the data), static, inertial (inertial-frame fit), kalman (filter + smoother) — docs/alignment.md")
       ->check(CLI::IsMember({"auto", "static", "inertial", "kalman"}));
-  cmd->add_option(f("--imu-grade"), r.imu_grade,
-                  "strapdown noise model from an IMU grade: navigation, tactical, industrial, consumer (ARW, VRW, bias "
-                  "instability, bias repeatability; explicit noise flags win) — docs/alignment.md")
+  opt("--imu-grade", r.imu_grade,
+      "strapdown noise model from an IMU grade: navigation, tactical, industrial, consumer (ARW, VRW, bias "
+      "instability, bias repeatability; explicit noise flags win) — docs/alignment.md")
       ->check(CLI::IsMember({"navigation", "tactical", "industrial", "consumer"}));
-  cmd->add_option(f("--target-sigma-arcsec"), r.target_sigma_arcsec,
-                  "strapdown: report when the forward (running) sigma first reached this (time_to_target_s)")
+  opt("--target-sigma-arcsec", r.target_sigma_arcsec,
+      "strapdown: report when the forward (running) sigma first reached this (time_to_target_s)")
       ->check(positive(1e9));
   cmd->add_option("--heading-interval-s", r.heading_interval_s,
                   "strapdown inertial|kalman: spacing of heading_deg in --json (s)")
       ->check(positive(1e6));
   cmd->add_flag("--compensate-tilt-rate", r.compensate_tilt_rate,
                 "strapdown: remove the tilt rate seen by the accelerometers");
-  cmd->add_option(f("--table-mount"), s.table_mount,
-                  "gyro triad \"IRA ORA SRA\" at table angle 0 (default \"+N +E +D\")");
+  opt("--table-mount", s.table_mount, "gyro triad \"IRA ORA SRA\" at table angle 0 (default \"+N +E +D\")");
   cmd->add_flag("--carousel", r.carousel, "continuous rotation: fit a sinusoid of rate against table angle");
-  cmd->add_flag(f("--fit-drift"), r.fit_drift, "also fit a linear drift of the bias in time");
-  cmd->add_flag(f("--fit-g-sensitivity"), r.fit_g_sensitivity, "also fit the g-sensitivities P_SRA/H, P_IRA/H");
+  opt("--fit-drift", r.fit_drift, "also fit a linear drift of the bias in time");
+  opt("--fit-g-sensitivity", r.fit_g_sensitivity, "also fit the g-sensitivities P_SRA/H, P_IRA/H");
 }
 
 void add_log_options(CLI::App* cmd, LogSettings& s, FieldFlags& f) {
+  const FieldOptions opt{cmd, f};
   add_log_read_flags(cmd, s, f,
                      "sensor columns, each a gyro or an accelerometer by its unit (or use --gyro-column and "
                      "--accel-column)");
-  const auto opt = [&](const std::string& flag, auto& target, const std::string& help) {
-    return cmd->add_option(f(flag), target, help);
-  };
   opt("--gyro-column", s.gyro_columns, "gyro column(s): one, or x,y,z for strapdown (name or 1-based number)");
   opt("--gyro-unit", s.gyro_unit,
       "rad/s, deg/h, deg/s, arcsec/s, arcsec/h (rates); rad, deg, arcsec, counts (increments); default from the "
@@ -96,6 +88,7 @@ void add_log_options(CLI::App* cmd, LogSettings& s, FieldFlags& f) {
 }
 
 void add_noise_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
+  const FieldOptions opt{cmd, f};
   SolveRequest& r = o.req;
   LogSettings& s = r.settings;
   f("--arw-dpsh/--gm-sigma-dph/--gm-tau-s/--rrw-dph-sqrt-h", "gyro_noise");
@@ -103,28 +96,27 @@ void add_noise_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
   cmd->add_option("--gm-sigma-dph", r.gm_sigma_dph, "noise model: Gauss-Markov drift std (deg/h)");
   cmd->add_option("--gm-tau-s", r.gm_tau_s, "noise model: Gauss-Markov correlation time (s)");
   cmd->add_option("--rrw-dph-sqrt-h", r.rrw_dph_sqrt_h, "noise model: rate random walk (deg/h/sqrt(h))");
-  cmd->add_option(f("--vrw-m-s-sqrt-h"), s.vrw_m_s_sqrt_h, "strapdown noise model: velocity random walk (m/s/sqrt(h))");
-  cmd->add_option(f("--gyro-bias-sigma-dph"), s.gyro_bias_sigma_dph,
-                  "strapdown: 1 sigma per axis of the constant gyro bias (deg/h), added to the stated sigma");
-  cmd->add_option(
-      f("--accel-bias-sigma-ug"), s.accel_bias_sigma_ug,
+  opt("--vrw-m-s-sqrt-h", s.vrw_m_s_sqrt_h, "strapdown noise model: velocity random walk (m/s/sqrt(h))");
+  opt("--gyro-bias-sigma-dph", s.gyro_bias_sigma_dph,
+      "strapdown: 1 sigma per axis of the constant gyro bias (deg/h), added to the stated sigma");
+  opt("--accel-bias-sigma-ug", s.accel_bias_sigma_ug,
       "strapdown: 1 sigma per axis of the constant accelerometer bias (micro-g), added to the stated sigma");
-  cmd->add_option(f("--window-s"), s.window_s, "disturbance-detection window (s, default 10)")
-      ->check(in_range(1e-3, 1e7));
+  opt("--window-s", s.window_s, "disturbance-detection window (s, default 10)")->check(in_range(1e-3, 1e7));
   cmd->add_option("--threshold-sigma", r.threshold_sigma, "disturbance threshold in sigma of a window mean (default 5)")
       ->check(in_range(0.1, 1e6));
-  cmd->add_flag(f("--exclude-disturbed"), r.exclude_disturbed, "leave disturbed windows out of the solve");
+  opt("--exclude-disturbed", r.exclude_disturbed, "leave disturbed windows out of the solve");
   cmd->add_flag("--no-disturbance-detection", o.no_detect, "skip disturbance detection");
 }
 
 void add_live_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
+  const FieldOptions opt{cmd, f};
   const std::string group = "Live: a log still being written (docs/live.md)";
   const auto live = [&](const std::string& flag, auto& target, const std::string& help, double hi) {
-    return cmd->add_option(f(flag), target, help)->check(positive(hi))->needs("--follow")->group(group);
+    return opt(flag, target, help)->check(positive(hi))->needs("--follow")->group(group);
   };
-  cmd->add_flag(f("--follow"), o.req.follow,
-                "read LOG (a file still being written, or - for a pipe) as it grows: an estimate every --every-s, the "
-                "final one at the end of the input, --idle-timeout-s, --until-sigma-arcsec, --max-duration-s or Ctrl-C")
+  opt("--follow", o.req.follow,
+      "read LOG (a file still being written, or - for a pipe) as it grows: an estimate every --every-s, the "
+      "final one at the end of the input, --idle-timeout-s, --until-sigma-arcsec, --max-duration-s or Ctrl-C")
       ->group(group);
   live("--every-s", o.live.every_s, "log time between two updates (s, default 1)", 1e9);
   live("--until-sigma-arcsec", o.live.until_sigma_arcsec, "finish as soon as the 1 sigma is at most this (arcsec)",

@@ -10,13 +10,11 @@
 #include <cstring>
 #include <deque>
 #include <exception>
-#include <iostream>
 #include <new>
 #include <sstream>
 #include <string_view>
 #include <vector>
 
-#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "meridian/version.hpp"
 #include "meridian/core/error.hpp"

@@ -123,4 +123,42 @@ std::string progress_text(std::string_view label, double f, double elapsed_s, st
   return fmt::format("{}: {:.0f} %{}, ETA {}", label, 100.0 * f, counts, eta_text);
 }
 
+ProgressLine::ProgressLine(std::string label, std::function<void(const std::string&)> draw, std::string unit)
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      draw_(std::move(draw)),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
+
+SampleProgress ProgressLine::callback() {
+  if (!draw_) return {};
+  return [this](std::uint64_t done, std::uint64_t total) { update(done, total); };
+}
+
+void ProgressLine::update(std::uint64_t done, std::uint64_t total) {
+  if (total == 0 || done >= total) return;
+  show(static_cast<double>(done) / static_cast<double>(total), progress_counts(done, total, unit_));
+}
+
+void ProgressLine::fraction(double f) {
+  if (f >= 0 && f < 1) show(f, "");
+}
+
+void ProgressLine::show(double f, const std::string& counts) {
+  using namespace std::chrono;
+  const auto now = steady_clock::now();
+  const double elapsed = duration<double>(now - start_).count();
+  // Quiet for a short run; then at most 4 redraws a second.
+  if (!draw_ || elapsed < 1.0 || (shown_ && now - last_ < milliseconds(250))) return;
+  last_ = now;
+  draw_("\r" + progress_text(label_, f, elapsed, counts) + "\033[K");
+  shown_ = true;
+}
+
+void ProgressLine::clear() {
+  if (!shown_) return;
+  draw_("\r\033[K");
+  shown_ = false;
+}
+
 }  // namespace meridian::inline report

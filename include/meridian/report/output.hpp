@@ -1,10 +1,14 @@
 #pragma once
 // What every command prints the same way: warnings (one line each on stderr, one prefix) and the
 // version keys of every JSON object (docs/json.md).
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "meridian/sim/progress.hpp"
 
 namespace meridian::inline report {
 
@@ -25,6 +29,32 @@ std::string warning_lines(const std::vector<std::string>& warnings);
 std::string progress_text(std::string_view label, double fraction, double elapsed_s, std::string_view counts);
 /// " (4.2e6 of 1e7 samples)": counts below 1e5 in full, then two significant digits (98304, 1.3e5, 1e7).
 std::string progress_counts(std::uint64_t done, std::uint64_t total, std::string_view unit);
+
+/// A progress line with ETA for a long job (progress_text), redrawn in place ("\r" ... erase to the
+/// end of the line) at most 4 times a second once the job has run for a second, so a short job
+/// shows none; erased by clear() and at the end. `draw` writes the text (a front end: to a
+/// terminal's stderr); without one there is no line at all.
+class ProgressLine {
+ public:
+  /// unit names what update() counts ("samples", "trials").
+  explicit ProgressLine(std::string label, std::function<void(const std::string&)> draw, std::string unit = "samples");
+  ~ProgressLine() { clear(); }
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+  /// update() as the library's progress callback (sim/progress.hpp); empty (no calls) without draw.
+  SampleProgress callback();
+  void update(std::uint64_t done, std::uint64_t total);
+  /// The same for work known only as a fraction done (0..1): "allan: 42 %, ETA 3 s".
+  void fraction(double f);
+  void clear();
+
+ private:
+  void show(double f, const std::string& counts);
+  std::string label_, unit_;
+  std::function<void(const std::string&)> draw_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point start_, last_;
+};
 
 /// Throws meridian::Error "result 'KEY' is not a number (…)" (or infinite): every writer of a
 /// result (JSON, tables, CSV, YAML) refuses a value that is not finite, naming its key.
