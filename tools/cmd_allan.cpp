@@ -3,53 +3,44 @@
 // noise parameters, the [gyro.noise] / [accel.noise] blocks and the Kalibr YAML.
 #include "commands.hpp"
 #include "meridian/allan/allan_request.hpp"
-#include "meridian/core/error.hpp"
-#include "meridian/io/atomic_file.hpp"
 #include "meridian/report/allan_channels.hpp"
 
 namespace meridian::cli {
-
-namespace {
-
-struct AllanOpts {
-  allan::AllanRequest req;
-  std::string plot, noise_block, yaml;
-  bool json = false;
-};
-
-}  // namespace
 
 Runner register_allan(CLI::App& app, FieldFlags& f) {
   auto* cmd = app.add_subcommand("allan",
                                  "Allan/modified/Hadamard/total deviations of a log's gyro and accelerometer channels "
                                  "(NIST SP 1065), IEEE Std 952 noise parameters, [gyro.noise]/[accel.noise] blocks");
-  auto o = std::make_shared<AllanOpts>();
+  struct Opts {
+    allan::AllanRequest req;
+    AllanOutputs out;
+  };
+  auto o = std::make_shared<Opts>();
   cmd->add_option("file", o->req.file, "log file: CSV or whitespace text (also .gz), ROS CSV, .npy or binary")
       ->required();
   add_log_read_flags(cmd, o->req.log, f,
                      "channels to analyse: names or 1-based numbers, or ALL (default: the one column that is not "
                      "time)");
-  cmd->add_option(f("--input", "input"), o->req.input,
+  cmd->add_option(f("--input"), o->req.input,
                   "rate (gyro output or increments, frequency-like) or angle (accumulated angle, phase-like)");
-  cmd->add_option(f("--taus", "taus"), o->req.taus,
+  cmd->add_option(f("--taus"), o->req.taus,
                   "octave (default), decade, all, log:K (K per decade) or a list of tau in s: 1,10,100");
-  cmd->add_option(f("--estimators", "estimators"), o->req.estimators,
+  cmd->add_option(f("--estimators"), o->req.estimators,
                   "comma list of adev,oadev,mdev,tdev,hdev,ohdev,totdev,mtotdev,ttotdev,htotdev,theo1,mtie,tierms,pdev "
                   "(default oadev)");
-  cmd->add_option(f("--confidence", "confidence"), o->req.confidence,
-                  "confidence level of the intervals (default 0.683)")
+  cmd->add_option(f("--confidence"), o->req.confidence, "confidence level of the intervals (default 0.683)")
       ->check(in_range(0.01, 0.9999));
   cmd->add_option("--threads", o->req.threads, "threads (default: all cores)")->check(in_range(1, 256));
-  cmd->add_flag("--json", o->json, "print one JSON object");
-  cmd->add_option(f("--plot", "plot"), o->plot,
+  cmd->add_flag("--json", o->out.json, "print one JSON object");
+  cmd->add_option(f("--plot"), o->out.plot,
                   "write a log-log plot per sensor triad with gnuplot (SVG, or PNG if FILE ends .png; "
                   "accelerometers in FILE-accel.svg)");
   cmd->add_option(
-      f("--plot-unit", "plot_unit"), o->req.plot_unit,
+      f("--plot-unit"), o->req.plot_unit,
       "unit of the plotted deviations: rad/s, deg/h, deg/s, arcsec/s or arcsec/h (default: the data's unit, --unit)");
-  cmd->add_option(f("--noise-block", "noise_block"), o->noise_block,
+  cmd->add_option(f("--noise-block"), o->out.noise_block,
                   "write the fitted [gyro.noise] (and [accel.noise]) blocks (TOML) to this file");
-  cmd->add_option("--yaml", o->yaml, "write the Kalibr / imu_utils IMU noise YAML to this file");
+  cmd->add_option("--yaml", o->out.yaml, "write the Kalibr / imu_utils IMU noise YAML to this file");
   cmd->add_option("--gm-terms", o->req.gm_terms, "Gauss-Markov terms in the noise fit: 0 (default), 1 or 2");
   return [o]() {
     allan::AllanRequest q = o->req;
@@ -64,12 +55,7 @@ Runner register_allan(CLI::App& app, FieldFlags& f) {
     const allan::AllanResult r = allan::run_allan(q);
     read_progress.clear();
     analysis_progress.clear();
-    const std::string block = o->noise_block.empty() ? "" : allan::allan_noise_block(r, q.file);
-    const std::string yaml = o->yaml.empty() ? "" : allan::allan_kalibr_yaml(r, q.file);
-    if (!o->noise_block.empty()) write_file_atomic(o->noise_block, block);
-    if (!o->yaml.empty()) write_file_atomic(o->yaml, yaml);
-    if (!o->plot.empty()) allan_plots(o->plot, r, q.file, q.estimators);
-    std::cout << (o->json ? allan_result_json(r, q.file) + "\n" : allan_result_table(r, q.file));
+    std::cout << allan_output(r, q, o->out);
     return 0;
   };
 }

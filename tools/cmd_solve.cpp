@@ -158,8 +158,7 @@ int run(const SolveOpts& o, const CLI::App* cmd, const FieldFlags& flags) {
   if (o.strapdown) req.settings.strapdown = true;
   req.detect_disturbance = !o.no_detect;
   req.gyro_noise_source = "flags";
-  const SolvePrintOptions print{o.json, [&flags](std::string t) { return flags.rename(std::move(t), flags.fields()); },
-                                emit};
+  const SolvePrintOptions print{o.json, [&flags](std::string t) { return flags.rename(std::move(t)); }, emit};
   if (!req.follow) {
     if (::isatty(2)) req.progress = [](long k) { std::cerr << fmt::format("\r{} samples…", k) << std::flush; };
     const SolvePrint p = solve_print(req, print);

@@ -39,15 +39,11 @@ class FieldFlags {
   }
   /// The error told in flags (message_in): "key '--flag': ...", each field it names as its flag.
   std::string message(const Error& e) const { return message_in(e, names()); }
-  /// `text` with each of `fields` written as its flag (rename_fields).
-  std::string rename(std::string text, const std::vector<std::string>& fields, bool first_only = false) const {
-    return rename_fields(std::move(text), fields, names(), first_only);
-  }
-  /// Every field that has a flag here.
-  std::vector<std::string> fields() const {
-    std::vector<std::string> out;
-    for (const auto& [field, flag] : map_) out.push_back(field);
-    return out;
+  /// `text` with every field that has a flag here written as its flag (rename_fields).
+  std::string rename(std::string text) const {
+    std::vector<std::string> fields;
+    for (const auto& [field, flag] : map_) fields.push_back(field);
+    return rename_fields(std::move(text), fields, names());
   }
 
  private:

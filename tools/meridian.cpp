@@ -6,28 +6,17 @@
 // there. A result that is not finite is an error (1), raised by the report writers (report/output.hpp).
 #include <fmt/format.h>
 
-#include <cctype>
-#include <cstring>
 #include <deque>
 #include <exception>
 #include <new>
 #include <sstream>
-#include <string_view>
-#include <vector>
 
 #include "commands.hpp"
 #include "meridian/version.hpp"
-#include "meridian/core/error.hpp"
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/io/input_file.hpp"
 
-namespace {
-
 constexpr int kExitInput = 1, kExitUsage = 2, kExitInternal = 3;
-
-std::string subcommand_list(CLI::App& app) { return meridian::cli::joined(meridian::cli::subcommand_names(app), ", "); }
-
-}  // namespace
 
 int main(int argc, char** argv) {
   namespace cli = meridian::cli;
@@ -72,7 +61,8 @@ int main(int argc, char** argv) {
     }
     if (!sub) {
       std::cerr << "meridian: error: unknown subcommand '" << meridian::io::quote_input(name)
-                << "'; the subcommands are: " << subcommand_list(app) << (help ? "" : " (meridian help)") << "\n";
+                << "'; the subcommands are: " << cli::joined(cli::subcommand_names(app), ", ")
+                << (help ? "" : " (meridian help)") << "\n";
       return kExitUsage;
     }
   }

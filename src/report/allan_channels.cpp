@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "meridian/core/units.hpp"
+#include "meridian/io/atomic_file.hpp"
 #include "meridian/report/allan_report.hpp"
 #include "report/detail/json.hpp"
 
@@ -155,6 +156,15 @@ void allan_plots(const std::string& path, const allan::AllanResult& r, const std
     allan_plot_channels(triad_plot_path(path, sensor, gyro && accel), channels,
                         fmt::format("{}{}{}  ({})", file, what.empty() ? "" : "  ", what, estimators), po);
   }
+}
+
+std::string allan_output(const allan::AllanResult& r, const allan::AllanRequest& q, const AllanOutputs& o) {
+  const std::string block = o.noise_block.empty() ? "" : allan::allan_noise_block(r, q.file);
+  const std::string yaml = o.yaml.empty() ? "" : allan::allan_kalibr_yaml(r, q.file);
+  if (!o.noise_block.empty()) write_file_atomic(o.noise_block, block);
+  if (!o.yaml.empty()) write_file_atomic(o.yaml, yaml);
+  if (!o.plot.empty()) allan_plots(o.plot, r, q.file, q.estimators);
+  return o.json ? allan_result_json(r, q.file) + "\n" : allan_result_table(r, q.file);
 }
 
 }  // namespace meridian::inline report

@@ -23,4 +23,16 @@ std::string allan_result_json(const allan::AllanResult& result, const std::strin
 void allan_plots(const std::string& path, const allan::AllanResult& result, const std::string& file,
                  const std::string& estimators);
 
+/// What `allan` makes of a result besides its text: files to write ("" = none).
+struct AllanOutputs {
+  std::string noise_block;  ///< the fitted [gyro.noise] / [accel.noise] blocks (TOML, allan_noise_block)
+  std::string yaml;         ///< the Kalibr / imu_utils YAML (allan_kalibr_yaml)
+  std::string plot;         ///< the plots (allan_plots)
+  bool json = false;        ///< the text is the JSON object, else the table
+};
+/// Writes `outputs`' files for `result` of `request` (the noise block and YAML atomically, both
+/// made before either is written), then returns the text: the JSON object and a newline, or the table.
+std::string allan_output(const allan::AllanResult& result, const allan::AllanRequest& request,
+                         const AllanOutputs& outputs);
+
 }  // namespace meridian::inline report
