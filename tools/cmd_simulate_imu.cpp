@@ -1,6 +1,5 @@
 // meridian simulate-imu: flags -> SimulateImuRequest -> simulate_imu (sim/imu_request.hpp): a
 // strapdown IMU record (increments per sample) for testing solve, static or on a base that moves.
-#include <deque>
 #include <fmt/format.h>
 
 #include "commands.hpp"
@@ -12,8 +11,7 @@ namespace meridian::cli {
 namespace {
 struct Opts {
   SimulateImuRequest req;
-  std::deque<std::pair<std::string, std::vector<double>*>> lists;  // a flag's text and the field it fills
-  std::vector<std::string> accel_bias_ug;                          // V, X,Y,Z or X Y Z
+  std::vector<std::string> accel_bias_ug;  // V, X,Y,Z or X Y Z
 };
 }  // namespace
 
@@ -37,10 +35,11 @@ Runner register_simulate_imu(CLI::App& app, FieldFlags& flags) {
   cmd->add_option("--duration-s", r.duration_s, "record length (s)");
   cmd->add_option("--sample-rate-hz", r.sample_rate_hz, "sample rate (Hz)");
   // Every sensor error flag takes V (all three written axes) or X,Y,Z (docs/noise.md "simulate-imu"):
-  // the text is kept and read into the request's numbers when the command runs.
+  // the text, once checked, is read into the request's numbers.
   const auto text = [&](const char* flag, std::vector<double>& to, const std::string& help, CLI::Validator check,
                         const char* type) {
-    cmd->add_option(flag, o->lists.emplace_back(std::string(), &to).first, help)->check(check)->type_name(type);
+    const auto read = [&to](const std::string& t) { to = parse_number_list(t); };
+    cmd->add_option_function<std::string>(flag, read, help)->check(check)->type_name(type);
   };
   const auto per_axis = [&](const char* flag, std::vector<double>& v, const char* help, double lo, double hi) {
     text(flag, v, std::string(help) + "; V for all axes or X,Y,Z", number_list(lo, hi, {1, 3}, "V or X,Y,Z"),
@@ -114,8 +113,6 @@ Runner register_simulate_imu(CLI::App& app, FieldFlags& flags) {
   flags.register_options(*cmd);
   flags("--noise", "noise_file");
   return [o]() {
-    for (const auto& [text, field] : o->lists)
-      if (!text.empty()) *field = parse_number_list(text);
     SimulateImuRequest q = o->req;
     if (!o->accel_bias_ug.empty()) {
       std::string joined;

@@ -23,7 +23,9 @@ struct SolveOpts {
   bool json = false, strapdown = false, no_detect = false;
 };
 
-void add_site_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
+// The flags in --help order: the site and schedule, how to read the log, the noise model and the
+// disturbance detection.
+void add_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
   const FieldOptions opt{cmd, f};
   SolveRequest& r = o.req;
   LogSettings& s = r.settings;
@@ -58,10 +60,7 @@ void add_site_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
   cmd->add_flag("--carousel", r.carousel, "continuous rotation: fit a sinusoid of rate against table angle");
   opt("--fit-drift", r.fit_drift, "also fit a linear drift of the bias in time");
   opt("--fit-g-sensitivity", r.fit_g_sensitivity, "also fit the g-sensitivities P_SRA/H, P_IRA/H");
-}
 
-void add_log_options(CLI::App* cmd, LogSettings& s, FieldFlags& f) {
-  const FieldOptions opt{cmd, f};
   add_log_read_flags(cmd, s, f,
                      "sensor columns, each a gyro or an accelerometer by its unit (or use --gyro-column and "
                      "--accel-column)");
@@ -85,12 +84,7 @@ void add_log_options(CLI::App* cmd, LogSettings& s, FieldFlags& f) {
       ->check(CLI::IsMember({"slope", "integrated"}));
   opt("--max-gap-factor", s.max_gap_factor, "a time step longer than this times the first one is a gap (default 1.5)")
       ->check(in_range(1, 1e6));
-}
 
-void add_noise_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
-  const FieldOptions opt{cmd, f};
-  SolveRequest& r = o.req;
-  LogSettings& s = r.settings;
   f("--arw-dpsh/--gm-sigma-dph/--gm-tau-s/--rrw-dph-sqrt-h", "gyro_noise");
   cmd->add_option("--arw-dpsh", r.arw_dpsh, "noise model: angle random walk (deg/sqrt(h))");
   cmd->add_option("--gm-sigma-dph", r.gm_sigma_dph, "noise model: Gauss-Markov drift std (deg/h)");
@@ -199,9 +193,7 @@ Runner register_solve(CLI::App& app, FieldFlags& f) {
   auto* cmd = app.add_subcommand(
       "solve", "Solve a recorded log for azimuth: single-axis indexed/carousel or strapdown IMU (docs/solve.md)");
   auto o = std::make_shared<SolveOpts>();
-  add_site_options(cmd, *o, f);
-  add_log_options(cmd, o->req.settings, f);
-  add_noise_options(cmd, *o, f);
+  add_options(cmd, *o, f);
   add_live_options(cmd, *o, f);
   cmd->add_option(f("--plot"), o->plot, "write rates and residuals as an SVG (gnuplot)");
   add_reduction_options(cmd, o->req.reduction, f);

@@ -103,6 +103,7 @@ struct CommandDoc {
 struct CliDoc {
   CommandDoc app;                    ///< the program: its name, description and own options
   std::vector<CommandDoc> commands;  ///< the subcommands, in the order registered
+  std::vector<std::string> names;    ///< theirs
 };
 
 inline std::vector<std::string> option_names(const CLI::Option& o) {
@@ -137,7 +138,7 @@ inline CommandDoc command_doc(const CLI::App& cmd) {
   return c;
 }
 inline CliDoc cli_doc(const CLI::App& app) {
-  CliDoc doc{command_doc(app), {}};
+  CliDoc doc{command_doc(app), {}, subcommand_names(app)};
   for (const CLI::App* sub : app.get_subcommands({})) doc.commands.push_back(command_doc(*sub));
   return doc;
 }

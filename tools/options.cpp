@@ -86,8 +86,8 @@ CLI::Validator number_list(double lo, double hi, std::vector<std::size_t> counts
 
 void add_log_read_flags(CLI::App* cmd, LogReadSettings& s, FieldFlags& f, const char* columns_help) {
   const std::string group = "Reading the log (docs/logs.md)";
-  auto add = [&](const std::string& flag, const std::string& field, auto& target, const std::string& help) {
-    return cmd->add_option(f(flag, field), target, help)->group(group);
+  auto add = [&](const std::string& flag, auto& target, const std::string& help) {
+    return FieldOptions{cmd, f}(flag, target, help)->group(group);
   };
   // Settings whose names are everyday words (columns, unit, names, format) are not rewritten in
   // messages (FieldFlags would turn every "columns" into "--columns"); messages name them as keys.
@@ -98,24 +98,22 @@ void add_log_read_flags(CLI::App* cmd, LogReadSettings& s, FieldFlags& f, const 
   add_plain("--unit", s.units,
             "unit of every sensor column, or COLUMN=UNIT (repeatable): rad/s, deg/s, deg/h, arcsec/s, meru; increments "
             "rad, deg, arcsec, counts; m/s^2, g, mg, ug; velocity increments m/s (default: from the column name)");
-  add("--time-column", "time_column", s.time_column, "time column (default time_s, t_s or time; 'none' = fixed rate)");
-  add("--time-unit", "time_unit", s.time_unit, "unit of the time column: s, ms, us, ns or auto (default)")
+  add("--time-column", s.time_column, "time column (default time_s, t_s or time; 'none' = fixed rate)");
+  add("--time-unit", s.time_unit, "unit of the time column: s, ms, us, ns or auto (default)")
       ->check(CLI::IsMember({"s", "ms", "us", "ns", "auto"}));
-  add("--sample-rate-hz", "sample_rate_hz", s.sample_rate_hz, "fixed sample rate when the log has no time column")
-      ->check(positive(1e9));
-  add("--from-s", "from_s", s.from_s, "window start (s, log time)");
-  add("--to-s", "to_s", s.to_s, "window end (s, log time)");
+  add("--sample-rate-hz", s.sample_rate_hz, "fixed sample rate when the log has no time column")->check(positive(1e9));
+  add("--from-s", s.from_s, "window start (s, log time)");
+  add("--to-s", s.to_s, "window end (s, log time)");
   add_plain("--format", s.format, "auto (default), text, npy, binary")
       ->check(CLI::IsMember({"auto", "text", "npy", "binary"}));
-  add("--binary-layout", "binary_layout", s.binary_layout,
+  add("--binary-layout", s.binary_layout,
       "binary records: [name:]type[*scale],... with f32 f64 i8 i16 i32 i64 u8 u16 u32 u64, little-endian");
-  add("--comment-prefix", "comment_prefix", s.comment_prefixes, "comment prefix (repeatable; default # % //)");
-  add("--delimiter", "delimiter", s.delimiter, "comma, space or tab (default: detect)")
+  add("--comment-prefix", s.comment_prefixes, "comment prefix (repeatable; default # % //)");
+  add("--delimiter", s.delimiter, "comma, space or tab (default: detect)")
       ->check(CLI::IsMember({"comma", ",", "space", "tab", "whitespace"}));
-  cmd->add_flag(f("--no-header", "no_header"), s.no_header, "the file has no header line (columns are 1, 2, ...)")
-      ->group(group);
+  add("--no-header", s.no_header, "the file has no header line (columns are 1, 2, ...)");
   add_plain("--names", s.column_names, "column names for a file without a header (comma-separated)");
-  add("--skip-lines", "skip_lines", s.skip_lines, "lines to skip at the top of the file")->check(in_range(0, 1e9));
+  add("--skip-lines", s.skip_lines, "lines to skip at the top of the file")->check(in_range(0, 1e9));
 }
 
 void add_reduction_options(CLI::App* cmd, ReductionRequest& o, FieldFlags& f) {
@@ -132,8 +130,8 @@ void add_reduction_options(CLI::App* cmd, ReductionRequest& o, FieldFlags& f) {
   number("--eta-arcsec", o.eta_arcsec, "deflection of the vertical, east component eta = (L - lambda) cos phi, arcsec",
          -600, 600);
   number("--zenith-deg", o.zenith_deg, "zenith distance of the sight, deg (default 90: horizontal)", 0, 180);
-  cmd->add_flag(f("--utm", "utm"), o.utm, "grid azimuth in the point's UTM zone (needs --xi-arcsec/--eta-arcsec)");
-  cmd->add_option(f("--utm-zone", "utm_zone"), o.utm_zone, "force this UTM zone (1..60)");
+  cmd->add_flag(f("--utm"), o.utm, "grid azimuth in the point's UTM zone (needs --xi-arcsec/--eta-arcsec)");
+  cmd->add_option(f("--utm-zone"), o.utm_zone, "force this UTM zone (1..60)");
   number("--tm-lon0-deg", o.tm_lon0_deg, "grid azimuth on a transverse Mercator with this central meridian, deg", -360,
          360);
   number("--xp-sigma-arcsec", o.xp_sigma_arcsec, "1 sigma of x_p, arcsec (default with --eop: the file's error column)",
@@ -145,7 +143,7 @@ void add_reduction_options(CLI::App* cmd, ReductionRequest& o, FieldFlags& f) {
   number("--longitude-sigma-arcsec", o.longitude_sigma_arcsec, "1 sigma of the astronomic longitude, arcsec", 0, 3600);
   cmd->add_option(f("--calibration", "calibration_file"), o.calibration_file,
                   "instrument calibration file (meridian calibrate --write): subtract its constant, add its sigma");
-  cmd->add_option(f("--tm-k0", "tm_k0"), o.tm_k0, "central scale of that TM (default 0.9996)");
+  cmd->add_option(f("--tm-k0"), o.tm_k0, "central scale of that TM (default 0.9996)");
 }
 
 }  // namespace meridian::cli

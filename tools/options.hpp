@@ -10,6 +10,7 @@
 //   reduction chain's flags (reduce, solve: polar motion, deflection, grid, sigmas, calibration).
 #include <CLI/CLI.hpp>
 #include <limits>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -37,13 +38,13 @@ CLI::Validator number_list(double lo, double hi, std::vector<std::size_t> counts
 using io::parse_number_list;
 
 /// Declares options whose request field is the flag's name ("--gyro-column" sets gyro_column),
-/// registered in `flags` so that library messages name the flag; a bool is a flag (no value).
+/// registered in `flags` so that library messages name the flag; a bool (or optional bool) is a flag.
 struct FieldOptions {
   CLI::App* cmd;
   FieldFlags& flags;
   template <class T>
   CLI::Option* operator()(const std::string& flag, T& target, const std::string& help) const {
-    if constexpr (std::is_same_v<T, bool>)
+    if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::optional<bool>>)
       return cmd->add_flag(flags(flag), target, help);
     else
       return cmd->add_option(flags(flag), target, help);

@@ -340,3 +340,8 @@ meridian_cli_test(solve_live_flags_need_follow --exit 2 --stderr "--every-s requ
   -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --every-s 5)
 meridian_cli_test(solve_follow_binary_refused --exit 1 --stderr "follow mode reads text logs"
   -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --follow --time-column t_s --format binary --binary-layout t_s:f64,position:f64,rate_rad_s:f64)
+# A live solve that ends before its input says why in flags (the library names the fields, report/solve_output.hpp).
+meridian_cli_test(solve_follow_until_sigma_note --stderr "^meridian: finished: the 1 sigma reached --until-sigma-arcsec$"
+  --stdout "\"sigma_arcsec\"" -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --follow --json --every-s 50 --until-sigma-arcsec 2000)
+meridian_cli_test(solve_follow_max_duration_note --stderr "^meridian: finished: --max-duration-s of log time read$"
+  --stdout "azimuth" -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --follow --every-s 100 --max-duration-s 600)
