@@ -9,7 +9,7 @@ add_executable(meridian_cli
   cmd_eop.cpp cmd_reduce.cpp cmd_calibrate.cpp
   cmd_allan.cpp
   cmd_solve.cpp cmd_simulate_imu.cpp
-  cmd_completion.cpp cmd_man.cpp
+  cmd_docs.cpp
 )
 set_target_properties(meridian_cli PROPERTIES OUTPUT_NAME meridian)
 # Unity build: every command includes CLI11 (header-only, ~7 s CPU per file with g++ 12); two

@@ -2,13 +2,9 @@
 // (report/budget_sweep.hpp) -> report. The random-error budget of the schedule's estimator (exact, per noise component,
 // beside the report's formula and table) and the deterministic e1..e5 (report's four positions) or
 // the noise-free error (other schedules).
-
-#include "meridian/core/error.hpp"
-
 #include "commands.hpp"
 #include "meridian/design/requests.hpp"
 #include "meridian/report/budget_sweep.hpp"
-#include "meridian/report/noise_report.hpp"
 
 namespace meridian::cli {
 
@@ -34,16 +30,11 @@ Runner register_budget(CLI::App& app, FieldFlags&) {
   cmd->add_option("--plot", o->plot, "with --sweep: plot the terms against the key (SVG or PNG, gnuplot)");
   return [o]() {
     if (!o->sweep.empty()) {
-      const BudgetSweep s = run_budget_sweep(o->req.scenario, o->sweep);
-      if (!o->csv.empty()) write_sweep_csv(o->csv, s);
-      if (!o->plot.empty()) write_sweep_plot(o->plot, s);
-      std::cout << (o->json ? sweep_json(s) + "\n" : sweep_table(s));
+      std::cout << sweep_output(run_budget_sweep(o->req.scenario, o->sweep), o->csv, o->plot, o->json);
       return 0;
     }
     if (!o->csv.empty() || !o->plot.empty()) throw Error("--csv and --plot need --sweep");
-    const BudgetOutcome b = run_budget(o->req);
-    std::cout << (o->json ? budget_json(b.scenario, b.noise, b.first_order, &b.error) + "\n"
-                          : budget_table(b.scenario, b.noise, b.first_order) + error_budget_lines(b.error));
+    std::cout << budget_output(run_budget(o->req), o->json);
     return 0;
   };
 }

@@ -1,7 +1,6 @@
 // meridian design: flags -> DesignRequest -> run_design (design/requests.hpp) -> report: the
 // shortest schedule that meets an azimuth-uncertainty target for the scenario's gyro noise.
 #include "commands.hpp"
-#include "meridian/design/requests.hpp"
 #include "meridian/report/design_report.hpp"
 
 namespace meridian::cli {
@@ -42,12 +41,8 @@ Runner register_design(CLI::App& app, FieldFlags& flags) {
   flags.register_options(*cmd);
   return [o]() {
     const DesignOutcome d = run_design(o->req);
-    const OptimizedSchedule* best = d.optimized ? &*d.optimized : nullptr;
-    const std::string& est = o->req.estimator;
-    if (!o->plot.empty()) design_plot(o->plot, d.scenario, d.result, d.options, est, best);
-    std::cout << (o->json ? design_json(d.scenario, d.result, d.options, est, best) + "\n"
-                          : design_table(d.scenario, d.result, d.options, est, best));
-    return d.result.best ? 0 : 4;
+    std::cout << design_output(d, o->req.estimator, o->plot, o->json);
+    return d.result.best ? 0 : 4;  // exit status 4: target not met
   };
 }
 

@@ -8,8 +8,6 @@
 #include <cstdio>
 #include <functional>
 #include <iostream>
-#include <regex>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -83,64 +81,6 @@ inline std::vector<std::string> subcommand_names(const CLI::App& app) {
   std::vector<std::string> names;
   for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
   return names;
-}
-
-/// The command-line definition as the man page (cmd_man.cpp) and the completion scripts
-/// (cmd_completion.cpp) render it, read from CLI11 once (cli_doc) so that they say the same.
-struct OptionDoc {
-  std::vector<std::string> names;  ///< dashes included ("-h", "--help"); a positional's name
-  bool positional = false, required = false, help = false;
-  int min = 0, max = 0;              ///< how many values it takes (0: a flag)
-  std::string type, value;           ///< CLI11's type name ("FLOAT:[0, 1]") and its value's name ("FLOAT")
-  std::vector<std::string> choices;  ///< the values of a set (CLI::IsMember), else none
-  std::string description;
-  std::vector<std::vector<std::string>> excludes;  ///< the names of each option it excludes
-};
-struct CommandDoc {
-  std::string name, description;
-  std::vector<OptionDoc> options;
-};
-struct CliDoc {
-  CommandDoc app;                    ///< the program: its name, description and own options
-  std::vector<CommandDoc> commands;  ///< the subcommands, in the order registered
-  std::vector<std::string> names;    ///< theirs
-};
-
-inline std::vector<std::string> option_names(const CLI::Option& o) {
-  std::vector<std::string> names;
-  for (const std::string& n : o.get_snames()) names.push_back("-" + n);
-  for (const std::string& n : o.get_lnames()) names.push_back("--" + n);
-  return o.nonpositional() ? names : std::vector<std::string>{o.get_name()};
-}
-inline CommandDoc command_doc(const CLI::App& cmd) {
-  CommandDoc c{cmd.get_name(), cmd.get_description(), {}};
-  for (const CLI::Option* o : cmd.get_options()) {
-    OptionDoc& d = c.options.emplace_back();
-    d.names = option_names(*o);
-    d.positional = !o->nonpositional();
-    d.required = o->get_required();
-    d.help = o == cmd.get_help_ptr();
-    d.min = o->get_items_expected_min();
-    d.max = o->get_items_expected_max();
-    d.type = o->get_type_name();
-    // The value's name as --help shows it, without CLI11's range or set: "FLOAT", "TEXT", "UINT".
-    d.value = d.type.substr(0, d.type.find_first_of(": "));
-    if (d.value.empty()) d.value = "VALUE";
-    // The values of an option checked by CLI::IsMember (its type name ends ":{a,b,c}"): "," itself
-    // is a choice, so empty items are kept.
-    static const std::regex set(R"(:\{([^}]*)\})");
-    std::smatch m;
-    std::istringstream in(std::regex_search(d.type, m, set) ? m[1].str() : "");
-    for (std::string v; std::getline(in, v, ',');) d.choices.push_back(v);
-    d.description = o->get_description();
-    for (const CLI::Option* x : o->get_excludes()) d.excludes.push_back(option_names(*x));
-  }
-  return c;
-}
-inline CliDoc cli_doc(const CLI::App& app) {
-  CliDoc doc{command_doc(app), {}, subcommand_names(app)};
-  for (const CLI::App* sub : app.get_subcommands({})) doc.commands.push_back(command_doc(*sub));
-  return doc;
 }
 
 }  // namespace meridian::cli

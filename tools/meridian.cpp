@@ -76,6 +76,11 @@ int main(int argc, char** argv) {
 
   std::ostringstream held;
   std::streambuf* const console = std::cout.rdbuf(held.rdbuf());
+  const auto fail = [console](int status, const std::string& message) {
+    std::cout.rdbuf(console);  // what was held is dropped
+    std::cerr << "meridian: " << message << "\n";
+    return status;
+  };
   int rc = 0;
   const Command* ran = nullptr;
   try {
@@ -84,20 +89,14 @@ int main(int argc, char** argv) {
       if (c.sub->parsed()) rc = (ran = &c)->run();
     outputs.commit();
   } catch (const meridian::Error& e) {
-    std::cout.rdbuf(console);
     // Messages quote at most ~120 bytes of input (io::quote_input); this cap catches any that do not.
     std::string msg = ran ? ran->flags.message(e) : e.what();
     if (msg.size() > 2000) msg = msg.substr(0, 2000) + fmt::format("… ({} bytes)", msg.size());
-    std::cerr << "meridian: error: " << msg << "\n";
-    return kExitInput;
+    return fail(kExitInput, "error: " + msg);
   } catch (const std::bad_alloc&) {
-    std::cout.rdbuf(console);
-    std::cerr << "meridian: internal error: out of memory (an input limit is missing: please report it)\n";
-    return kExitInternal;
+    return fail(kExitInternal, "internal error: out of memory (an input limit is missing: please report it)");
   } catch (const std::exception& e) {
-    std::cout.rdbuf(console);
-    std::cerr << "meridian: internal error: " << e.what() << "\n";
-    return kExitInternal;
+    return fail(kExitInternal, std::string("internal error: ") + e.what());
   }
   std::cout.rdbuf(console);
   const std::string out = std::move(held).str();

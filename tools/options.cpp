@@ -24,7 +24,9 @@ bool whole_number(const std::string& s) {
 
 bool finite_number(const std::string& s) { return parse_finite_number(s).has_value(); }
 
-void strict(CLI::App& app) {
+}  // namespace
+
+void make_numbers_strict(CLI::App& app) {
   struct Kind {
     const char* type;  // CLI11's type name
     bool (*ok)(const std::string&);
@@ -45,12 +47,8 @@ void strict(CLI::App& app) {
         opt->check(CLI::Validator(
             [&k](std::string& s) { return k.ok(s) ? std::string() : shown(s) + " is not " + k.expected; }, "", k.name));
   }
-  for (CLI::App* sub : app.get_subcommands({})) strict(*sub);
+  for (CLI::App* sub : app.get_subcommands({})) make_numbers_strict(*sub);
 }
-
-}  // namespace
-
-void make_numbers_strict(CLI::App& app) { strict(app); }
 
 CLI::Validator in_range(double lo, double hi) {
   return CLI::Validator(

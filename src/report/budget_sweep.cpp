@@ -1,4 +1,5 @@
 #include "meridian/report/budget_sweep.hpp"
+#include "meridian/report/noise_report.hpp"
 #include "meridian/report/output.hpp"
 
 #include <algorithm>
@@ -227,6 +228,17 @@ void write_sweep_plot(const std::string& path, const BudgetSweep& s) {
     spec.extra.insert(spec.extra.end(),
                       {"set bmargin 6", "set label 100 " + gp_text(note) + " at screen 0.01, screen 0.03 font ',11'"});
   write_plot(path, spec);
+}
+
+std::string sweep_output(const BudgetSweep& s, const std::string& csv, const std::string& plot, bool json) {
+  if (!csv.empty()) write_sweep_csv(csv, s);
+  if (!plot.empty()) write_sweep_plot(plot, s);
+  return json ? sweep_json(s) + "\n" : sweep_table(s);
+}
+
+std::string budget_output(const BudgetOutcome& b, bool json) {
+  return json ? budget_json(b.scenario, b.noise, b.first_order, &b.error) + "\n"
+              : budget_table(b.scenario, b.noise, b.first_order) + error_budget_lines(b.error);
 }
 
 }  // namespace meridian::inline report

@@ -332,4 +332,11 @@ void design_plot(const std::string& path, const Scenario& sc, const DesignResult
   write_plot(path, spec);
 }
 
+std::string design_output(const DesignOutcome& d, const std::string& estimator, const std::string& plot, bool json) {
+  const OptimizedSchedule* best = d.optimized ? &*d.optimized : nullptr;
+  if (!plot.empty()) design_plot(plot, d.scenario, d.result, d.options, estimator, best);
+  return json ? design_json(d.scenario, d.result, d.options, estimator, best) + "\n"
+              : design_table(d.scenario, d.result, d.options, estimator, best);
+}
+
 }  // namespace meridian::inline report

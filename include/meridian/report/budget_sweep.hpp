@@ -4,6 +4,7 @@
 #include <string>
 
 #include "meridian/design/error_budget.hpp"
+#include "meridian/design/requests.hpp"
 #include "meridian/design/sweep.hpp"
 
 namespace meridian::inline report {
@@ -16,5 +17,10 @@ void write_sweep_csv(const std::string& path, const BudgetSweep& s);
 void write_sweep_plot(const std::string& path, const BudgetSweep& s);
 /// The combined budget as lines for a table (dominant term, RSS, per-term causes).
 std::string error_budget_lines(const ErrorBudget& b);
+/// What `budget --sweep` makes of a sweep: the CSV and the plot written where a path is given
+/// ("" = none), then the text, the JSON object and a newline or the table.
+std::string sweep_output(const BudgetSweep& s, const std::string& csv, const std::string& plot, bool json);
+/// What `budget` prints of a budget: the JSON object and a newline, or the table and the combined budget's lines.
+std::string budget_output(const BudgetOutcome& b, bool json);
 
 }  // namespace meridian::inline report

@@ -5,6 +5,7 @@
 
 #include "meridian/design/design.hpp"
 #include "meridian/design/optimize.hpp"
+#include "meridian/design/requests.hpp"
 #include "meridian/model/scenario.hpp"
 
 namespace meridian::inline report {
@@ -20,5 +21,8 @@ std::string design_table(const Scenario& sc, const DesignResult& r, const Design
 /// it, and with `optimized` the optimised schedule's; the axes span what is drawn.
 void design_plot(const std::string& path, const Scenario& sc, const DesignResult& r, const DesignOptions& opt,
                  const std::string& estimator, const OptimizedSchedule* optimized = nullptr);
+/// What `design` makes of an outcome: the plot written to `plot` ("" = none), then the text, the
+/// JSON object and a newline or the table. `estimator` as above.
+std::string design_output(const DesignOutcome& d, const std::string& estimator, const std::string& plot, bool json);
 
 }  // namespace meridian::inline report
