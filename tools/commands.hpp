@@ -49,7 +49,7 @@ inline ProgressLine terminal_progress(std::string label, std::string unit = "sam
 }
 
 /// The exit statuses of every subcommand, defined once: the help footer (meridian.cpp), the man
-/// page's EXIT STATUS (cmd_man.cpp) and the README's table say the same.
+/// page's EXIT STATUS (cmd_docs.cpp) and the README's table say the same.
 struct ExitStatus {
   int code;
   std::string_view brief;    // the help footer's words
