@@ -42,6 +42,11 @@ meridian_cli_test(solve_bad_repeat --exit 1 --stderr "bad_repeat.csv:13: time .*
 meridian_cli_test(solve_bad_gap --exit 1 --stderr "bad_gap.csv:13: gap in time" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad6 --absent out.svg -- solve ${CLI_DATA}/bad_gap.csv --schedule four-position --latitude-deg 45 --plot out.svg)
 meridian_cli_test(solve_bad_columns --exit 1 --stderr "bad_columns.csv: no column 'rate_rad_s'.*the log has: t_s, position, gyro" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad7 --absent out.svg -- solve ${CLI_DATA}/bad_columns.csv --schedule four-position --latitude-deg 45 --plot out.svg)
 meridian_cli_test(solve_bad_short --exit 1 --stderr "bad_short.csv:17: the log ends within its first position" --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_bad8 --absent out.svg -- solve ${CLI_DATA}/bad_short.csv --schedule four-position --latitude-deg 45 --plot out.svg)
+# A live solve that ends before its input says why in flags (the library names the fields, report/solve_output.hpp).
+meridian_cli_test(solve_follow_until_sigma_note --stderr "^meridian: finished: the 1 sigma reached --until-sigma-arcsec$"
+  --stdout "\"sigma_arcsec\"" -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --follow --json --every-s 50 --until-sigma-arcsec 2000)
+meridian_cli_test(solve_follow_max_duration_note --stderr "^meridian: finished: --max-duration-s of log time read$"
+  --stdout "azimuth" -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --follow --every-s 100 --max-duration-s 600)
 # Noise budget, Monte Carlo, noisy simulate
 meridian_cli_test(budget_table --stdout "gauss_markov \\(production\\)" --stdout "report's own formula N T/16" --stdout "report's printed table value" --stdout "random total" -- budget ${CLI_DATA}/noise_mixed.toml)
 meridian_cli_test(budget_json --json-key random_total_sigma_arcsec --json-key random_total_variance_arcsec2 --json-key components --json-key total_rss_arcsec -- budget ${CLI_DATA}/noise_mixed.toml --json)
@@ -340,8 +345,3 @@ meridian_cli_test(solve_live_flags_need_follow --exit 2 --stderr "--every-s requ
   -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --every-s 5)
 meridian_cli_test(solve_follow_binary_refused --exit 1 --stderr "follow mode reads text logs"
   -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --follow --time-column t_s --format binary --binary-layout t_s:f64,position:f64,rate_rad_s:f64)
-# A live solve that ends before its input says why in flags (the library names the fields, report/solve_output.hpp).
-meridian_cli_test(solve_follow_until_sigma_note --stderr "^meridian: finished: the 1 sigma reached --until-sigma-arcsec$"
-  --stdout "\"sigma_arcsec\"" -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --follow --json --every-s 50 --until-sigma-arcsec 2000)
-meridian_cli_test(solve_follow_max_duration_note --stderr "^meridian: finished: --max-duration-s of log time read$"
-  --stdout "azimuth" -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --follow --every-s 100 --max-duration-s 600)
