@@ -1,13 +1,11 @@
 // meridian calibrate: flags -> calibrate_file (geodesy/calibration.hpp) -> print: the instrument constant of a gyro from repeated azimuths of a known baseline.
-#include <iostream>
-
 #include "commands.hpp"
 #include "meridian/geodesy/calibration.hpp"
 #include "meridian/report/geodesy_report.hpp"
 
 namespace meridian::cli {
 
-Runner register_calibrate(CLI::App& app) {
+Runner register_calibrate(CLI::App& app, FieldFlags&) {
   auto* cmd =
       app.add_subcommand("calibrate", "Estimate a gyro's instrument constant from azimuths of a known baseline");
   struct Opts {

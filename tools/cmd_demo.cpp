@@ -1,7 +1,5 @@
 // meridian demo: demo_request -> run_simulation (design/requests.hpp) -> report: the embedded
 // default scenario (the report's four positions at 45 deg, production gyro), noise from a fixed seed.
-#include <iostream>
-
 #include "commands.hpp"
 #include "meridian/design/requests.hpp"
 #include "meridian/report/output.hpp"
@@ -9,7 +7,7 @@
 
 namespace meridian::cli {
 
-Runner register_demo(CLI::App& app) {
+Runner register_demo(CLI::App& app, FieldFlags&) {
   auto* cmd =
       app.add_subcommand("demo", "Run the embedded default scenario: Rhoades (1972) four-position gyrocompass at 45°");
   auto json = std::make_shared<bool>(false);

@@ -1,13 +1,11 @@
 // meridian reproduce: flags -> write_reproduction (report/reproduction_report.hpp) -> print: every
 // number of Rhoades (1972) — printed, its own formula, exact — as Markdown with plots. The committed docs/reproduction.md is this command's output (a test keeps it current).
-#include <iostream>
-
 #include "commands.hpp"
 #include "meridian/report/reproduction_report.hpp"
 
 namespace meridian::cli {
 
-Runner register_reproduce(CLI::App& app) {
+Runner register_reproduce(CLI::App& app, FieldFlags&) {
   auto* cmd = app.add_subcommand(
       "reproduce", "Regenerate every number of the 1972 report (printed / own formula / exact) as Markdown with plots");
   struct Opts {

@@ -1,27 +1,21 @@
 // meridian simulate-imu: flags -> SimulateImuRequest -> simulate_imu (sim/imu_request.hpp): a
 // strapdown IMU record (increments per sample) for testing solve, static or on a base that moves.
-#include <deque>
 #include <fmt/format.h>
 
-#include "cli_checks.hpp"
 #include "commands.hpp"
-#include "field_flags.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/sim/imu_request.hpp"
-#include "progress.hpp"
 
 namespace meridian::cli {
 
 namespace {
 struct Opts {
   SimulateImuRequest req;
-  std::deque<std::pair<std::string, std::vector<double>*>> lists;  // a flag's text and the field it fills
-  std::vector<std::string> accel_bias_ug;                          // V, X,Y,Z or X Y Z
-  FieldFlags flags;
+  std::vector<std::string> accel_bias_ug;  // V, X,Y,Z or X Y Z
 };
 }  // namespace
 
-Runner register_simulate_imu(CLI::App& app) {
+Runner register_simulate_imu(CLI::App& app, FieldFlags& flags) {
   auto* cmd = app.add_subcommand(
       "simulate-imu",
       "Write a strapdown IMU log (time_s, dtheta_[xyz]_rad, dv_[xyz]_m_s) for solve --strapdown: a static base, or "
@@ -41,10 +35,11 @@ Runner register_simulate_imu(CLI::App& app) {
   cmd->add_option("--duration-s", r.duration_s, "record length (s)");
   cmd->add_option("--sample-rate-hz", r.sample_rate_hz, "sample rate (Hz)");
   // Every sensor error flag takes V (all three written axes) or X,Y,Z (docs/noise.md "simulate-imu"):
-  // the text is kept and read into the request's numbers when the command runs.
+  // the text, once checked, is read into the request's numbers.
   const auto text = [&](const char* flag, std::vector<double>& to, const std::string& help, CLI::Validator check,
                         const char* type) {
-    cmd->add_option(flag, o->lists.emplace_back(std::string(), &to).first, help)->check(check)->type_name(type);
+    const auto read = [&to](const std::string& t) { to = parse_number_list(t); };
+    cmd->add_option_function<std::string>(flag, read, help)->check(check)->type_name(type);
   };
   const auto per_axis = [&](const char* flag, std::vector<double>& v, const char* help, double lo, double hi) {
     text(flag, v, std::string(help) + "; V for all axes or X,Y,Z", number_list(lo, hi, {1, 3}, "V or X,Y,Z"),
@@ -115,11 +110,9 @@ Runner register_simulate_imu(CLI::App& app) {
   cmd->add_flag("--no-noise", r.no_noise,
                 "no random sensor noise (otherwise give --arw-dpsh, --vrw-m-s-sqrt-h, ... or --noise FILE); the "
                 "constant biases, scale factors and misalignments still apply");
-  o->flags.register_options(*cmd);
-  o->flags("--noise", "noise_file");
+  flags.register_options(*cmd);
+  flags("--noise", "noise_file");
   return [o]() {
-    for (const auto& [text, field] : o->lists)
-      if (!text.empty()) *field = parse_number_list(text);
     SimulateImuRequest q = o->req;
     if (!o->accel_bias_ug.empty()) {
       std::string joined;
@@ -129,13 +122,9 @@ Runner register_simulate_imu(CLI::App& app) {
         throw Error("simulate-imu: --accel-bias-ug takes one value (all axes) or three (x, y, z), got '" + joined +
                     "'");
     }
-    TerminalProgress progress("simulate-imu");
+    ProgressLine progress = terminal_progress("simulate-imu");
     q.progress = progress.callback();
-    try {
-      simulate_imu(q);
-    } catch (const Error& e) {
-      throw Error(o->flags.message(e));
-    }
+    simulate_imu(q);
     return 0;
   };
 }

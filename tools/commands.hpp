@@ -1,33 +1,55 @@
 #pragma once
-// Each subcommand registers itself on the app and returns a function to run when it was chosen.
+// Each subcommand registers itself on the app and returns a function to run when it was chosen;
+// `flags` is its field -> flag table, with which meridian.cpp tells a library error in flags.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <array>
+#include <cstdio>
 #include <functional>
+#include <iostream>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
+
+#include "options.hpp"
+#include "meridian/report/output.hpp"
 
 namespace meridian::cli {
 
 using Runner = std::function<int()>;
 
-Runner register_demo(CLI::App& app);
-Runner register_simulate(CLI::App& app);
-Runner register_reproduce(CLI::App& app);
-Runner register_design(CLI::App& app);
-Runner register_solve(CLI::App& app);
-Runner register_simulate_imu(CLI::App& app);
-Runner register_budget(CLI::App& app);
-Runner register_montecarlo(CLI::App& app);
-Runner register_eop(CLI::App& app);
-Runner register_reduce(CLI::App& app);
-Runner register_calibrate(CLI::App& app);
-Runner register_allan(CLI::App& app);
-Runner register_completion(CLI::App& app);
-Runner register_man(CLI::App& app);
+Runner register_demo(CLI::App& app, FieldFlags& flags);
+Runner register_simulate(CLI::App& app, FieldFlags& flags);
+Runner register_reproduce(CLI::App& app, FieldFlags& flags);
+Runner register_design(CLI::App& app, FieldFlags& flags);
+Runner register_solve(CLI::App& app, FieldFlags& flags);
+Runner register_simulate_imu(CLI::App& app, FieldFlags& flags);
+Runner register_budget(CLI::App& app, FieldFlags& flags);
+Runner register_montecarlo(CLI::App& app, FieldFlags& flags);
+Runner register_eop(CLI::App& app, FieldFlags& flags);
+Runner register_reduce(CLI::App& app, FieldFlags& flags);
+Runner register_calibrate(CLI::App& app, FieldFlags& flags);
+Runner register_allan(CLI::App& app, FieldFlags& flags);
+Runner register_completion(CLI::App& app, FieldFlags& flags);
+Runner register_man(CLI::App& app, FieldFlags& flags);
+
+/// A progress line with ETA on stderr for a long job, when stderr is a terminal (none in CI, pipes
+/// or files): "simulate-imu: 42 % (4.2e6 of 1e7 samples), ETA 3 s" (report/output.hpp).
+inline ProgressLine terminal_progress(std::string label, std::string unit = "samples") {
+  if (::isatty(2) != 1) return ProgressLine(std::move(label), nullptr, std::move(unit));
+  return ProgressLine(
+      std::move(label),
+      [](const std::string& text) {
+        std::fputs(text.c_str(), stderr);
+        std::fflush(stderr);
+      },
+      std::move(unit));
+}
 
 /// The exit statuses of every subcommand, defined once: the help footer (meridian.cpp), the man
-/// page's EXIT STATUS (cmd_man.cpp) and the README's table say the same.
+/// page's EXIT STATUS (cmd_docs.cpp) and the README's table say the same.
 struct ExitStatus {
   int code;
   std::string_view brief;    // the help footer's words
@@ -53,13 +75,6 @@ inline std::string joined(const std::vector<std::string>& words, const std::stri
   std::string s;
   for (const std::string& w : words) s += (s.empty() ? "" : sep) + w;
   return s;
-}
-/// Every name of an option, dashes included: "-h", "--help".
-inline std::vector<std::string> option_names(const CLI::Option& o) {
-  std::vector<std::string> names;
-  for (const std::string& n : o.get_snames()) names.push_back("-" + n);
-  for (const std::string& n : o.get_lnames()) names.push_back("--" + n);
-  return names;
 }
 /// The names of the subcommands, in the order registered.
 inline std::vector<std::string> subcommand_names(const CLI::App& app) {
