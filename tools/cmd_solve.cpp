@@ -37,7 +37,7 @@ void add_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
   opt("--latitude-deg", r.latitude_deg, "astronomic latitude (deg); overrides the scenario's")
       ->check(in_range(-90, 90));
   opt("--longitude-deg", r.longitude_deg, "east longitude (deg)")->check(in_range(-360, 360));
-  cmd->add_option("--height-m", r.height_m, "ellipsoidal height (m), for normal gravity");
+  opt("--height-m", r.height_m, "ellipsoidal height (m), for normal gravity");
   opt("--strapdown", o.strapdown, "3-axis IMU record: level from accelerometers, azimuth from the Earth rate");
   opt("--axes", s.axes, "body axes of the IMU's x y z: three of R L F B U D, or NED, ENU (default RFU)");
   opt("--method", r.method,
@@ -51,10 +51,9 @@ void add_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
   opt("--target-sigma-arcsec", r.target_sigma_arcsec,
       "strapdown: report when the forward (running) sigma first reached this (time_to_target_s)")
       ->check(positive(1e9));
-  cmd->add_option("--heading-interval-s", r.heading_interval_s,
-                  "strapdown inertial|kalman: spacing of heading_deg in --json (s)")
+  opt("--heading-interval-s", r.heading_interval_s, "strapdown inertial|kalman: spacing of heading_deg in --json (s)")
       ->check(positive(1e6));
-  cmd->add_flag("--compensate-tilt-rate", r.compensate_tilt_rate,
+  cmd->add_flag(f("--compensate-tilt-rate"), r.compensate_tilt_rate,
                 "strapdown: remove the tilt rate seen by the accelerometers");
   opt("--table-mount", s.table_mount, "gyro triad \"IRA ORA SRA\" at table angle 0 (default \"+N +E +D\")");
   cmd->add_flag("--carousel", r.carousel, "continuous rotation: fit a sinusoid of rate against table angle");
@@ -86,17 +85,17 @@ void add_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
       ->check(in_range(1, 1e6));
 
   f("--arw-dpsh/--gm-sigma-dph/--gm-tau-s/--rrw-dph-sqrt-h", "gyro_noise");
-  cmd->add_option("--arw-dpsh", r.arw_dpsh, "noise model: angle random walk (deg/sqrt(h))");
-  cmd->add_option("--gm-sigma-dph", r.gm_sigma_dph, "noise model: Gauss-Markov drift std (deg/h)");
-  cmd->add_option("--gm-tau-s", r.gm_tau_s, "noise model: Gauss-Markov correlation time (s)");
-  cmd->add_option("--rrw-dph-sqrt-h", r.rrw_dph_sqrt_h, "noise model: rate random walk (deg/h/sqrt(h))");
+  opt("--arw-dpsh", r.arw_dpsh, "noise model: angle random walk (deg/sqrt(h))");
+  opt("--gm-sigma-dph", r.gm_sigma_dph, "noise model: Gauss-Markov drift std (deg/h)");
+  opt("--gm-tau-s", r.gm_tau_s, "noise model: Gauss-Markov correlation time (s)");
+  opt("--rrw-dph-sqrt-h", r.rrw_dph_sqrt_h, "noise model: rate random walk (deg/h/sqrt(h))");
   opt("--vrw-m-s-sqrt-h", s.vrw_m_s_sqrt_h, "strapdown noise model: velocity random walk (m/s/sqrt(h))");
   opt("--gyro-bias-sigma-dph", s.gyro_bias_sigma_dph,
       "strapdown: 1 sigma per axis of the constant gyro bias (deg/h), added to the stated sigma");
   opt("--accel-bias-sigma-ug", s.accel_bias_sigma_ug,
       "strapdown: 1 sigma per axis of the constant accelerometer bias (micro-g), added to the stated sigma");
   opt("--window-s", s.window_s, "disturbance-detection window (s, default 10)")->check(in_range(1e-3, 1e7));
-  cmd->add_option("--threshold-sigma", r.threshold_sigma, "disturbance threshold in sigma of a window mean (default 5)")
+  opt("--threshold-sigma", r.threshold_sigma, "disturbance threshold in sigma of a window mean (default 5)")
       ->check(in_range(0.1, 1e6));
   opt("--exclude-disturbed", r.exclude_disturbed, "leave disturbed windows out of the solve");
   cmd->add_flag("--no-disturbance-detection", o.no_detect, "skip disturbance detection");

@@ -429,7 +429,8 @@ def _strapdown_settings(q: Any, axes: str, arw_dpsh: float, vrw_m_s_sqrt_h: floa
     if axes != "RFU":
         st.axes = axes
     if arw_dpsh != 0:
-        q.set_arw_dpsh(float(arw_dpsh))
+        q.arw_dpsh = float(arw_dpsh)  # the request makes it a white noise model
+        q.gyro_noise_source = "arguments"
     if vrw_m_s_sqrt_h != 0:
         st.vrw_m_s_sqrt_h = float(vrw_m_s_sqrt_h)
     if gyro_bias_sigma_dph != 0:

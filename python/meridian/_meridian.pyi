@@ -122,8 +122,12 @@ class SolveRequest:
     imu_grade: str
     target_sigma_arcsec: Optional[float]
     heading_interval_s: float
+    arw_dpsh: float
+    gm_sigma_dph: float
+    gm_tau_s: float
+    rrw_dph_sqrt_h: float
+    gyro_noise_source: str
     def __init__(self) -> None: ...
-    def set_arw_dpsh(self, arw_dpsh: float) -> None: ...
 def _solve_request(request: SolveRequest) -> dict[str, Any]: ...
 def _solve_single_axis_arrays(t_s: Any, rate_rad_s: Any, position: Any, table_angle_deg: Any,
                               request: SolveRequest) -> dict[str, Any]: ...

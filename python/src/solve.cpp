@@ -226,13 +226,11 @@ void bind_solve(py::module_& m) {
       .def_readwrite("imu_grade", &SolveRequest::imu_grade)
       .def_readwrite("target_sigma_arcsec", &SolveRequest::target_sigma_arcsec)
       .def_readwrite("heading_interval_s", &SolveRequest::heading_interval_s)
-      .def(
-          "set_arw_dpsh",
-          [](SolveRequest& q, double arw_dpsh) {
-            q.gyro_noise = white_gauss_markov_rrw_model(arw_dpsh * u::deg_per_sqrt_h, 0, 0, 0);
-            q.gyro_noise_source = "arguments";
-          },
-          py::arg("arw_dpsh"), "A white gyro noise model (angle random walk, deg/sqrt(h)) as the request's noise.");
+      .def_readwrite("arw_dpsh", &SolveRequest::arw_dpsh)
+      .def_readwrite("gm_sigma_dph", &SolveRequest::gm_sigma_dph)
+      .def_readwrite("gm_tau_s", &SolveRequest::gm_tau_s)
+      .def_readwrite("rrw_dph_sqrt_h", &SolveRequest::rrw_dph_sqrt_h)
+      .def_readwrite("gyro_noise_source", &SolveRequest::gyro_noise_source);
   m.def(
       "_solve_request", [](const SolveRequest& q) { return outcome_dict(solve_released(q)); }, py::arg("request"));
   m.def(

@@ -178,6 +178,9 @@ meridian_cli_test(solve_auto_still_is_static --stdout "method: still base: the 1
   -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --from-s 600 --to-s 1800)
 meridian_cli_test(solve_imu_grade --stdout "\"noise_model\": \"IMU grade navigation\""
   -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --imu-grade navigation --json)
+# A noise figure out of range is named by its flag (the request checks the field).
+meridian_cli_test(solve_noise_flag_named --exit 1 --stderr "--gm-tau-s -3: expected a finite value >= 0"
+  -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --gm-sigma-dph 0.01 --gm-tau-s -3)
 meridian_cli_test(solve_alignment_short --exit 1 --stderr "is 50.0 s long: the alignment needs at least 60 s"
   -- solve ${CLI_DATA}/imu_static.csv --strapdown --latitude-deg 34.2 --method kalman --to-s 50 --arw-dpsh 0.005 --vrw-m-s-sqrt-h 0.01)
 meridian_cli_test(solve_alignment_bad_method --exit 2 --stderr "ekf not in"
