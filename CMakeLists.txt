@@ -14,6 +14,24 @@ option(MERIDIAN_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(MERIDIAN_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(MERIDIAN_BUILD_TOOLS "Build the meridian command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(MERIDIAN_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (the dev and ci presets)" OFF)
+# Unity builds (docs/performance.md, build time): each library module, test program, the tool, the
+# Python extension and the fuzz harnesses compile as one translation unit, so Eigen, fmt, GoogleTest,
+# CLI11 and pybind11 are parsed and their templates instantiated once per target instead of once per
+# file (the library: 344 -> ~195 CPU s with g++ 12 -O3). OFF gives one object per source (./dev tidy
+# uses that tree for its per-file compile commands).
+option(MERIDIAN_UNITY_BUILD "Compile each target's sources as one unity translation unit" ON)
+# meridian_unity(<target>...): the unity setting above, every source of the target in one batch.
+# g++ -Wsubobject-linkage warns about a type from an anonymous namespace used in a class of a
+# *header*; in a unity build every source is an included file, so the warning would flag each .cpp's
+# own file-local helpers (the dev and ci presets make warnings errors): off for unity targets.
+function(meridian_unity)
+  if(MERIDIAN_UNITY_BUILD)
+    set_target_properties(${ARGN} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+    foreach(t IN LISTS ARGN)
+      target_compile_options(${t} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
+    endforeach()
+  endif()
+endfunction()
 if(PROJECT_IS_TOP_LEVEL)
   set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
   # ccache when it is installed (Debian `ccache`): rebuilds and second build trees (worktrees,
@@ -33,7 +51,9 @@ if(MERIDIAN_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "MERIDIAN_BUILD_FUZZERS needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  # Line tables are all libFuzzer's and the sanitizers' stack traces need; ./dev builds this
+  # tree at -O1 (docs/performance.md, build time).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

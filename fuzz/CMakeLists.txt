@@ -28,6 +28,7 @@ foreach(h scenario text_table allan_input eop utc_epoch cli log_formats parallel
   target_link_options(fuzz_${h} PRIVATE -fsanitize=fuzzer)
 endforeach()
 target_sources(fuzz_cli PRIVATE ${MERIDIAN_TOOL_SOURCES})
+meridian_unity(fuzz_cli)  # the tool's sources, like the tool itself: CLI11 parsed once
 target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_compile_definitions(fuzz_cli PRIVATE MERIDIAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(fuzz_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 pybind11_add_module(_meridian MODULE NO_EXTRAS  # no LTO: the glue is thin, the link stays quick
   src/module.cpp src/allan.cpp src/gyrocompass.cpp src/solve.cpp src/online.cpp src/geodesy.cpp)
 target_link_libraries(_meridian PRIVATE meridian::meridian fmt::fmt)
+meridian_unity(_meridian)  # pybind11 parsed once, not six times (docs/performance.md, build time)
 set(MERIDIAN_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/meridian)
 set_target_properties(_meridian PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MERIDIAN_PYTHON_PACKAGE_DIR})
 

@@ -16,6 +16,10 @@ function(meridian_module name)
   target_include_directories(meridian_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_features(meridian_${name} PUBLIC cxx_std_20)
   set_target_properties(meridian_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  meridian_unity(meridian_${name})
+  # A module (objects only) needs its dependencies' headers, not their objects: without this the
+  # modules compile one after another in layer order, leaving a core idle at each module's end.
+  set_target_properties(meridian_${name} PROPERTIES OPTIMIZE_DEPENDENCIES ON)
   target_link_libraries(meridian_${name} PUBLIC Eigen3::Eigen)
   foreach(dep IN LISTS M_DEPENDS)
     target_link_libraries(meridian_${name} PUBLIC meridian_${dep})

@@ -4,6 +4,7 @@ include(GoogleTest)
 # meridian_gtest(<name> <sources...>): one GoogleTest executable, its cases registered with CTest.
 function(meridian_gtest name)
   add_executable(${name} ${ARGN})
+  meridian_unity(${name})
   target_link_libraries(${name} PRIVATE meridian::meridian GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE

@@ -25,16 +25,16 @@ using namespace meridian;
 
 namespace {
 
-struct TempDir {
+struct LogTempDir {
   std::filesystem::path path = std::filesystem::temp_directory_path() / ("meridian_lf." + std::to_string(::getpid()));
-  TempDir() { std::filesystem::create_directories(path); }
-  ~TempDir() {
+  LogTempDir() { std::filesystem::create_directories(path); }
+  ~LogTempDir() {
     std::error_code ec;
     std::filesystem::remove_all(path, ec);
   }
 };
 std::string temp(const std::string& name) {
-  static TempDir d;
+  static LogTempDir d;
   return (d.path / name).string();
 }
 std::string write(const std::string& name, const std::string& bytes) {

@@ -25,7 +25,7 @@ namespace meridian::python {
 namespace {
 
 namespace u = units;
-constexpr double as = units::arcsec;
+constexpr double kArcsec = units::arcsec;
 
 py::dict solution_dict(const AzimuthSolution& s) {
   py::dict d;
@@ -34,14 +34,14 @@ py::dict solution_dict(const AzimuthSolution& s) {
   };
   d["method"] = s.method;
   d["azimuth_deg"] = s.azimuth_rad / u::deg;
-  d["azimuth_arcsec"] = s.azimuth_rad / as;
-  d["sigma_arcsec"] = total_sigma(s) / as;
-  d["sigma_residual_arcsec"] = s.sigma_residual_rad / as;
-  d["sigma_model_arcsec"] = o(s.sigma_model_rad, as);
-  d["sigma_bias_arcsec"] = o(s.sigma_bias_rad, as);
-  d["crb_sigma_arcsec"] = o(s.crb_rad, as);
-  d["report_difference_azimuth_arcsec"] = o(s.report_difference_azimuth_rad, as);
-  d["report_difference_sigma_arcsec"] = o(s.report_difference_sigma_rad, as);
+  d["azimuth_arcsec"] = s.azimuth_rad / kArcsec;
+  d["sigma_arcsec"] = total_sigma(s) / kArcsec;
+  d["sigma_residual_arcsec"] = s.sigma_residual_rad / kArcsec;
+  d["sigma_model_arcsec"] = o(s.sigma_model_rad, kArcsec);
+  d["sigma_bias_arcsec"] = o(s.sigma_bias_rad, kArcsec);
+  d["crb_sigma_arcsec"] = o(s.crb_rad, kArcsec);
+  d["report_difference_azimuth_arcsec"] = o(s.report_difference_azimuth_rad, kArcsec);
+  d["report_difference_sigma_arcsec"] = o(s.report_difference_sigma_rad, kArcsec);
   d["parameter_names"] = s.parameter_names;
   d["parameters"] = to_numpy(std::vector<double>(s.parameters.data(), s.parameters.data() + s.parameters.size()));
   py::array_t<double> cov({s.covariance.rows(), s.covariance.cols()});

@@ -19,7 +19,7 @@
 namespace meridian::inline sim {
 
 namespace {
-constexpr double kTwoPi = 2.0 * units::pi;
+constexpr double kMotionTwoPi = 2.0 * units::pi;
 
 Mat3 euler_zyx(double roll, double pitch, double yaw) {
   const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch);
@@ -39,7 +39,7 @@ using ChannelValues = std::array<std::array<double, 3>, 6>;
 }  // namespace
 
 namespace {
-void check_range(const std::string& key, double v, double lo, double hi, std::string_view unit) {
+void check_motion_range(const std::string& key, double v, double lo, double hi, std::string_view unit) {
   if (!(v >= lo && v <= hi))
     throw Error(fmt::format("IMU simulation: {} {:g}: expected within [{:g}, {:g}] {}", key, v, lo, hi, unit));
 }
@@ -50,25 +50,27 @@ void validate_imu_motion(const ImuMotionConfig& c) {
   validate_imu_sim(s);
   static const char* axis[] = {"roll", "pitch", "yaw"};
   for (int e = 0; e < 3; ++e) {
-    check_range(fmt::format("sway_amplitude_deg ({})", axis[e]), c.sway.amplitude_rad[e] / units::deg, -90, 90, "deg");
-    check_range(fmt::format("sway_phase_deg ({})", axis[e]), c.sway.phase_rad[e] / units::deg, -360, 360, "deg");
+    check_motion_range(fmt::format("sway_amplitude_deg ({})", axis[e]), c.sway.amplitude_rad[e] / units::deg, -90, 90,
+                       "deg");
+    check_motion_range(fmt::format("sway_phase_deg ({})", axis[e]), c.sway.phase_rad[e] / units::deg, -360, 360, "deg");
     if (c.sway.amplitude_rad[e] != 0.0)
-      check_range(fmt::format("sway_period_s ({})", axis[e]), c.sway.period_s[e], 2.0 / s.sample_rate_hz, 1e7,
-                  "s (above two samples: the Nyquist rate)");
+      check_motion_range(fmt::format("sway_period_s ({})", axis[e]), c.sway.period_s[e], 2.0 / s.sample_rate_hz, 1e7,
+                         "s (above two samples: the Nyquist rate)");
   }
-  check_range("vibration_rate_psd_rad2_s2_hz", c.angular_vibration.psd, 0, 1, "(rad/s)^2/Hz");
-  check_range("vibration_accel_psd (m/s^2)^2/Hz", c.linear_vibration.psd, 0, 1e4, "(m/s^2)^2/Hz (~100 g^2/Hz)");
+  check_motion_range("vibration_rate_psd_rad2_s2_hz", c.angular_vibration.psd, 0, 1, "(rad/s)^2/Hz");
+  check_motion_range("vibration_accel_psd (m/s^2)^2/Hz", c.linear_vibration.psd, 0, 1e4, "(m/s^2)^2/Hz (~100 g^2/Hz)");
   for (std::size_t k = 0; k < c.bumps.size(); ++k) {
     const Bump& b = c.bumps[k];
-    check_range(fmt::format("bump_at_s (bump {})", k + 1), b.t_s, 0, s.duration_s, "s (inside the record)");
+    check_motion_range(fmt::format("bump_at_s (bump {})", k + 1), b.t_s, 0, s.duration_s, "s (inside the record)");
     for (int e = 0; e < 3; ++e)
-      check_range(fmt::format("bump_tilt_deg ({}, bump {})", axis[e], k + 1), b.tilt_rad[e] / units::deg, -90, 90,
-                  "deg");
-    check_range(fmt::format("bump_relax_s (bump {})", k + 1), b.relax_s, 1e-6, 1e7, "s");
-    check_range(fmt::format("bump_rise_s (bump {})", k + 1), b.rise_s, 1e-6, 1e7, "s");
+      check_motion_range(fmt::format("bump_tilt_deg ({}, bump {})", axis[e], k + 1), b.tilt_rad[e] / units::deg, -90,
+                         90, "deg");
+    check_motion_range(fmt::format("bump_relax_s (bump {})", k + 1), b.relax_s, 1e-6, 1e7, "s");
+    check_motion_range(fmt::format("bump_rise_s (bump {})", k + 1), b.rise_s, 1e-6, 1e7, "s");
   }
-  for (int k = 0; k < 3; ++k) check_range(fmt::format("lever_arm_m ({})", "xyz"[k]), c.lever_arm_m[k], -100, 100, "m");
-  if (c.seismic.enabled) check_range("seismic_db_above_nlnm", c.seismic.db_above_nlnm, -100, 100, "dB");
+  for (int k = 0; k < 3; ++k)
+    check_motion_range(fmt::format("lever_arm_m ({})", "xyz"[k]), c.lever_arm_m[k], -100, 100, "m");
+  if (c.seismic.enabled) check_motion_range("seismic_db_above_nlnm", c.seismic.db_above_nlnm, -100, 100, "dB");
 }
 
 BaseMotion::BaseMotion(const ImuMotionConfig& c) {
@@ -81,8 +83,8 @@ BaseMotion::BaseMotion(const ImuMotionConfig& c) {
     if (a == 0.0) continue;
     if (!(P > 0) || 1.0 / P >= nyquist)
       throw Error(fmt::format("sway period {} s on axis {}: must be > 0 and below the Nyquist rate", P, e));
-    const double phi = c.sway.random_phase ? kTwoPi * rng.uniform() : c.sway.phase_rad[e];
-    channels[e].push_back({a, kTwoPi / P, phi});
+    const double phi = c.sway.random_phase ? kMotionTwoPi * rng.uniform() : c.sway.phase_rad[e];
+    channels[e].push_back({a, kMotionTwoPi / P, phi});
   }
   auto add_band = [&](const BandPsd& b, bool angular, const char* what) {
     if (!(b.psd > 0)) return;
@@ -92,9 +94,9 @@ BaseMotion::BaseMotion(const ImuMotionConfig& c) {
     const double df = (b.f_hi_hz - b.f_lo_hz) / b.components;
     for (int e = 0; e < 3; ++e)
       for (int k = 0; k < b.components; ++k) {
-        const double w = kTwoPi * (b.f_lo_hz + (k + rng.uniform()) * df);
+        const double w = kMotionTwoPi * (b.f_lo_hz + (k + rng.uniform()) * df);
         const double amp = std::sqrt(2.0 * b.psd * df);  // rate (angular) or acceleration (linear) amplitude
-        channels[angular ? e : 3 + e].push_back({angular ? amp / w : amp / (w * w), w, kTwoPi * rng.uniform()});
+        channels[angular ? e : 3 + e].push_back({angular ? amp / w : amp / (w * w), w, kMotionTwoPi * rng.uniform()});
       }
   };
   add_band(c.angular_vibration, true, "angular");
@@ -109,8 +111,8 @@ BaseMotion::BaseMotion(const ImuMotionConfig& c) {
         const double f = q.f_lo_hz * std::exp(span * (k + rng.uniform()) / q.components);
         const double df = f * span / q.components;
         const double S = std::pow(10.0, (nlnm_db(1.0 / f) + q.db_above_nlnm) / 10.0);
-        const double w = kTwoPi * f;
-        channels[3 + e].push_back({std::sqrt(2.0 * S * df) / (w * w), w, kTwoPi * rng.uniform()});
+        const double w = kMotionTwoPi * f;
+        channels[3 + e].push_back({std::sqrt(2.0 * S * df) / (w * w), w, kMotionTwoPi * rng.uniform()});
       }
   }
   base_angles = {s.roll_rad, s.pitch_rad, s.heading_rad};
