@@ -1,16 +1,21 @@
 include(GoogleTest)
 
 
-# meridian_gtest(<name> <sources...>): one GoogleTest executable, its cases registered with CTest.
+# meridian_gtest(<name> [COST <n>] <sources...>): one GoogleTest executable, its cases registered
+# with CTest (COST: see the end of this file).
 function(meridian_gtest name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(G "" "COST" "" ${ARGN})
+  if(NOT G_COST)
+    set(G_COST 0)
+  endif()
+  add_executable(${name} ${G_UNPARSED_ARGUMENTS})
   meridian_unity(${name})
   target_link_libraries(${name} PRIVATE meridian::meridian GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     MERIDIAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     MERIDIAN_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST ${G_COST})
 endfunction()
 
 meridian_gtest(test_core test_frames.cpp test_scenario.cpp test_four_position.cpp test_text_table.cpp test_log_formats.cpp test_sweep.cpp test_reproduction.cpp test_design.cpp)
@@ -84,7 +89,7 @@ if(MERIDIAN_BUILD_PYTHON)
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MERIDIAN=${MERIDIAN_CLI};MPLBACKEND=Agg")
 endif()
 
-meridian_gtest(test_alignment test_alignment.cpp)
+meridian_gtest(test_alignment COST 20 test_alignment.cpp)  # AlignmentStatistics: ~30 s
 target_link_libraries(test_alignment PRIVATE fmt::fmt)
 
 
@@ -97,3 +102,13 @@ add_test(NAME architecture.no_outside_references
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_references.py ${PROJECT_SOURCE_DIR})
 # The live solver (solve/online.hpp): final == batch on random chunkings, solve_log_live == solve_log.
 meridian_gtest(test_online test_online.cpp)
+
+# `ctest -j` starts the costliest tests first (COST; later runs order by the times measured in
+# Testing/Temporary/CTestCostData.txt). On a fresh tree the long tests, most of them defined late,
+# would otherwise start last and finish on one core while the other idles (8-35 s each, 2 cores).
+set(meridian_long_tests cli.hostile_file_names cli.characterise_imu install.find_package cli.plots_readable
+    hostile.corpus cli.doc_commands.live)
+if(MERIDIAN_BUILD_PYTHON)
+  list(APPEND meridian_long_tests python.pytest)
+endif()
+set_tests_properties(${meridian_long_tests} PROPERTIES COST 10)
