@@ -1,11 +1,8 @@
 # libFuzzer harnesses (docs/reliability.md). Built only in a clang build configured with
 # -DMERIDIAN_BUILD_FUZZERS=ON -DCMAKE_CXX_COMPILER=clang++-14 (./dev fuzz does this in build/fuzz);
 # the whole library is then compiled with -fsanitize=fuzzer-no-link,address,undefined.
-# The commands' sources (tools/CMakeLists.txt MERIDIAN_COMMAND_SOURCES, without main).
-set(MERIDIAN_TOOL_SOURCES
-  cli_checks.cpp progress.cpp cmd_demo.cpp cmd_simulate.cpp cmd_reproduce.cpp cmd_design.cpp cmd_budget.cpp cmd_montecarlo.cpp
-  cmd_eop.cpp cmd_reduce.cpp cmd_calibrate.cpp reduction_options.cpp cmd_allan.cpp cmd_solve.cpp cmd_simulate_imu.cpp)
-list(TRANSFORM MERIDIAN_TOOL_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/tools/)
+# The commands' sources, the tool's own list (tools/sources.cmake, without main).
+include(${PROJECT_SOURCE_DIR}/tools/sources.cmake)
 # Each harness links only the modules it exercises (OBJECT libraries: objects of a direct link
 # only), so that the first ones are usable before the whole instrumented library is built.
 set(modules_utc_epoch core io geodesy)
@@ -27,7 +24,7 @@ foreach(h scenario text_table allan_input eop utc_epoch cli log_formats parallel
   target_include_directories(fuzz_${h} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_options(fuzz_${h} PRIVATE -fsanitize=fuzzer)
 endforeach()
-target_sources(fuzz_cli PRIVATE ${MERIDIAN_TOOL_SOURCES})
+target_sources(fuzz_cli PRIVATE ${MERIDIAN_COMMAND_SOURCES})
 meridian_unity(fuzz_cli)  # the tool's sources, like the tool itself: CLI11 parsed once
 target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_compile_definitions(fuzz_cli PRIVATE MERIDIAN_VERSION="${PROJECT_VERSION}")

@@ -5,8 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "cli_checks.hpp"
+#include <deque>
+
 #include "commands.hpp"
+#include "options.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::vector<std::string> args{"meridian"};
@@ -25,11 +27,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Keep every Runner: it owns the options the parsed values are written into (discarding it
   // frees them, a use-after-free this harness itself once had; fuzz/regressions/cli).
   std::vector<meridian::cli::Runner> runners;
-  for (auto reg : {meridian::cli::register_demo, meridian::cli::register_simulate, meridian::cli::register_reproduce,
-                   meridian::cli::register_design, meridian::cli::register_solve, meridian::cli::register_simulate_imu,
-                   meridian::cli::register_budget, meridian::cli::register_montecarlo, meridian::cli::register_eop,
-                   meridian::cli::register_reduce, meridian::cli::register_calibrate, meridian::cli::register_allan})
-    runners.push_back(reg(app));
+  std::deque<meridian::cli::FieldFlags> flags;  // stable addresses: a runner keeps its command's
+  for (auto reg : meridian::cli::kCommands) runners.push_back(reg(app, flags.emplace_back()));
   meridian::cli::make_numbers_strict(app);
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());

@@ -1,16 +1,6 @@
 # The thin CLI: one subcommand per job, each in its own cmd_*.cpp, registered in meridian.cpp.
-add_executable(meridian_cli
-  meridian.cpp options.cpp
-  cmd_demo.cpp
-  cmd_simulate.cpp
-  cmd_reproduce.cpp
-  cmd_design.cpp
-  cmd_budget.cpp cmd_montecarlo.cpp
-  cmd_eop.cpp cmd_reduce.cpp cmd_calibrate.cpp
-  cmd_allan.cpp
-  cmd_solve.cpp cmd_simulate_imu.cpp
-  cmd_docs.cpp
-)
+include(sources.cmake)
+add_executable(meridian_cli meridian.cpp ${MERIDIAN_COMMAND_SOURCES})
 set_target_properties(meridian_cli PROPERTIES OUTPUT_NAME meridian)
 # Unity build: every command includes CLI11 (header-only, ~7 s CPU per file with g++ 12); one
 # translation unit parses it once instead of seventeen times (docs/performance.md, build time).

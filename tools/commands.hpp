@@ -35,6 +35,12 @@ Runner register_allan(CLI::App& app, FieldFlags& flags);
 Runner register_completion(CLI::App& app, FieldFlags& flags);
 Runner register_man(CLI::App& app, FieldFlags& flags);
 
+/// Every subcommand in --help order; the tool (meridian.cpp) and the CLI fuzzer register these.
+inline constexpr Runner (*kCommands[])(CLI::App&, FieldFlags&) = {
+    register_demo,         register_simulate, register_reproduce,  register_design, register_solve,
+    register_simulate_imu, register_budget,   register_montecarlo, register_eop,    register_reduce,
+    register_calibrate,    register_allan,    register_completion, register_man};
+
 /// A progress line with ETA on stderr for a long job, when stderr is a terminal (none in CI, pipes
 /// or files): "simulate-imu: 42 % (4.2e6 of 1e7 samples), ETA 3 s" (report/output.hpp).
 inline ProgressLine terminal_progress(std::string label, std::string unit = "samples") {

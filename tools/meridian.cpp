@@ -35,10 +35,7 @@ int main(int argc, char** argv) {
     cli::FieldFlags flags;  // a library error is told in the command's flags
   };
   std::deque<Command> commands;  // stable addresses: a runner keeps its flags
-  for (auto reg : {cli::register_demo, cli::register_simulate, cli::register_reproduce, cli::register_design,
-                   cli::register_solve, cli::register_simulate_imu, cli::register_budget, cli::register_montecarlo,
-                   cli::register_eop, cli::register_reduce, cli::register_calibrate, cli::register_allan,
-                   cli::register_completion, cli::register_man}) {
+  for (auto reg : cli::kCommands) {
     Command& c = commands.emplace_back();
     c.run = reg(app, c.flags);
     c.sub = app.get_subcommands({}).back();
