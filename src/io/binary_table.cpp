@@ -103,6 +103,22 @@ double value_at(const unsigned char* p, Type t) {
 // A read-only file: mapped (pages fault in only where the header or a row is read) for next(),
 // and read by offset (pread) in blocks for read_all: one copy from the page cache into a buffer in
 // the core's cache, nothing of the file added to the resident memory, no fault per page.
+// The column names of a record layout: `names` (a header-less log's, one a field) replace the
+// layout's own; an empty record is refused. Shared by the mapped and the streamed readers.
+std::vector<std::string> name_fields(std::vector<Field>& fields, std::size_t record_bytes,
+                                     const std::vector<std::string>& names, const std::string& path) {
+  if (!names.empty()) {
+    if (names.size() != fields.size())
+      throw Error(
+          fmt::format("{}: {} column names given but the records have {} fields", path, names.size(), fields.size()));
+    for (std::size_t i = 0; i < names.size(); ++i) fields[i].name = names[i];
+  }
+  std::vector<std::string> out;
+  for (const auto& f : fields) out.push_back(f.name);
+  if (record_bytes == 0) throw Error(path + ": empty record layout");
+  return out;
+}
+
 class Mapping {
  public:
   explicit Mapping(const std::string& path) {
@@ -160,14 +176,7 @@ class RecordReader final : public ColumnSource {
     fields_ = std::move(fields);
     record_ = record_bytes;
     begin_ = data_offset;
-    if (!names.empty()) {
-      if (names.size() != fields_.size())
-        throw Error(fmt::format("{}: {} column names given but the records have {} fields", path_, names.size(),
-                                fields_.size()));
-      for (std::size_t i = 0; i < names.size(); ++i) fields_[i].name = names[i];
-    }
-    for (const auto& f : fields_) names_.push_back(f.name);
-    if (record_ == 0) throw Error(path_ + ": empty record layout");
+    names_ = name_fields(fields_, record_, names, path_);
     const std::size_t bytes = map_.size() > begin_ ? map_.size() - begin_ : 0;
     rows_ = bytes / record_;
     if (bytes % record_ != 0)
@@ -522,14 +531,7 @@ class StreamRecordReader final : public ColumnSource {
   void set_layout(std::vector<Field> fields, std::size_t record_bytes, const std::vector<std::string>& names) {
     fields_ = std::move(fields);
     record_ = record_bytes;
-    if (!names.empty()) {
-      if (names.size() != fields_.size())
-        throw Error(fmt::format("{}: {} column names given but the records have {} fields", path_, names.size(),
-                                fields_.size()));
-      for (std::size_t i = 0; i < names.size(); ++i) fields_[i].name = names[i];
-    }
-    for (const auto& f : fields_) names_.push_back(f.name);
-    if (record_ == 0) throw Error(path_ + ": empty record layout");
+    names_ = name_fields(fields_, record_, names, path_);
     // Room for many records per read (a pipe brings up to 64 KiB at a time), at least two.
     buf_.resize(std::max<std::size_t>(kBufferBytes, 2 * record_));
   }
