@@ -96,7 +96,8 @@ std::string allan_result_table(const allan::AllanResult& r, const std::string& f
     out += fmt::format("\n=== {} ({}, read in {}{}) ===\n", c.column, c.sensor, c.unit,
                        c.increments ? ", increments per sample" : "");
     out += allan_table(c.analysis, c.units, nullptr);
-    out += "\n" + allan_fit_table(c, c.analysis.confidence);
+    out += '\n';  // appended apart: "\n" + string trips a false -Wrestrict of g++ 12
+    out += allan_fit_table(c, c.analysis.confidence);
   }
   return checked_text(out);
 }

@@ -303,8 +303,12 @@ std::string deviation_name(const std::vector<AllanPlotChannel>& channels) {
 }
 
 std::string thousands(std::size_t n) {
-  std::string s = std::to_string(n);
-  for (int p = static_cast<int>(s.size()) - 3; p > 0; p -= 3) s.insert(static_cast<std::size_t>(p), " ");
+  const std::string digits = std::to_string(n);
+  std::string s;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) s += ' ';  // a space before each group of three from the right
+    s += digits[i];
+  }
   return s;
 }
 
