@@ -159,7 +159,8 @@ InstrumentCalibration parse_instrument_calibration(std::string_view toml_text, c
   const toml::table* c = top.table("calibration");
   if (!c)
     throw_input_error({file, 0, "calibration"},
-                      "missing table [calibration] (written by `meridian calibrate --write`)");
+                      "missing table [calibration]: not a calibration file (a calibration on a known baseline "
+                      "writes one)");
   io::TableReader r(*c, file, "calibration");
   r.expect({"instrument_constant_arcsec", "sigma_arcsec", "sigma_basis", "observations", "from_latitude_deg",
             "from_longitude_deg", "to_latitude_deg", "to_longitude_deg", "epoch_utc"});

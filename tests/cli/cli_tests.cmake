@@ -346,3 +346,6 @@ foreach(case strapdown indexed carousel until_sigma appended signal malformed st
 endforeach()
 meridian_cli_test(solve_live_flags_need_follow --exit 2 --stderr "--every-s requires --follow"
   -- solve ${CLI_DATA}/four.csv --schedule four-position --latitude-deg 45 --every-s 5)
+# A file that is not a calibration: the error names the file and the missing table, no flag of the CLI.
+meridian_cli_test(reduce_not_a_calibration --exit 1 --stderr "imu_log.toml: key 'calibration': missing table \\[calibration\\]: not a calibration file"
+  -- reduce --azimuth-deg 10 --latitude-deg 45 --longitude-deg 0 --xp-arcsec 0 --yp-arcsec 0 --calibration ${CLI_DATA}/imu_log.toml)
