@@ -74,6 +74,11 @@ find_package(FastFloat REQUIRED)
 # Generated version header (installed with the others).
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/meridian/version.hpp @ONLY)
 add_compile_options(-Wall -Wextra -Wpedantic $<$<BOOL:${MERIDIAN_WARNINGS_AS_ERRORS}>:-Werror>)
+# g++ 12 reports -Wrestrict on std::string's own inlined copies (a literal + a string, insert):
+# false positives inside libstdc++ that -Werror turns into errors; the warning stays off for g++ 12.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 add_subdirectory(src)
 if(MERIDIAN_BUILD_TOOLS)
