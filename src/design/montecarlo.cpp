@@ -245,8 +245,8 @@ MonteCarloResult run_montecarlo(const Scenario& sc, const MonteCarloOptions& opt
   if (opt.threads < 1 || opt.threads > kMaxMonteCarloThreads)
     throw Error::about("threads",
                        fmt::format("threads {}: expected 1 to {} worker threads", opt.threads, kMaxMonteCarloThreads));
-  if (!(opt.confidence > 0 && opt.confidence < 1)) throw Error("confidence must be in (0, 1)");
-  if (!(opt.confidence > 0 && opt.confidence < 1)) throw Error("confidence must be in (0, 1)");
+  if (!(opt.confidence > 0 && opt.confidence < 1))
+    throw Error::about("confidence", fmt::format("confidence {:g}: expected a level in (0, 1)", opt.confidence));
   MonteCarloResult res;
   const McPlan plan = make_plan(sc, opt, res);
   const std::uint64_t kBlock = opt.method == McMethod::samples ? kBlockSamples : kBlockDwellMeans;

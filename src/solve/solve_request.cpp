@@ -73,6 +73,13 @@ struct Resolved {
   std::optional<Scenario> scenario;
   LogFormat table;
   LogColumns columns;
+  // The log opened once to look at its header (column names), for the strapdown and time-column
+  // defaults; the solver's reader opens it again (standard input: the same shared reader).
+  std::unique_ptr<ColumnSource> header_peek;
+  const ColumnSource& header() {
+    if (!header_peek) header_peek = req.source ? req.source() : meridian::open_log(req.log, table);
+    return *header_peek;
+  }
   double lat = 0, g = 0, earth_rate = u::earth_rate;
   std::optional<double> lon;
   std::vector<Triad> triads;
@@ -194,9 +201,8 @@ void resolve_noise(Resolved& r) {
 // strapdown was set either way or sensor columns were named.
 void detect_strapdown(Resolved& r) {
   if (r.s.strapdown || !r.open_log || !r.s.gyro_columns.empty() || !r.s.accel_columns.empty()) return;
-  const auto peek = r.req.source ? r.req.source() : open_log(r.req.log, r.table);
   for (const char* n : {"dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad", "dv_x_m_s", "dv_y_m_s", "dv_z_m_s"})
-    if (!peek->has_column(n)) return;
+    if (!r.header().has_column(n)) return;
   r.s.strapdown = true;
 }
 
@@ -212,9 +218,8 @@ void resolve_time(Resolved& r) {
   }
   if (r.s.time_unit) r.columns.time_unit = *r.s.time_unit;
   if (!r.open_log) return;
-  const auto peek = r.req.source ? r.req.source() : open_log(r.req.log, r.table);
   for (const char* n : {"time_s", "t_s", "time"})
-    if (peek->has_column(n)) {
+    if (r.header().has_column(n)) {
       r.columns.time = n;
       return;
     }
@@ -389,6 +394,7 @@ PreparedSolve prepare_solve(const SolveRequest& request, const FollowOptions& fo
   resolve_site(r);
   detect_strapdown(r);
   resolve_time(r);
+  r.header_peek.reset();  // closed before the solver's reader opens the log
   resolve_noise(r);
   check_detection_settings(r);
   PreparedSolve p;
