@@ -212,3 +212,21 @@ TEST(ProgressText, EtaAndCounts) {
   EXPECT_EQ(meridian::progress_text("x", 0.04, 10, " (4 of 100 trials)"), "x: 4 % (4 of 100 trials), ETA 4 min 00 s");
   EXPECT_EQ(meridian::progress_text("x", 0.01, 10, ""), "x: 1 %, ETA ?");
 }
+
+// Without a draw (not a terminal) a progress line gives empty callbacks, so that the library skips
+// its progress work (allan's analysis sums every channel's fraction under a lock); with one, both
+// callbacks are set, and within the first second (quiet: a short job shows none) they draw nothing,
+// negative fractions (rows read) included.
+TEST(ProgressLine, CallbacksOnlyWithADraw) {
+  meridian::ProgressLine quiet("x", nullptr);
+  EXPECT_FALSE(quiet.callback());
+  EXPECT_FALSE(quiet.fraction_callback());
+  int draws = 0;
+  meridian::ProgressLine line("x", [&draws](const std::string&) { ++draws; });
+  const std::function<void(double)> fraction = line.fraction_callback();
+  ASSERT_TRUE(fraction);
+  EXPECT_TRUE(line.callback());
+  fraction(-1000.0);
+  fraction(0.5);
+  EXPECT_EQ(draws, 0);
+}

@@ -45,13 +45,11 @@ Runner register_allan(CLI::App& app, FieldFlags& f) {
   return [o]() {
     allan::AllanRequest q = o->req;
     // On a terminal only, with an ETA; the row reader (gzip, a text log it must read row by row)
-    // reports rows read (negative), not a fraction.
+    // reports rows read (negative), not a fraction, which the line does not draw.
     ProgressLine read_progress = terminal_progress("allan: reading " + q.file);
     ProgressLine analysis_progress = terminal_progress("allan: analysing");
-    q.read_progress = [&](double f) {
-      if (f >= 0) read_progress.fraction(f);
-    };
-    q.analysis_progress = [&](double f) { analysis_progress.fraction(f); };
+    q.read_progress = read_progress.fraction_callback();
+    q.analysis_progress = analysis_progress.fraction_callback();
     const allan::AllanResult r = allan::run_allan(q);
     read_progress.clear();
     analysis_progress.clear();

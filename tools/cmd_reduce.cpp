@@ -1,7 +1,6 @@
 // meridian reduce: a gyro (astronomic, instantaneous-pole) azimuth to the conventional pole, the
 // ellipsoid (Laplace) and a map grid (UTM/TM), side by side. The work is meridian::reduce().
 #include "commands.hpp"
-#include "meridian/core/error.hpp"
 #include "meridian/report/geodesy_report.hpp"
 #include "meridian/report/output.hpp"
 
@@ -16,22 +15,17 @@ Runner register_reduce(CLI::App& app, FieldFlags& f) {
   };
   auto o = std::make_shared<Opts>();
   ReduceRequest& r = o->req;
-  cmd->add_option(f("--azimuth-deg", "azimuth_deg"), r.azimuth_deg,
-                  "observed astronomic azimuth (instantaneous pole), deg clockwise from north")
+  const FieldOptions opt{cmd, f};
+  opt("--azimuth-deg", r.azimuth_deg, "observed astronomic azimuth (instantaneous pole), deg clockwise from north")
       ->check(in_range(-360, 360));
-  cmd->add_option(f("--latitude-deg", "latitude_deg"), r.latitude_deg, "observed astronomic latitude, deg")
-      ->check(in_range(-90, 90));
-  cmd->add_option(f("--longitude-deg", "longitude_deg"), r.longitude_deg, "observed astronomic longitude, deg east")
-      ->check(in_range(-360, 360));
-  cmd->add_option(f("--azimuth-sigma-arcsec", "azimuth_sigma_arcsec"), r.azimuth_sigma_arcsec,
-                  "1 sigma of the observed azimuth, arcsec (default 0)")
+  opt("--latitude-deg", r.latitude_deg, "observed astronomic latitude, deg")->check(in_range(-90, 90));
+  opt("--longitude-deg", r.longitude_deg, "observed astronomic longitude, deg east")->check(in_range(-360, 360));
+  opt("--azimuth-sigma-arcsec", r.azimuth_sigma_arcsec, "1 sigma of the observed azimuth, arcsec (default 0)")
       ->check(in_range(0, 1e6));
   add_reduction_options(cmd, r.reduction, f);
-  cmd->add_option(f("--target-latitude-deg", "target_latitude_deg"), r.target_latitude_deg,
-                  "geodetic latitude of the sighted target (arc-to-chord t-T)")
+  opt("--target-latitude-deg", r.target_latitude_deg, "geodetic latitude of the sighted target (arc-to-chord t-T)")
       ->check(in_range(-90, 90));
-  cmd->add_option(f("--target-longitude-deg", "target_longitude_deg"), r.target_longitude_deg,
-                  "geodetic longitude of the sighted target")
+  opt("--target-longitude-deg", r.target_longitude_deg, "geodetic longitude of the sighted target")
       ->check(in_range(-360, 360));
   cmd->add_flag("--json", o->json, "print one JSON object");
   return [o]() {

@@ -1,7 +1,5 @@
 // meridian simulate-imu: flags -> SimulateImuRequest -> simulate_imu (sim/imu_request.hpp): a
 // strapdown IMU record (increments per sample) for testing solve, static or on a base that moves.
-#include <fmt/format.h>
-
 #include "commands.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/sim/imu_request.hpp"
@@ -115,12 +113,10 @@ Runner register_simulate_imu(CLI::App& app, FieldFlags& flags) {
   return [o]() {
     SimulateImuRequest q = o->req;
     if (!o->accel_bias_ug.empty()) {
-      std::string joined;
-      for (const std::string& t : o->accel_bias_ug) joined += (joined.empty() ? "" : ",") + t;
-      q.accel_bias_ug = parse_number_list(joined);
+      const std::string text = joined(o->accel_bias_ug, ",");  // "X Y Z" as "X,Y,Z"
+      q.accel_bias_ug = parse_number_list(text);
       if (q.accel_bias_ug.empty())
-        throw Error("simulate-imu: --accel-bias-ug takes one value (all axes) or three (x, y, z), got '" + joined +
-                    "'");
+        throw Error("simulate-imu: --accel-bias-ug takes one value (all axes) or three (x, y, z), got '" + text + "'");
     }
     ProgressLine progress = terminal_progress("simulate-imu");
     q.progress = progress.callback();

@@ -20,7 +20,7 @@ struct SolveOpts {
   SolveRequest req;
   LiveOptions live;  // --follow: with the request's follow and idle_timeout_s
   std::string plot;
-  bool json = false, strapdown = false, no_detect = false;
+  bool json = false, no_detect = false;
 };
 
 // The flags in --help order: the site and schedule, how to read the log, the noise model and the
@@ -38,7 +38,7 @@ void add_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
       ->check(in_range(-90, 90));
   opt("--longitude-deg", r.longitude_deg, "east longitude (deg)")->check(in_range(-360, 360));
   opt("--height-m", r.height_m, "ellipsoidal height (m), for normal gravity");
-  opt("--strapdown", o.strapdown, "3-axis IMU record: level from accelerometers, azimuth from the Earth rate");
+  opt("--strapdown", s.strapdown, "3-axis IMU record: level from accelerometers, azimuth from the Earth rate");
   opt("--axes", s.axes, "body axes of the IMU's x y z: three of R L F B U D, or NED, ENU (default RFU)");
   opt("--method", r.method,
       "strapdown: auto (default: static on a still base, kalman where the record shows base motion; decided "
@@ -53,8 +53,7 @@ void add_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
       ->check(positive(1e9));
   opt("--heading-interval-s", r.heading_interval_s, "strapdown inertial|kalman: spacing of heading_deg in --json (s)")
       ->check(positive(1e6));
-  cmd->add_flag(f("--compensate-tilt-rate"), r.compensate_tilt_rate,
-                "strapdown: remove the tilt rate seen by the accelerometers");
+  opt("--compensate-tilt-rate", r.compensate_tilt_rate, "strapdown: remove the tilt rate seen by the accelerometers");
   opt("--table-mount", s.table_mount, "gyro triad \"IRA ORA SRA\" at table angle 0 (default \"+N +E +D\")");
   cmd->add_flag("--carousel", r.carousel, "continuous rotation: fit a sinusoid of rate against table angle");
   opt("--fit-drift", r.fit_drift, "also fit a linear drift of the bias in time");
@@ -148,7 +147,6 @@ void emit(const std::string& text) {
 int run(const SolveOpts& o, const CLI::App* cmd, const FieldFlags& flags) {
   SolveRequest req = o.req;
   req.method_given = cmd->count("--method") > 0;
-  if (o.strapdown) req.settings.strapdown = true;
   req.detect_disturbance = !o.no_detect;
   req.gyro_noise_source = "flags";
   const SolvePrintOptions print{o.json, [&flags](std::string t) { return flags.rename(std::move(t)); }, emit};

@@ -135,6 +135,11 @@ SampleProgress ProgressLine::callback() {
   return [this](std::uint64_t done, std::uint64_t total) { update(done, total); };
 }
 
+std::function<void(double)> ProgressLine::fraction_callback() {
+  if (!draw_) return {};
+  return [this](double f) { fraction(f); };
+}
+
 void ProgressLine::update(std::uint64_t done, std::uint64_t total) {
   if (total == 0 || done >= total) return;
   show(static_cast<double>(done) / static_cast<double>(total), progress_counts(done, total, unit_));

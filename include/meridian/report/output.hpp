@@ -43,6 +43,9 @@ class ProgressLine {
   ProgressLine& operator=(const ProgressLine&) = delete;
   /// update() as the library's progress callback (sim/progress.hpp); empty (no calls) without draw.
   SampleProgress callback();
+  /// fraction() as the progress callback of work known as a fraction done (allan's reading and
+  /// analysis; a negative value, a count of rows read, draws nothing); empty without draw.
+  std::function<void(double)> fraction_callback();
   void update(std::uint64_t done, std::uint64_t total);
   /// The same for work known only as a fraction done (0..1): "allan: 42 %, ETA 3 s".
   void fraction(double f);
