@@ -175,6 +175,25 @@ TEST(TextWidth, CountsCodePointsNotBytes) {
             3u);  // a stray byte: one column, kept
 }
 
+// One code point at a time (RFC 3629): the values and lengths of the Unicode standard; what is not
+// valid UTF-8 is U+FFFD for one byte, so that a reader always advances.
+TEST(TextWidth, DecodesOneCodePoint) {
+  const auto is = [](std::string_view s, std::size_t i, char32_t value, std::size_t bytes) {
+    const CodePoint cp = decode_utf8(s, i);
+    EXPECT_EQ(cp.value, value) << s << " at " << i;
+    EXPECT_EQ(cp.bytes, bytes) << s << " at " << i;
+  };
+  is("a", 0, U'a', 1);
+  is("x°", 1, 0xB0, 2);                   // DEGREE SIGN, C2 B0
+  is("1″", 1, 0x2033, 3);                 // DOUBLE PRIME, E2 80 B3
+  is("\xF0\x9F\x98\x80", 0, 0x1F600, 4);  // GRINNING FACE
+  is("\xC3", 0, 0xFFFD, 1);               // truncated
+  is("\xC0\xAF", 0, 0xFFFD, 1);           // overlong '/'
+  is("\xED\xA0\x80", 0, 0xFFFD, 1);       // a surrogate, U+D800
+  is("\xF4\x90\x80\x80", 0, 0xFFFD, 1);   // beyond U+10FFFF
+  is("\x80", 0, 0xFFFD, 1);               // a continuation byte alone
+}
+
 TEST(TextWidth, TruncatesAtWholeCodePoints) {
   const std::string cause = "latitude error 0″ with azimuth 0.008333°";
   for (std::size_t w = 0; w <= display_width(cause) + 2; ++w) {

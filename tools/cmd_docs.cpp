@@ -4,12 +4,13 @@
 // values of options that take one of a set) and the one exit-status table (commands.hpp), so that
 // neither can drift from --help. Read the page with `meridian man | man -l -`; install it as
 // share/man/man1/meridian.1.
-#include <cstdio>
+#include <fmt/format.h>
 #include <regex>
 #include <sstream>
 #include <utility>
 
 #include "commands.hpp"
+#include "meridian/io/text_width.hpp"
 #include "meridian/version.hpp"
 
 namespace meridian::cli {
@@ -92,13 +93,10 @@ std::string roff(std::string_view s) {
       if (c == ',' && i + 1 < s.size() && s[i + 1] != ' ') r += "\\:";
       continue;
     }
-    // UTF-8 (the help texts are valid UTF-8, a test keeps them so): decode one code point.
-    const int extra = c >= 0xF0 ? 3 : c >= 0xE0 ? 2 : 1;
-    unsigned cp = c & (0x3Fu >> extra);
-    for (int k = 0; k < extra && i + 1 < s.size(); ++k) cp = (cp << 6) | (static_cast<unsigned char>(s[++i]) & 0x3Fu);
-    char hex[16];
-    std::snprintf(hex, sizeof hex, "\\[u%04X]", cp);
-    r += hex;
+    // UTF-8 (the help texts are valid UTF-8, a test keeps them so): one code point, io's decoder.
+    const CodePoint cp = decode_utf8(s, i);
+    i += cp.bytes - 1;
+    r += fmt::format("\\[u{:04X}]", static_cast<unsigned>(cp.value));
   }
   if (!r.empty() && (r[0] == '.' || r[0] == '\'')) r = "\\&" + r;
   return r;

@@ -60,15 +60,12 @@ CLI::Validator in_range(double lo, double hi) {
 }
 
 CLI::Validator positive(double hi) {
-  const bool bounded = hi < std::numeric_limits<double>::max();
   return CLI::Validator(
-      [hi, bounded](std::string& s) -> std::string {
+      [hi](std::string& s) -> std::string {
         const std::optional<double> v = parse_finite_number(s);
-        if (v && *v > 0 && *v <= hi) return "";
-        return bounded ? fmt::format("{} is not a number in (0, {:g}]", shown(s), hi)
-                       : shown(s) + " is not a positive number";
+        return v && *v > 0 && *v <= hi ? "" : fmt::format("{} is not a number in (0, {:g}]", shown(s), hi);
       },
-      bounded ? fmt::format("(0, {:g}]", hi) : std::string("> 0"));
+      fmt::format("(0, {:g}]", hi));
 }
 
 CLI::Validator number_list(double lo, double hi, std::vector<std::size_t> counts, std::string form) {

@@ -9,7 +9,6 @@
 //   differently: the log-reading flags (allan, solve; io/log_settings.hpp, docs/logs.md) and the
 //   reduction chain's flags (reduce, solve: polar motion, deflection, grid, sigmas, calibration).
 #include <CLI/CLI.hpp>
-#include <limits>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -29,7 +28,7 @@ void make_numbers_strict(CLI::App& app);
 /// A number in [lo, hi]; the message states the range.
 CLI::Validator in_range(double lo, double hi);
 /// A number in (0, hi].
-CLI::Validator positive(double hi = std::numeric_limits<double>::max());
+CLI::Validator positive(double hi);
 
 /// A comma-separated list of numbers in [lo, hi] with one of the given counts ("0.005" or
 /// "0.005,0.006,0.004"); the message states the form.

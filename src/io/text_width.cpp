@@ -4,14 +4,7 @@
 
 namespace meridian::inline io {
 
-namespace {
-
-struct CodePoint {
-  char32_t value;
-  std::size_t bytes;  ///< 1 for a byte that is not valid UTF-8 (value = 0xFFFD then)
-};
-
-CodePoint decode(std::string_view s, std::size_t i) {
+CodePoint decode_utf8(std::string_view s, std::size_t i) {
   const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
   const unsigned char c = b(0);
   std::size_t n = 0;
@@ -40,6 +33,8 @@ CodePoint decode(std::string_view s, std::size_t i) {
   return {v, n};
 }
 
+namespace {
+
 bool combining(char32_t c) {
   return (c >= 0x0300 && c <= 0x036F) || (c >= 0x1AB0 && c <= 0x1AFF) || (c >= 0x1DC0 && c <= 0x1DFF) ||
          (c >= 0x20D0 && c <= 0x20FF) || (c >= 0xFE20 && c <= 0xFE2F) || c == 0x200B || c == 0x200D;
@@ -60,7 +55,7 @@ std::size_t width_of(char32_t c) { return combining(c) ? 0 : wide(c) ? 2 : 1; }
 std::size_t display_width(std::string_view s) {
   std::size_t w = 0;
   for (std::size_t i = 0; i < s.size();) {
-    const CodePoint cp = decode(s, i);
+    const CodePoint cp = decode_utf8(s, i);
     w += width_of(cp.value);
     i += cp.bytes;
   }
@@ -73,7 +68,7 @@ std::string truncate_to_width(std::string_view s, std::size_t width) {
   const std::size_t room = width - 1;  // the last column is the ellipsis
   std::size_t w = 0, end = 0;
   for (std::size_t i = 0; i < s.size();) {
-    const CodePoint cp = decode(s, i);
+    const CodePoint cp = decode_utf8(s, i);
     const std::size_t cw = width_of(cp.value);
     if (w + cw > room) break;
     w += cw;

@@ -11,6 +11,15 @@
 
 namespace meridian::inline io {
 
+/// One code point of UTF-8 text: its value and how many bytes spell it.
+struct CodePoint {
+  char32_t value;
+  std::size_t bytes;  ///< 1 for a byte that is not valid UTF-8 (value = 0xFFFD then)
+};
+/// The code point that starts at byte i < utf8.size(); a sequence that is not valid UTF-8
+/// (truncated, overlong, a surrogate, beyond U+10FFFF) gives U+FFFD for its first byte.
+CodePoint decode_utf8(std::string_view utf8, std::size_t i);
+
 /// Columns the text takes on a terminal (see above).
 std::size_t display_width(std::string_view utf8);
 /// The longest prefix of whole code points (with their combining marks) that fits in `width`
