@@ -2,12 +2,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <utility>
+#include <vector>
 
 #include "meridian/design/budget.hpp"
 #include "meridian/design/error_budget.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/design/sweep.hpp"
 #include "meridian/core/units.hpp"
+#include "meridian/report/budget_sweep.hpp"
 
 using namespace meridian;
 namespace u = meridian::units;
@@ -67,4 +72,29 @@ TEST(Sweep, BudgetAcrossLatitudeFollowsTanLAndSecL) {
     EXPECT_NEAR(b.random_sigma_rad * std::cos(L), b0.random_sigma_rad, 1e-12 * b0.random_sigma_rad);
     EXPECT_EQ(b.dominant, "gauss_markov");
   }
+}
+
+// budget's one call (report/budget_sweep.hpp budget_print): a CSV or plot path needs a sweep, and
+// is refused before any work, naming the fields a front end spells as its own; without a sweep the
+// budget is printed, with one the sweep of the scenario file.
+TEST(Sweep, BudgetPrintIsTheBudgetOrTheSweep) {
+  BudgetRequest r;
+  r.scenario = "no-such-scenario.toml";  // not read: the refusal comes first
+  for (const auto& [csv, plot] : {std::pair<std::string, std::string>{"t.csv", ""}, {"", "t.svg"}}) {
+    try {
+      budget_print(r, "", csv, plot, false);
+      ADD_FAILURE() << "csv '" << csv << "', plot '" << plot << "' without a sweep";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.fields(), (std::vector<std::string>{"csv", "plot", "sweep"})) << e.what();
+    }
+  }
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "meridian_budget_print.toml";
+  std::ofstream(file) << default_scenario_toml();
+  r.scenario = file.string();
+  EXPECT_EQ(budget_print(r, "", "", "", false), budget_output(run_budget(r), false));
+  EXPECT_EQ(budget_print(r, "", "", "", true), budget_output(run_budget(r), true));
+  const std::string swept = budget_print(r, "latitude_deg=0:40:20", "", "", false);
+  EXPECT_EQ(swept, sweep_table(run_budget_sweep(r.scenario, "latitude_deg=0:40:20")));
+  EXPECT_NE(swept, budget_print(r, "", "", "", false));
+  std::filesystem::remove(file);
 }

@@ -1,5 +1,5 @@
-// meridian budget: flags -> BudgetRequest -> run_budget (design/requests.hpp), or the sweep
-// (report/budget_sweep.hpp) -> report. The random-error budget of the schedule's estimator (exact, per noise component,
+// meridian budget: flags -> BudgetRequest -> budget_print (report/budget_sweep.hpp: run_budget, or
+// the sweep) -> print. The random-error budget of the schedule's estimator (exact, per noise component,
 // beside the report's formula and table) and the deterministic e1..e5 (report's four positions) or
 // the noise-free error (other schedules).
 #include "commands.hpp"
@@ -8,7 +8,7 @@
 
 namespace meridian::cli {
 
-Runner register_budget(CLI::App& app, FieldFlags&) {
+Runner register_budget(CLI::App& app, FieldFlags& f) {
   auto* cmd = app.add_subcommand(
       "budget", "Error budget of a scenario: exact 1σ of each gyro-noise term, the report's N T/16 and table, e1..e5");
   struct Opts {
@@ -23,18 +23,13 @@ Runner register_budget(CLI::App& app, FieldFlags&) {
   cmd->add_option("--estimator", o->req.estimator,
                   "report (the four positions only; their default), ols (default otherwise) or gls")
       ->check(CLI::IsMember({"report", "ols", "gls"}));
-  cmd->add_option("--sweep", o->sweep,
+  cmd->add_option(f("--sweep"), o->sweep,
                   "sweep one numeric key: KEY=start:stop:step or KEY=v1,v2,... (e.g. latitude_deg=0:85:5, "
                   "schedule.dwell_s=30:600:30)");
-  cmd->add_option("--csv", o->csv, "with --sweep: also write the table as CSV (atomically)");
-  cmd->add_option("--plot", o->plot, "with --sweep: plot the terms against the key (SVG or PNG, gnuplot)");
+  cmd->add_option(f("--csv"), o->csv, "with --sweep: also write the table as CSV (atomically)");
+  cmd->add_option(f("--plot"), o->plot, "with --sweep: plot the terms against the key (SVG or PNG, gnuplot)");
   return [o]() {
-    if (!o->sweep.empty()) {
-      std::cout << sweep_output(run_budget_sweep(o->req.scenario, o->sweep), o->csv, o->plot, o->json);
-      return 0;
-    }
-    if (!o->csv.empty() || !o->plot.empty()) throw Error("--csv and --plot need --sweep");
-    std::cout << budget_output(run_budget(o->req), o->json);
+    std::cout << budget_print(o->req, o->sweep, o->csv, o->plot, o->json);
     return 0;
   };
 }

@@ -20,7 +20,7 @@ struct SolveOpts {
   SolveRequest req;
   LiveOptions live;  // --follow: with the request's follow and idle_timeout_s
   std::string plot;
-  bool json = false, no_detect = false;
+  bool json = false, strapdown = false, no_detect = false;
 };
 
 // The flags in --help order: the site and schedule, how to read the log, the noise model and the
@@ -38,7 +38,7 @@ void add_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
       ->check(in_range(-90, 90));
   opt("--longitude-deg", r.longitude_deg, "east longitude (deg)")->check(in_range(-360, 360));
   opt("--height-m", r.height_m, "ellipsoidal height (m), for normal gravity");
-  opt("--strapdown", s.strapdown, "3-axis IMU record: level from accelerometers, azimuth from the Earth rate");
+  opt("--strapdown", o.strapdown, "3-axis IMU record: level from accelerometers, azimuth from the Earth rate");
   opt("--axes", s.axes, "body axes of the IMU's x y z: three of R L F B U D, or NED, ENU (default RFU)");
   opt("--method", r.method,
       "strapdown: auto (default: static on a still base, kalman where the record shows base motion; decided "
@@ -147,6 +147,7 @@ void emit(const std::string& text) {
 int run(const SolveOpts& o, const CLI::App* cmd, const FieldFlags& flags) {
   SolveRequest req = o.req;
   req.method_given = cmd->count("--method") > 0;
+  if (o.strapdown) req.settings.strapdown = true;
   req.detect_disturbance = !o.no_detect;
   req.gyro_noise_source = "flags";
   const SolvePrintOptions print{o.json, [&flags](std::string t) { return flags.rename(std::move(t)); }, emit};

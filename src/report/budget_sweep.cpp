@@ -8,6 +8,7 @@
 #include <vector>
 #include <fmt/format.h>
 
+#include "meridian/core/error.hpp"
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/io/text_width.hpp"
 #include "meridian/core/units.hpp"
@@ -239,6 +240,13 @@ std::string sweep_output(const BudgetSweep& s, const std::string& csv, const std
 std::string budget_output(const BudgetOutcome& b, bool json) {
   return json ? budget_json(b.scenario, b.noise, b.first_order, &b.error) + "\n"
               : budget_table(b.scenario, b.noise, b.first_order) + error_budget_lines(b.error);
+}
+
+std::string budget_print(const BudgetRequest& request, const std::string& sweep, const std::string& csv,
+                         const std::string& plot, bool json) {
+  if (!sweep.empty()) return sweep_output(run_budget_sweep(request.scenario, sweep), csv, plot, json);
+  if (!csv.empty() || !plot.empty()) throw Error::about("csv", "csv and plot need sweep", {"plot", "sweep"});
+  return budget_output(run_budget(request), json);
 }
 
 }  // namespace meridian::inline report

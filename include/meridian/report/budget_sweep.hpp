@@ -22,5 +22,10 @@ std::string error_budget_lines(const ErrorBudget& b);
 std::string sweep_output(const BudgetSweep& s, const std::string& csv, const std::string& plot, bool json);
 /// What `budget` prints of a budget: the JSON object and a newline, or the table and the combined budget's lines.
 std::string budget_output(const BudgetOutcome& b, bool json);
+/// What `budget` prints for a request: with a `sweep` (KEY=RANGE, parse_sweep) the sweep of its
+/// scenario file (sweep_output), else its budget (budget_output). A csv or plot path is for a sweep:
+/// without one it is an Error about csv (naming plot and sweep too), before anything is computed.
+std::string budget_print(const BudgetRequest& request, const std::string& sweep, const std::string& csv,
+                         const std::string& plot, bool json);
 
 }  // namespace meridian::inline report
