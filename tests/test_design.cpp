@@ -16,6 +16,7 @@
 #include "meridian/sim/simulate.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
+#include "meridian/report/run_report.hpp"
 
 using namespace meridian;
 namespace u = meridian::units;
@@ -324,4 +325,19 @@ TEST(Requests, ErrorsNameTheFields) {
   r.estimator = "ols";
   r.write_scenario = "x.toml";
   EXPECT_EQ(field_of(r), "write_scenario");
+}
+
+// What simulate and demo print (report/run_report.hpp run_output): the run's own seed is the one
+// drawn (the demo's fixed seed for the demo), shown in the JSON object or the table.
+TEST(Requests, RunOutputShowsTheSeedDrawn) {
+  const SimulationOutcome r = run_simulation(demo_request());
+  ASSERT_TRUE(r.seed.has_value());
+  EXPECT_EQ(*r.seed, kDemoSeed);
+  EXPECT_EQ(run_output(r, true), run_json(r.scenario, r.run, kDemoSeed) + "\n");
+  EXPECT_EQ(run_output(r, false), run_table(r.scenario, r.run, kDemoSeed));
+  SimulationRequest quiet = demo_request();
+  quiet.no_noise = true;
+  const SimulationOutcome q = run_simulation(quiet);
+  EXPECT_FALSE(q.seed.has_value());  // nothing drawn: no seed to show
+  EXPECT_EQ(run_output(q, false), run_table(q.scenario, q.run));
 }

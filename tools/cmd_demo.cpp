@@ -21,13 +21,10 @@ Runner register_demo(CLI::App& app, FieldFlags&) {
     }
     const SimulationOutcome r = run_simulation(demo_request());
     std::cerr << warning_lines(r.warnings);
-    if (*json) {
-      std::cout << run_json(r.scenario, r.run, kDemoSeed) << "\n";
-    } else {
-      std::cout << run_table(r.scenario, r.run, kDemoSeed);
+    std::cout << run_output(r, *json);
+    if (!*json)
       std::cout << "note: the demo draws its gyro noise with the fixed seed " << kDemoSeed
                 << " (`meridian simulate FILE --seed S` for others; `meridian montecarlo` for statistics)\n";
-    }
     return 0;
   };
 }

@@ -29,7 +29,7 @@ Runner register_simulate(CLI::App& app, FieldFlags&) {
     const SimulationOutcome r = run_simulation(q);
     progress.clear();
     std::cerr << warning_lines(r.warnings);
-    std::cout << (o->json ? run_json(r.scenario, r.run, r.seed) + "\n" : run_table(r.scenario, r.run, r.seed));
+    std::cout << run_output(r, o->json);
     return 0;
   };
 }

@@ -191,4 +191,8 @@ void write_sample_log(const std::string& path, const Scenario& sc, const Simulat
   out.commit();
 }
 
+std::string run_output(const SimulationOutcome& r, bool json) {
+  return json ? run_json(r.scenario, r.run, r.seed) + "\n" : run_table(r.scenario, r.run, r.seed);
+}
+
 }  // namespace meridian::inline report
