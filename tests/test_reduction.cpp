@@ -24,6 +24,7 @@
 #include "error_of.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/geodesy/grid.hpp"
+#include "meridian/report/geodesy_report.hpp"
 
 namespace meridian {
 namespace {
@@ -476,6 +477,10 @@ TEST(Calibration, CalibrateFileWritesWhatItEstimated) {
   EXPECT_NEAR(back.constant_rad, ref.headline_constant_rad,
               1e-12 * u::arcsec + 1e-14 * std::abs(ref.headline_constant_rad));
   EXPECT_EQ(back.observations, 2);
+  // What `calibrate` prints of it: the JSON object on a line, or the table naming the file written.
+  EXPECT_EQ(calibration_output(c, in, out, true), calibration_json(in, c.result) + "\n");
+  EXPECT_EQ(calibration_output(c, in, out, false), calibration_table(c.input, c.result, out));
+  EXPECT_NE(calibration_output(c, in, out, false).find(out), std::string::npos);
   std::remove(in.c_str());
   std::remove(out.c_str());
 }

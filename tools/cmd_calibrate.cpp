@@ -22,9 +22,7 @@ Runner register_calibrate(CLI::App& app, FieldFlags&) {
                   "write the calibration (constant, its headline sigma, baseline, epoch) as TOML, for "
                   "solve/reduce --calibration");
   return [o]() {
-    const CalibrationOutcome c = calibrate_file(o->file, o->write);
-    std::cout << (o->json ? calibration_json(o->file, c.result) + "\n"
-                          : calibration_table(c.input, c.result, o->write));
+    std::cout << calibration_output(calibrate_file(o->file, o->write), o->file, o->write, o->json);
     return 0;
   };
 }

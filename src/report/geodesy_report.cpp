@@ -221,4 +221,9 @@ std::string calibration_table(const CalibrationInput& in, const CalibrationResul
   return checked_text(out);
 }
 
+std::string calibration_output(const CalibrationOutcome& c, const std::string& file, const std::string& written,
+                               bool json) {
+  return json ? calibration_json(file, c.result) + "\n" : calibration_table(c.input, c.result, written);
+}
+
 }  // namespace meridian::inline report

@@ -18,5 +18,8 @@ std::string reduce_table(const ReduceResult& r);
 /// A baseline calibration (`meridian calibrate`); `written`: the calibration file written, if any.
 std::string calibration_json(const std::string& file, const CalibrationResult& r);
 std::string calibration_table(const CalibrationInput& in, const CalibrationResult& r, const std::string& written);
+/// What `calibrate` prints of calibrate_file(file, written): the JSON object and a newline, or the table.
+std::string calibration_output(const CalibrationOutcome& c, const std::string& file, const std::string& written,
+                               bool json);
 
 }  // namespace meridian::inline report
