@@ -175,6 +175,25 @@ TEST(TextWidth, CountsCodePointsNotBytes) {
             3u);  // a stray byte: one column, kept
 }
 
+// One code point at a time (RFC 3629): the values and lengths of the Unicode standard; what is not
+// valid UTF-8 is U+FFFD for one byte, so that a reader always advances.
+TEST(TextWidth, DecodesOneCodePoint) {
+  const auto is = [](std::string_view s, std::size_t i, char32_t value, std::size_t bytes) {
+    const CodePoint cp = decode_utf8(s, i);
+    EXPECT_EQ(cp.value, value) << s << " at " << i;
+    EXPECT_EQ(cp.bytes, bytes) << s << " at " << i;
+  };
+  is("a", 0, U'a', 1);
+  is("x°", 1, 0xB0, 2);                   // DEGREE SIGN, C2 B0
+  is("1″", 1, 0x2033, 3);                 // DOUBLE PRIME, E2 80 B3
+  is("\xF0\x9F\x98\x80", 0, 0x1F600, 4);  // GRINNING FACE
+  is("\xC3", 0, 0xFFFD, 1);               // truncated
+  is("\xC0\xAF", 0, 0xFFFD, 1);           // overlong '/'
+  is("\xED\xA0\x80", 0, 0xFFFD, 1);       // a surrogate, U+D800
+  is("\xF4\x90\x80\x80", 0, 0xFFFD, 1);   // beyond U+10FFFF
+  is("\x80", 0, 0xFFFD, 1);               // a continuation byte alone
+}
+
 TEST(TextWidth, TruncatesAtWholeCodePoints) {
   const std::string cause = "latitude error 0″ with azimuth 0.008333°";
   for (std::size_t w = 0; w <= display_width(cause) + 2; ++w) {
@@ -211,4 +230,22 @@ TEST(ProgressText, EtaAndCounts) {
   EXPECT_EQ(meridian::progress_text("simulate", 0.25, 10, ""), "simulate: 25 %, ETA 30 s");
   EXPECT_EQ(meridian::progress_text("x", 0.04, 10, " (4 of 100 trials)"), "x: 4 % (4 of 100 trials), ETA 4 min 00 s");
   EXPECT_EQ(meridian::progress_text("x", 0.01, 10, ""), "x: 1 %, ETA ?");
+}
+
+// Without a draw (not a terminal) a progress line gives empty callbacks, so that the library skips
+// its progress work (allan's analysis sums every channel's fraction under a lock); with one, both
+// callbacks are set, and within the first second (quiet: a short job shows none) they draw nothing,
+// negative fractions (rows read) included.
+TEST(ProgressLine, CallbacksOnlyWithADraw) {
+  meridian::ProgressLine quiet("x", nullptr);
+  EXPECT_FALSE(quiet.callback());
+  EXPECT_FALSE(quiet.fraction_callback());
+  int draws = 0;
+  meridian::ProgressLine line("x", [&draws](const std::string&) { ++draws; });
+  const std::function<void(double)> fraction = line.fraction_callback();
+  ASSERT_TRUE(fraction);
+  EXPECT_TRUE(line.callback());
+  fraction(-1000.0);
+  fraction(0.5);
+  EXPECT_EQ(draws, 0);
 }

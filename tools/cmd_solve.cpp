@@ -53,8 +53,7 @@ void add_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
       ->check(positive(1e9));
   opt("--heading-interval-s", r.heading_interval_s, "strapdown inertial|kalman: spacing of heading_deg in --json (s)")
       ->check(positive(1e6));
-  cmd->add_flag(f("--compensate-tilt-rate"), r.compensate_tilt_rate,
-                "strapdown: remove the tilt rate seen by the accelerometers");
+  opt("--compensate-tilt-rate", r.compensate_tilt_rate, "strapdown: remove the tilt rate seen by the accelerometers");
   opt("--table-mount", s.table_mount, "gyro triad \"IRA ORA SRA\" at table angle 0 (default \"+N +E +D\")");
   cmd->add_flag("--carousel", r.carousel, "continuous rotation: fit a sinusoid of rate against table angle");
   opt("--fit-drift", r.fit_drift, "also fit a linear drift of the bias in time");

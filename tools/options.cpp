@@ -31,13 +31,11 @@ void make_numbers_strict(CLI::App& app) {
     const char* type;  // CLI11's type name
     bool (*ok)(const std::string&);
     std::string expected;
-    const char* name;
   };
   static const Kind kinds[] = {
-      {"UINT", whole_number<std::uint64_t>, fmt::format("a whole number from 0 to {}", UINT64_MAX), "strict unsigned"},
-      {"INT", whole_number<std::int64_t>, fmt::format("a whole number from {} to {}", INT64_MIN, INT64_MAX),
-       "strict integer"},
-      {"FLOAT", finite_number, "a finite number", "finite number"}};
+      {"UINT", whole_number<std::uint64_t>, fmt::format("a whole number from 0 to {}", UINT64_MAX)},
+      {"INT", whole_number<std::int64_t>, fmt::format("a whole number from {} to {}", INT64_MIN, INT64_MAX)},
+      {"FLOAT", finite_number, "a finite number"}};
   for (CLI::Option* opt : app.get_options()) {
     if (opt->get_type_size() == 0) continue;  // a flag
     // The type name, with any validator's description after a ':' ("FLOAT:POSITIVE").
@@ -45,7 +43,7 @@ void make_numbers_strict(CLI::App& app) {
     for (const Kind& k : kinds)
       if (type == k.type)
         opt->check(CLI::Validator(
-            [&k](std::string& s) { return k.ok(s) ? std::string() : shown(s) + " is not " + k.expected; }, "", k.name));
+            [&k](std::string& s) { return k.ok(s) ? std::string() : shown(s) + " is not " + k.expected; }, ""));
   }
   for (CLI::App* sub : app.get_subcommands({})) make_numbers_strict(*sub);
 }
@@ -60,15 +58,12 @@ CLI::Validator in_range(double lo, double hi) {
 }
 
 CLI::Validator positive(double hi) {
-  const bool bounded = hi < std::numeric_limits<double>::max();
   return CLI::Validator(
-      [hi, bounded](std::string& s) -> std::string {
+      [hi](std::string& s) -> std::string {
         const std::optional<double> v = parse_finite_number(s);
-        if (v && *v > 0 && *v <= hi) return "";
-        return bounded ? fmt::format("{} is not a number in (0, {:g}]", shown(s), hi)
-                       : shown(s) + " is not a positive number";
+        return v && *v > 0 && *v <= hi ? "" : fmt::format("{} is not a number in (0, {:g}]", shown(s), hi);
       },
-      bounded ? fmt::format("(0, {:g}]", hi) : std::string("> 0"));
+      fmt::format("(0, {:g}]", hi));
 }
 
 CLI::Validator number_list(double lo, double hi, std::vector<std::size_t> counts, std::string form) {
