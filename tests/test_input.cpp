@@ -31,6 +31,7 @@
 #include "meridian/io/column_source.hpp"
 #include "meridian/io/input_file.hpp"
 #include "meridian/io/input_stream.hpp"
+#include "meridian/io/read_ahead.hpp"
 #include "meridian/io/text_table.hpp"
 
 using namespace meridian;
@@ -798,4 +799,257 @@ TEST(TextNumbers, ParsedExactlyAsStdFromCharsParsesThem) {
     }
   }
   EXPECT_GT(accepted, 90000);
+}
+
+TEST(TextNumbers, RowsParsedInPlaceGiveWhatStdFromCharsGives) {
+  // The row reader parses a plain row in place (its fast path) and leaves anything else to the
+  // per-field path. Either way each field must be std::from_chars's double, bit for bit, and a
+  // field it refuses must be an error naming its line. One text a row, between two plain fields,
+  // as CSV and as blank-separated text.
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<std::uint64_t> bits;
+  std::vector<std::string> texts = {"0",
+                                    "-0",
+                                    "+1.5",
+                                    "+-1",
+                                    "1.",
+                                    ".5",
+                                    "-.5",
+                                    "5e",
+                                    "1e-400",
+                                    "2e-324",
+                                    "1e400",
+                                    "inf",
+                                    "nan",
+                                    "0x10",
+                                    "1E5",
+                                    "--1",
+                                    "e5",
+                                    ".",
+                                    "1e-5",
+                                    "1e-22",
+                                    "1e-23",
+                                    "1e22",
+                                    "1e23",
+                                    "9007199254740993",
+                                    "-4.273608410699486e-08",
+                                    "1234567890123456789e-40",
+                                    "12345678901234567890",
+                                    "0.000000000000000000001",
+                                    "4.9e-324",
+                                    "2.2250738585072011e-308"};
+  for (int i = 0; i < 3000; ++i) {
+    double v;
+    const std::uint64_t b = bits(rng);
+    std::memcpy(&v, &b, 8);
+    if (!std::isfinite(v)) continue;
+    texts.push_back(fmt::format("{:.17g}", v));
+    const double small = std::ldexp(static_cast<double>(b >> 11), -80);
+    texts.push_back(fmt::format("{}", small));
+    texts.push_back(fmt::format("{:.16e}", -small));
+    texts.push_back(fmt::format("{:.9f}", small * 1e12));
+  }
+  for (const char delim : {',', ' '}) {
+    SCOPED_TRACE(std::string("delimiter '") + delim + "'");
+    std::string file = fmt::format("a{}x{}b\n", delim, delim);
+    for (const auto& t : texts) file += fmt::format("7{}{}{}-2.5\n", delim, t, delim);
+    const std::string path = write("rows_in_place.txt", file);
+    TextTableReader reader(path);
+    const std::size_t cols[3] = {0, 1, 2};
+    std::vector<double> v(3);
+    for (std::size_t i = 0; i < texts.size(); ++i) {
+      const std::string& t = texts[i];
+      double ref = 0;
+      // The per-field rule: one leading '+' is taken, then std::from_chars, the whole field, finite.
+      const std::string_view body = t.front() == '+' ? std::string_view(t).substr(1) : std::string_view(t);
+      const auto rb = std::from_chars(body.data(), body.data() + body.size(), ref);
+      const bool ok = rb.ec == std::errc() && rb.ptr == body.data() + body.size() && std::isfinite(ref);
+      const long line = static_cast<long>(i) + 2;
+      if (!ok) {
+        const std::string e = error_of([&] { reader.next(cols, v); });
+        EXPECT_NE(e.find(fmt::format(":{}: column 'x'", line)), std::string::npos) << "'" << t << "': " << e;
+        continue;
+      }
+      ASSERT_TRUE(reader.next(cols, v)) << t;
+      EXPECT_EQ(reader.line(), line);
+      ASSERT_EQ(std::memcmp(&v[1], &ref, 8), 0) << "'" << t << "': " << v[1] << " vs " << ref;
+      ASSERT_EQ(v[0], 7.0);
+      ASSERT_EQ(v[2], -2.5);
+    }
+  }
+}
+
+TEST(TextTable, RowsThatAreNotPlainAreReadOrRefusedAsBefore) {
+  // Lines the in-place parse must leave to the per-field path, each with what that path does:
+  // blanks around CSV fields and a CR before the newline are trimmed, comments and blank lines
+  // skipped, a column asked for twice filled twice; a field count or a field that is wrong is an
+  // error naming the line.
+  const std::string path = write("not_plain.csv",
+                                 "t,a,b\n"
+                                 " 1 , 2\t, 3 \r\n"
+                                 "# a comment\n"
+                                 "\n"
+                                 "   \n"
+                                 "2,+3,-0\n"
+                                 "  # an indented comment\n"
+                                 "3,4,5\n"
+                                 "4,5\n"
+                                 "5,6,7,8\n"
+                                 "6,,7\n"
+                                 "7,1 2,3\n"
+                                 "8,1x,3\n"
+                                 "9,1,3,\n");
+  // In place ({2, 0, 1}), and by the per-field path (a column asked for twice).
+  for (const std::vector<std::size_t>& cols :
+       {std::vector<std::size_t>{2, 0, 1}, std::vector<std::size_t>{2, 0, 1, 2}}) {
+    SCOPED_TRACE(cols.size());
+    TextTableReader reader(path);
+    std::vector<double> v(cols.size());
+    auto row = [&](std::vector<double> want) {
+      want.resize(cols.size(), want[0]);  // the fourth is the first column again
+      return want;
+    };
+    ASSERT_TRUE(reader.next(cols, v));
+    EXPECT_EQ(v, row({3, 1, 2}));
+    ASSERT_TRUE(reader.next(cols, v));
+    EXPECT_EQ(reader.line(), 6);
+    EXPECT_EQ(v, row({-0.0, 2, 3}));
+    EXPECT_TRUE(std::signbit(v[0]));
+    ASSERT_TRUE(reader.next(cols, v));
+    EXPECT_EQ(reader.line(), 8);
+    EXPECT_EQ(v, row({5, 3, 4}));
+    EXPECT_NE(error_of([&] { reader.next(cols, v); }).find(":9: expected 3 fields, found 2"), std::string::npos);
+    EXPECT_NE(error_of([&] { reader.next(cols, v); }).find(":10: expected 3 fields, found 4"), std::string::npos);
+    EXPECT_NE(error_of([&] { reader.next(cols, v); }).find(":11: column 'a': empty field"), std::string::npos);
+    EXPECT_NE(error_of([&] { reader.next(cols, v); }).find(":12: column 'a'"), std::string::npos);
+    EXPECT_NE(error_of([&] { reader.next(cols, v); }).find(":13: column 'a'"), std::string::npos);
+    EXPECT_NE(error_of([&] { reader.next(cols, v); }).find(":14: expected 3 fields, found 4"), std::string::npos);
+    EXPECT_FALSE(reader.next(cols, v));
+  }
+
+  // Blank-separated: runs of blanks and tabs, leading blanks; a comma is not a separator.
+  const std::string ws = write("not_plain.txt", "1 2 3\n  4\t\t5   6  \n7,8 9 10\n");
+  TextTableReader wr(ws);
+  const std::size_t all[3] = {0, 1, 2};
+  std::vector<double> w(3);
+  ASSERT_TRUE(wr.next(all, w));
+  ASSERT_TRUE(wr.next(all, w));
+  EXPECT_EQ(w, (std::vector<double>{4, 5, 6}));
+  EXPECT_NE(error_of([&] { wr.next(all, w); }).find(":3: column '1'"), std::string::npos);
+}
+
+namespace {
+LogColumns rate_columns() {
+  LogColumns c;
+  c.time = "time_s";
+  c.gyro = {"rate_rad_s"};
+  return c;
+}
+bool same_sample(const LogSample& a, const LogSample& b) {
+  return a.t_s == b.t_s && a.t_mid_s == b.t_mid_s && a.dt_s == b.dt_s && a.gyro_rad_s == b.gyro_rad_s &&
+         a.line == b.line;
+}
+}  // namespace
+
+TEST(ReadAhead, GivesTheReadersSamplesAndItsErrorInPlace) {
+  // 5000 rows (far more than a block), a comment among them, then a row that steps back in time:
+  // the read-ahead gives every sample the reader gives, with the reader's rows_read() and line()
+  // after each, and then the reader's error, once, at the same place.
+  std::string text = rates(5000);
+  text.insert(text.find("100.0,"), "# a comment\n");
+  text += "1.0,0\n2.0,0\n";
+  const std::string path = write("ahead.csv", text);
+  LogReader direct(path, LogFormat{}, rate_columns());
+  LogReader read(path, LogFormat{}, rate_columns());
+  LogReadAhead ahead(read, std::make_shared<std::atomic<bool>>(false));
+  LogSample a, b;
+  long n = 0;
+  std::string error;
+  for (;; ++n) {
+    bool more1 = false, more2 = false;
+    error = error_of([&] { more1 = direct.next(a); });
+    ASSERT_EQ(error_of([&] { more2 = ahead.next(b); }), error) << "sample " << n;
+    if (error != "(no error)") break;
+    ASSERT_TRUE(more1 && more2);
+    ASSERT_TRUE(same_sample(a, b)) << "sample " << n;
+    ASSERT_EQ(direct.rows_read(), ahead.rows_read());
+    ASSERT_EQ(direct.line(), ahead.line());
+  }
+  EXPECT_EQ(n, 5000);
+  EXPECT_NE(error.find(":5003: time 1 s steps back"), std::string::npos) << error;
+  EXPECT_EQ(ahead.line(), direct.line());
+  EXPECT_EQ(ahead.rows_read(), direct.rows_read());
+  EXPECT_FALSE(ahead.next(b));  // the error is given once; then the end
+}
+
+TEST(ReadAhead, EachSampleIsHandedOverWhenItArrives) {
+  // The writer sends the next row only once the caller has the previous one, with a comment line
+  // between: a read-ahead that held rows until its block filled would stall until the writer
+  // gave up.
+  int fd[2];
+  ASSERT_EQ(::pipe(fd), 0);
+  std::atomic<int> seen{0};
+  std::atomic<bool> gave_up{false};
+  std::thread writer([&] {
+    auto send = [&](const std::string& s) {
+      ASSERT_EQ(::write(fd[1], s.data(), s.size()), static_cast<ssize_t>(s.size()));
+    };
+    send("time_s,rate_rad_s\n");
+    for (int k = 0; k < 6; ++k) {
+      send(fmt::format("{}.0,{}e-5\n", k, k + 1));
+      if (k == 2) send("# between rows\n");
+      const double t0 = now_s();
+      while (seen.load() < k && !gave_up) {  // the first sample needs two rows (the interval)
+        if (now_s() - t0 > 5) gave_up = true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
+    ::close(fd[1]);
+  });
+  LogFormat f;
+  f.follow.enabled = true;
+  auto cancel = std::make_shared<std::atomic<bool>>(false);
+  f.follow.stop = [cancel] { return cancel->load(); };
+  LogReader reader(fmt::format("/dev/fd/{}", fd[0]), f, rate_columns());
+  {
+    LogReadAhead ahead(reader, cancel);
+    LogSample s;
+    while (ahead.next(s)) {
+      EXPECT_DOUBLE_EQ(s.gyro_rad_s[0], (seen.load() + 1) * 1e-5);
+      ++seen;
+    }
+  }
+  writer.join();
+  ::close(fd[0]);
+  EXPECT_EQ(seen.load(), 6);
+  EXPECT_FALSE(gave_up) << "a sample was held back until more input came";
+}
+
+TEST(ReadAhead, EndingEarlyEndsTheReadersWait) {
+  // A pipe whose writer stays silent: the read-ahead waits for input; destroying it sets the
+  // cancel flag of the reader's stop predicate, and the wait ends at its next step.
+  int fd[2];
+  ASSERT_EQ(::pipe(fd), 0);
+  const std::string head = "time_s,rate_rad_s\n0.0,1\n0.1,2\n0.2,3\n";
+  ASSERT_EQ(::write(fd[1], head.data(), head.size()), static_cast<ssize_t>(head.size()));
+  LogFormat f;
+  f.follow.enabled = true;
+  auto cancel = std::make_shared<std::atomic<bool>>(false);
+  f.follow.stop = [cancel] { return cancel->load(); };
+  LogReader reader(fmt::format("/dev/fd/{}", fd[0]), f, rate_columns());
+  double waited = 0;
+  {
+    auto ahead = std::make_unique<LogReadAhead>(reader, cancel);
+    LogSample s;
+    ASSERT_TRUE(ahead->next(s));
+    ASSERT_TRUE(ahead->next(s));
+    EXPECT_EQ(s.gyro_rad_s[0], 2.0);
+    const double t0 = now_s();
+    ahead.reset();
+    waited = now_s() - t0;
+  }
+  EXPECT_TRUE(cancel->load());
+  EXPECT_LT(waited, 2.0) << "the thread was not joined promptly";
+  ::close(fd[1]);
+  ::close(fd[0]);
 }

@@ -13,7 +13,6 @@
 #include <cstdint>
 #include <cmath>
 #include <cstring>
-#include <fast_float/fast_float.h>
 #include <limits>
 #include <memory>
 #include <thread>
@@ -21,10 +20,13 @@
 #include "meridian/core/error.hpp"
 #include "meridian/io/text_table.hpp"
 #include "io/detail/memory.hpp"
+#include "io/detail/number_scan.hpp"
 
 namespace meridian::inline io {
 
 namespace {
+
+using detail::blank;
 
 // Steps of a column checked as it is parsed (a time column), for one chunk.
 struct StepCheck {
@@ -56,8 +58,6 @@ struct Target {
   StepCheck* check = nullptr;
 };
 
-inline bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
 // Newlines in [b, e), sixteen bytes at a time (GCC vector extension: SSE2, in the baseline ISA):
 // a compare gives -1 per '\n' byte, subtracted into byte counters that are summed every 255 rounds.
 std::size_t count_newlines(const char* b, const char* e) {
@@ -76,87 +76,6 @@ std::size_t count_newlines(const char* b, const char* e) {
   }
   while (b < e) n += *b++ == '\n';
   return n;
-}
-
-// Eight characters from p as a little-endian word (the first in the low byte).
-inline std::uint64_t load8(const char* p) {
-  std::uint64_t v;
-  std::memcpy(&v, p, 8);
-  if constexpr (std::endian::native == std::endian::big) v = __builtin_bswap64(v);
-  return v;
-}
-// True when all eight are decimal digits: a byte b is one when neither b + 0x46 nor b - 0x30 sets
-// bit 7 (a carry or borrow between bytes starts only at a byte that is not a digit).
-inline bool eight_digits(std::uint64_t v) {
-  return (((v + 0x4646464646464646u) | (v - 0x3030303030303030u)) & 0x8080808080808080u) == 0;
-}
-// Their value, combined in pairs, fours and eights: three multiplies instead of a chain of eight
-// multiply-adds, which is what a long fraction ("-1.311765933e-02") otherwise waits on.
-inline std::uint64_t eight_digits_value(std::uint64_t v) {
-  v -= 0x3030303030303030u;
-  v = (v * 10 + (v >> 8)) & 0x00FF00FF00FF00FFu;    // 16-bit lanes: 10 d0 + d1, ...
-  v = (v * 100 + (v >> 16)) & 0x0000FFFF0000FFFFu;  // 32-bit lanes: four digits each
-  return (v & 0xFFFFFFFFu) * 10000 + (v >> 32);
-}
-
-// A decimal number the fast path can convert exactly: up to 19 digits whose value m fits in 53
-// bits and a power of ten p with |p| <= 22. Then m and 10^|p| are doubles exactly and one IEEE
-// multiply or divide rounds correctly (Clinger's fast path, as in fast_float): the result is the
-// correctly rounded value, the same as std::from_chars. Anything else (more digits, larger
-// exponents, inf/nan, hex) returns false and fast_float takes it. Runs of eight digits are
-// converted at once (eight_digits_value) where eight bytes remain before e.
-constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                               1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-inline bool parse_simple(const char*& p, const char* e, double& out) {
-  // The sign without a branch: a random sign would be mispredicted every other number.
-  const char* s = p;
-  const bool neg = *s == '-';
-  s += static_cast<int>(neg) | static_cast<int>(*s == '+');
-  std::uint64_t m = 0;
-  int digits = 0, frac = 0;
-  for (std::uint64_t v; e - s >= 8 && eight_digits(v = load8(s)); s += 8, digits += 8)
-    m = m * 100000000 + eight_digits_value(v);
-  while (s < e && static_cast<unsigned>(*s - '0') < 10) {
-    m = m * 10 + static_cast<unsigned>(*s - '0');
-    ++s;
-    ++digits;
-  }
-  if (s < e && *s == '.') {
-    ++s;
-    for (std::uint64_t v; e - s >= 8 && eight_digits(v = load8(s)); s += 8, digits += 8, frac += 8)
-      m = m * 100000000 + eight_digits_value(v);
-    while (s < e && static_cast<unsigned>(*s - '0') < 10) {
-      m = m * 10 + static_cast<unsigned>(*s - '0');
-      ++s;
-      ++digits;
-      ++frac;
-    }
-  }
-  if (digits == 0 || digits > 19) return false;
-  int exp = 0;
-  if (s < e && (*s == 'e' || *s == 'E')) {
-    ++s;
-    bool eneg = false;
-    if (s < e && (*s == '-' || *s == '+')) {
-      eneg = *s == '-';
-      ++s;
-    }
-    int ed = 0;
-    while (s < e && static_cast<unsigned>(*s - '0') < 10 && ed < 4) {
-      exp = exp * 10 + (*s - '0');
-      ++s;
-      ++ed;
-    }
-    if (ed == 0 || (s < e && static_cast<unsigned>(*s - '0') < 10)) return false;
-    if (eneg) exp = -exp;
-  }
-  const int pw = exp - frac;
-  if (m > (std::uint64_t{1} << 53) || pw < -22 || pw > 22) return false;
-  double v = static_cast<double>(m);
-  v = pw < 0 ? v / kPow10[-pw] : v * kPow10[pw];
-  out = std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | (static_cast<std::uint64_t>(neg) << 63));
-  p = s;
-  return true;
 }
 
 constexpr std::size_t npos = static_cast<std::size_t>(-1);
@@ -180,13 +99,7 @@ std::size_t parse_lines(const char* b, const char* e, char delim, std::size_t nc
       if (t < targets.size() && targets[t].column == col) {
         while (delim == ',' && blank(*p)) ++p;
         double v;
-        if (!parse_simple(p, e, v)) {
-          // fast_float, like std::from_chars, takes no '+'; the row reader does.
-          const char* q = p + (*p == '+' && p + 1 < e && p[1] != '-' && p[1] != '+');
-          const auto res = fast_float::from_chars(q, e, v);
-          if (res.ec != std::errc() || !std::isfinite(v)) return npos;
-          p = res.ptr;
-        }
+        if (!detail::scan_number(p, e, v)) return npos;
         if (targets[t].out)
           targets[t].out[r] = v;
         else

@@ -1,5 +1,6 @@
 #include "meridian/io/text_table.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include "meridian/core/error.hpp"
 #include "meridian/io/input_file.hpp"
 #include "meridian/io/input_stream.hpp"
+#include "io/detail/number_scan.hpp"
 
 namespace meridian::inline io {
 
@@ -59,6 +61,12 @@ TextTableReader::TextTableReader(const std::string& path, TextTableOptions optio
 TextTableReader::TextTableReader(std::unique_ptr<InputStream> in, TextTableOptions options)
     : path_(in->path()), opt_(std::move(options)), in_(std::move(in)), buf_(new char[kBufferSize]) {
   compressed_ = in_->compressed();
+  for (const auto& prefix : opt_.comment_prefixes) {
+    if (prefix.empty())
+      scan_ok_ = false;  // every line a comment: the general path says so
+    else
+      comment_first_ += prefix.front();
+  }
   read_preamble();
 }
 
@@ -163,6 +171,8 @@ bool TextTableReader::read_line(std::string_view& out) {
       end_ = got;
       begin_ = 0;
       check_not_binary(std::string_view(buf_.get(), end_), path_, offset_);
+      const void* last = ::memrchr(buf_.get(), '\n', end_);
+      last_newline_ = last ? static_cast<std::size_t>(static_cast<const char*>(last) - buf_.get()) + 1 : 0;
       if (ended) eof_ = true;
       if (end_ == 0) continue;
     }
@@ -249,7 +259,83 @@ void ColumnSource::fail_column(std::size_t col, const std::string& message) cons
       fmt::format("{}: column '{}': {}", where(line()), col < cols.size() ? quote_input(cols[col]) : "?", message));
 }
 
+// The row reader's fast path: one plain row of numbers parsed in place from the buffer, without
+// splitting it into fields first (which, with the per-field trimming, cost about as much as the
+// numbers). It takes a line only when the general path below would take it and give the same
+// values (detail::scan_number): anything else (a comment or blank line, a line not yet whole in
+// the buffer, a field that is not a plain number, a wrong field count) is left to the general
+// path, which reads it or names what is wrong.
+bool TextTableReader::scan_row(std::span<const std::size_t> cols, std::span<double> values) {
+  using detail::blank;
+  if (!(slot_cols_.size() == cols.size() && std::equal(cols.begin(), cols.end(), slot_cols_.begin()))) {
+    slot_cols_.assign(cols.begin(), cols.end());
+    slot_.assign(columns_.size(), -1);
+    // A column asked for twice (or one the row does not have) is left to the general path.
+    slots_ok_ = true;
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      if (cols[i] >= slot_.size() || slot_[cols[i]] >= 0)
+        slots_ok_ = false;
+      else
+        slot_[cols[i]] = static_cast<int>(i);
+    }
+  }
+  if (!slots_ok_) return false;
+  const std::size_t ncol = columns_.size();
+  const bool csv = opt_.delimiter == ',';
+  const char* const b = buf_.get() + begin_;
+  const char* const e = buf_.get() + end_;
+  const char* p = b;
+  while (p < e && blank(*p)) ++p;
+  if (p == e || *p == '\n' || comment_first_.find(*p) != std::string::npos) return false;
+  if (csv) p = b;  // a CSV field's blanks are skipped where it is read
+  for (std::size_t col = 0;; ++col) {
+    if (col >= ncol) return false;
+    if (const int slot = slot_[col]; slot >= 0) {
+      while (p < e && blank(*p)) ++p;
+      if (p == e || !detail::scan_number(p, e, values[static_cast<std::size_t>(slot)])) return false;
+    } else if (csv) {
+      while (p < e && *p != ',' && *p != '\n') ++p;
+    } else {
+      while (p < e && !blank(*p) && *p != '\n') ++p;
+    }
+    while (p < e && blank(*p)) ++p;
+    if (p == e) return false;
+    if (*p == '\n') {
+      if (col + 1 != ncol) return false;
+      break;
+    }
+    if (csv) {
+      if (*p != ',') return false;
+      ++p;
+    } else if (p[-1] != ' ' && p[-1] != '\t' && p[-1] != '\r') {
+      return false;  // a number run into the next field ("1,2" in a blank-separated log)
+    }
+  }
+  line_offset_ = offset_ + begin_;
+  begin_ = static_cast<std::size_t>(p + 1 - buf_.get());
+  ++line_no_;
+  return true;
+}
+
+// A data line whole in the buffer: the lines from begin_ to the last newline, skipping comments
+// and blank lines (one look at the first character of each, usually only of the first).
+bool TextTableReader::row_buffered() const {
+  if (has_pending_) return true;
+  std::size_t pos = begin_;
+  while (pos < last_newline_) {
+    const char* start = buf_.get() + pos;
+    const char* p = start;
+    while (detail::blank(*p)) ++p;  // a '\n' comes before last_newline_
+    if (*p != '\n' && comment_first_.find(*p) == std::string::npos) return true;
+    const auto* nl = static_cast<const char*>(std::memchr(start, '\n', last_newline_ - pos));
+    if (!is_comment(std::string_view(start, static_cast<std::size_t>(nl - start)))) return true;
+    pos = static_cast<std::size_t>(nl + 1 - buf_.get());
+  }
+  return false;
+}
+
 bool TextTableReader::next(std::span<const std::size_t> cols, std::span<double> values) {
+  if (!has_pending_ && scan_ok_ && scan_row(cols, values)) return true;
   std::string_view line;
   if (has_pending_) {
     has_pending_ = false;

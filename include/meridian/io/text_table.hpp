@@ -40,6 +40,7 @@ class TextTableReader final : public ColumnSource {
   bool next(std::span<const std::size_t> cols, std::span<double> values) override;
   long line() const override { return line_no_; }
   bool ended_by_wait() const override { return in_->ended_by_wait(); }
+  bool row_buffered() const override;
 
   /// The delimiter in use (',' or ' ' for any run of blanks), detected or given.
   char delimiter() const { return opt_.delimiter; }
@@ -58,6 +59,7 @@ class TextTableReader final : public ColumnSource {
   bool read_line(std::string_view& out);
   [[noreturn]] void line_too_long();
   void split(std::string_view line);
+  bool scan_row(std::span<const std::size_t> cols, std::span<double> values);  // next()'s fast path
   bool is_comment(std::string_view line) const;
 
   std::string path_;
@@ -71,11 +73,17 @@ class TextTableReader final : public ColumnSource {
   std::size_t data_offset_ = 0;
   long data_line_ = 0;
   bool eof_ = false;
+  std::size_t last_newline_ = 0;  // one past the buffer's last '\n' (0: none)
   std::string carry_;
   long line_no_ = 0;
   std::vector<std::string> columns_;
   std::vector<std::string_view> fields_;
-  std::string pending_;  // first data line read while detecting the header
+  bool scan_ok_ = true;                 // scan_row may be tried
+  std::string comment_first_;           // the first character of each comment prefix
+  std::vector<std::size_t> slot_cols_;  // the columns slot_ was made for
+  bool slots_ok_ = false;               // each of slot_cols_ once, and in the row
+  std::vector<int> slot_;               // per field: its place in next()'s values, or -1
+  std::string pending_;                 // first data line read while detecting the header
   bool has_pending_ = false;
   long pending_line_ = 0;
 };
