@@ -1027,18 +1027,19 @@ TEST(ReadAhead, EachSampleIsHandedOverWhenItArrives) {
 
 TEST(ReadAhead, EndingEarlyEndsTheReadersWait) {
   // A pipe whose writer stays silent: the read-ahead waits for input; destroying it sets the
-  // cancel flag of the reader's stop predicate, and the wait ends at its next step.
-  int fd[2];
-  ASSERT_EQ(::pipe(fd), 0);
-  const std::string head = "time_s,rate_rad_s\n0.0,1\n0.1,2\n0.2,3\n";
-  ASSERT_EQ(::write(fd[1], head.data(), head.size()), static_cast<ssize_t>(head.size()));
-  LogFormat f;
-  f.follow.enabled = true;
-  auto cancel = std::make_shared<std::atomic<bool>>(false);
-  f.follow.stop = [cancel] { return cancel->load(); };
-  LogReader reader(fmt::format("/dev/fd/{}", fd[0]), f, rate_columns());
-  double waited = 0;
-  {
+  // cancel flag of the reader's stop predicate, and the wait ends at its next step, in follow
+  // mode and without it (standard input read as it is written).
+  for (const bool follow : {true, false}) {
+    SCOPED_TRACE(follow ? "follow" : "batch");
+    int fd[2];
+    ASSERT_EQ(::pipe(fd), 0);
+    const std::string head = "time_s,rate_rad_s\n0.0,1\n0.1,2\n0.2,3\n";
+    ASSERT_EQ(::write(fd[1], head.data(), head.size()), static_cast<ssize_t>(head.size()));
+    LogFormat f;
+    f.follow.enabled = follow;
+    auto cancel = std::make_shared<std::atomic<bool>>(false);
+    f.follow.stop = [cancel] { return cancel->load(); };
+    LogReader reader(fmt::format("/dev/fd/{}", fd[0]), f, rate_columns());
     auto ahead = std::make_unique<LogReadAhead>(reader, cancel);
     LogSample s;
     ASSERT_TRUE(ahead->next(s));
@@ -1046,10 +1047,9 @@ TEST(ReadAhead, EndingEarlyEndsTheReadersWait) {
     EXPECT_EQ(s.gyro_rad_s[0], 2.0);
     const double t0 = now_s();
     ahead.reset();
-    waited = now_s() - t0;
+    EXPECT_LT(now_s() - t0, 2.0) << "the thread was not joined promptly";
+    EXPECT_TRUE(cancel->load());
+    ::close(fd[1]);
+    ::close(fd[0]);
   }
-  EXPECT_TRUE(cancel->load());
-  EXPECT_LT(waited, 2.0) << "the thread was not joined promptly";
-  ::close(fd[1]);
-  ::close(fd[0]);
 }

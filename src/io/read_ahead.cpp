@@ -57,14 +57,13 @@ struct LogReadAhead::Impl {
       b.last = false;
       b.error = nullptr;
       try {
-        LogSample s;
         while (b.n < kBlockRows) {
-          if (!reader.next(s)) {
+          Item& it = b.items[b.n];
+          if (!reader.next(it.sample)) {
             b.last = true;
             break;
           }
-          Item& it = b.items[b.n++];
-          it.sample = s;
+          ++b.n;
           it.rows_read = reader.rows_read();
           it.line = reader.line();
           if (!reader.row_buffered()) break;  // the next row may wait for input: hand these over
