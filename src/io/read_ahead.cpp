@@ -20,7 +20,9 @@ struct Item {
   LogSample sample;
   long rows_read = 0, line = 0;  // the reader's, right after it returned this sample
 };
-struct Block {
+// A cache line or two of its own (alignas): the producer's block and the consumer's must not share
+// one, or every row would move a line between the two cores (false sharing).
+struct alignas(128) Block {
   std::vector<Item> items = std::vector<Item>(kBlockRows);
   std::size_t n = 0;             // items filled
   bool last = false;             // the reader ended (or failed) after these
@@ -53,17 +55,17 @@ struct LogReadAhead::Impl {
         if (cancel->load()) return;
       }
       Block& b = ring[k % kBlocks];
-      b.n = 0;
+      std::size_t n = 0;  // b.n is set once, when the block is handed over
       b.last = false;
       b.error = nullptr;
       try {
-        while (b.n < kBlockRows) {
-          Item& it = b.items[b.n];
+        while (n < kBlockRows) {
+          Item& it = b.items[n];
           if (!reader.next(it.sample)) {
             b.last = true;
             break;
           }
-          ++b.n;
+          ++n;
           it.rows_read = reader.rows_read();
           it.line = reader.line();
           if (!reader.row_buffered()) break;  // the next row may wait for input: hand these over
@@ -72,6 +74,7 @@ struct LogReadAhead::Impl {
         b.error = std::current_exception();
         b.last = true;
       }
+      b.n = n;
       if (b.last) {
         b.rows_read = reader.rows_read();
         b.line = reader.line();
