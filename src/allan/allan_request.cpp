@@ -381,11 +381,12 @@ std::string allan_noise_block(const AllanResult& r, const std::string& source) {
       table += axis_of(c.column, pos);
     }
     const std::string header = fmt::format(
-        "{} noise identified by `meridian allan` from {} column '{}' ({} samples, tau0 = {:.6g} s)\n"
+        "{} noise identified by Meridian's Allan analysis (allan_noise_block) from {} column '{}' ({} samples, tau0 = "
+        "{:.6g} s)\n"
         "IEEE Std 952-1997 Annex C fit to OADEV over {:.4g} s .. {:.4g} s, chi2/dof = {:.3g}{}",
         accel ? "Accelerometer" : "Gyro", source, c.column, r.samples, r.tau0_s, c.fit->tau_min_s, c.fit->tau_max_s,
         c.fit->chi2_per_dof,
-        several ? "" : "\nPaste into a scenario file; `meridian budget` and `meridian montecarlo` read it as is.");
+        several ? "" : "\nPaste into a scenario file; the budget and Monte Carlo requests read it as is.");
     if (!out.empty()) out += '\n';
     out += noise_block_toml(*c.fit, header, table, accel);
   }
@@ -416,7 +417,8 @@ std::string allan_kalibr_yaml(const AllanResult& r, const std::string& source) {
   }
   if (!gyro.any && !accel.any) throw Error("yaml: no channel has a noise fit");
   std::string out = fmt::format(
-      "# IMU noise for Kalibr / imu_utils, identified by `meridian allan` from {} ({} samples)\n"
+      "# IMU noise for Kalibr / imu_utils, identified by Meridian's Allan analysis (allan_kalibr_yaml) from {} ({} "
+      "samples)\n"
       "# noise density = IEEE 952 N (white noise), random walk = IEEE 952 K (the +1/2 slope), the largest over the "
       "axes\n",
       source, r.samples);

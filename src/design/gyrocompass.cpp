@@ -26,7 +26,7 @@ GyrocompassRun run_gyrocompass(const Scenario& sc, const SimulationOptions& opti
   } else {
     run.warnings.push_back(
         "the schedule is not the report's four positions: the report's estimator does not "
-        "apply (use `meridian solve` for least squares on any schedule)");
+        "apply (the solve request gives least squares on any schedule)");
   }
   if (sc.platform.disturbance)
     run.warnings.push_back(

@@ -8,6 +8,7 @@
 
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
+#include "meridian/version.hpp"
 
 namespace meridian::inline design {
 
@@ -179,10 +180,11 @@ std::string scenario_with_schedule(const std::string& text, const OptimizedSched
     d += fmt::format("{}{:.17g}", k ? ", " : "", o.schedule.dwell_s[k]);
   }
   kept += fmt::format(
-      "\n[schedule]  # written by meridian design --optimize: {:.6g} arcsec 1 sigma in {:g} s ({:.3g}x the report's "
-      "four positions)\npositions = \"table\"\ntable_angles_deg = [{}]\ndwell_s = [{}]\nslew_s = {:.17g}\n"
+      "\n[schedule]  # written by Meridian {} (optimize_schedule): {:.6g} arcsec 1 sigma in {:g} s ({:.3g}x the "
+      "report's four positions)\npositions = \"table\"\ntable_angles_deg = [{}]\ndwell_s = [{}]\nslew_s = {:.17g}\n"
       "sample_rate_hz = {:.17g}\n",
-      o.sigma_rad / u::arcsec, o.total_s, o.gain_vs_four_position, a, d, o.schedule.slew_s, o.schedule.sample_rate_hz);
+      version_string, o.sigma_rad / u::arcsec, o.total_s, o.gain_vs_four_position, a, d, o.schedule.slew_s,
+      o.schedule.sample_rate_hz);
   return kept;
 }
 

@@ -7,6 +7,7 @@
 
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/io/input_file.hpp"
+#include "meridian/version.hpp"
 #include <fstream>
 #include <sstream>
 
@@ -135,8 +136,13 @@ double read_lon(io::TableReader& r, const char* key) {
 }  // namespace
 
 std::string calibration_file_toml(const CalibrationInput& in, const CalibrationResult& r) {
-  std::string t = "# Instrument calibration written by `meridian calibrate --write` from " + in.source + ".\n";
-  t += "# Apply with `meridian solve --calibration FILE` or `meridian reduce --calibration FILE`:\n";
+  // Provenance in library terms (the function and the request field that reads the file), not a
+  // front end's command line.
+  std::string t = fmt::format(
+      "# Instrument calibration written by Meridian {} (calibrate_file: instrument constant on a known baseline) "
+      "from {}.\n",
+      version_string, in.source);
+  t += "# Read as the solve and reduce requests' calibration file (ReductionRequest::calibration_file):\n";
   t += "# corrected azimuth = gyro azimuth - instrument_constant_arcsec.\n[calibration]\n";
   t += fmt::format("instrument_constant_arcsec = {:.17g}\n", r.headline_constant_rad / u::arcsec);
   t += fmt::format("sigma_arcsec = {:.17g}\n", r.sigma_rad / u::arcsec);
