@@ -9,16 +9,12 @@
 
 #include "meridian/allan/allan.hpp"
 #include "meridian/core/error.hpp"
+#include "nbs14.hpp"  // NBS14 data, SP 1065 Sec. 12, p. 107
 
 using namespace meridian::allan;
+using namespace meridian::test;
 
 namespace {
-
-// NBS14 frequency data (SP 1065 Sec. 12, p. 107: nine fractional frequencies).
-const std::vector<double> kNbs14Freq{892, 809, 823, 798, 671, 644, 883, 903, 677};
-// The same as phase, as printed (5 decimals), tau0 = 1.
-const std::vector<double> kNbs14Phase{0.00000,  103.11111, 123.22222, 157.33333, 166.44444,
-                                      48.55555, -96.33333, -2.22222,  111.88889, 0.00000};
 
 struct Published {
   Estimator e;
@@ -36,28 +32,23 @@ const Published kNbs14[] = {
 
 double deviation(Estimator e, const PhaseRecord& x, std::size_t m) { return std::sqrt(variance_at(e, x, m).variance); }
 
-std::vector<double> nbs14_1000() {
-  // SP 1065 Sec. 12, p. 107: n[i+1] = 16807 n[i] mod 2147483647, n[0] = 1234567890, y[i] = n[i]/2147483647.
-  std::vector<double> y(1000);
-  std::uint64_t n = 1234567890;
-  for (std::size_t i = 0; i < 1000; ++i) {
-    y[i] = static_cast<double>(n) / 2147483647.0;
-    n = (16807 * n) % 2147483647;
-  }
-  return y;
-}
-
 }  // namespace
 
 TEST(AllanNbs14, GeneratorMatchesPublishedFirstValues) {
   // SP 1065 (p. 107) prints the first three outputs after the seed.
-  std::uint64_t n = 1234567890;
-  n = (16807 * n) % 2147483647;
+  // The shared generator (nbs14.hpp) steps through them.
+  std::uint64_t n = kNbs14Seed;
+  n = nbs14_next(n);
   EXPECT_EQ(n, 395529916u);
-  n = (16807 * n) % 2147483647;
+  n = nbs14_next(n);
   EXPECT_EQ(n, 1209410747u);
-  n = (16807 * n) % 2147483647;
+  n = nbs14_next(n);
   EXPECT_EQ(n, 633705974u);
+  // nbs14_1000() starts at the seed and follows the same sequence.
+  const std::vector<double> y = nbs14_1000();
+  ASSERT_EQ(y.size(), 1000u);
+  EXPECT_EQ(y[0], 1234567890.0 / 2147483647.0);
+  EXPECT_EQ(y[3], 633705974.0 / 2147483647.0);
 }
 
 TEST(AllanNbs14, NinePointSetFromFrequencyAndPhase) {

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
@@ -14,25 +13,12 @@
 #include "meridian/allan/total_stats.hpp"
 #include "meridian/allan/allan_analysis.hpp"
 #include "meridian/core/error.hpp"
+#include "nbs14.hpp"  // NBS14 data, SP 1065 Sec. 12, p. 107
 
 using namespace meridian::allan;
+using namespace meridian::test;
 
 namespace {
-
-// NBS14 9-point frequency set and its printed phase (SP 1065 Sec. 12, p. 107).
-const std::vector<double> kTotalNbs14Freq{892, 809, 823, 798, 671, 644, 883, 903, 677};
-const std::vector<double> kTotalNbs14Phase{0.00000,  103.11111, 123.22222, 157.33333, 166.44444,
-                                           48.55555, -96.33333, -2.22222,  111.88889, 0.00000};
-
-std::vector<double> total_nbs14_1000() {  // SP 1065 Sec. 12, p. 107: the portable generator
-  std::vector<double> y(1000);
-  std::uint64_t n = 1234567890;
-  for (auto& v : y) {
-    v = static_cast<double>(n) / 2147483647.0;
-    n = (16807 * n) % 2147483647;
-  }
-  return y;
-}
 
 double dev(Estimator e, const PhaseRecord& x, std::size_t m) { return std::sqrt(variance_at(e, x, m).variance); }
 // The published MTOT/TTOT/HTOT are bias-corrected for white FM (see total_stats.hpp).
@@ -52,8 +38,8 @@ double dev_wfm_corrected(Estimator e, const PhaseRecord& x, std::size_t m) {
 // 3.7244e+01, 7.4818e+01). The numbers are SP 1065's; those test files only quote them. Tolerance:
 // one unit in the last printed digit.
 TEST(AllanTotalNbs14, NinePointSetPublishedValues) {
-  const PhaseRecord from_rate = phase_from_rate(std::vector<double>(kTotalNbs14Freq), 1.0);
-  const PhaseRecord from_phase = phase_from_angle(std::vector<double>(kTotalNbs14Phase), 1.0);
+  const PhaseRecord from_rate = phase_from_rate(std::vector<double>(kNbs14Freq), 1.0);
+  const PhaseRecord from_phase = phase_from_angle(std::vector<double>(kNbs14Phase), 1.0);
   for (const PhaseRecord* x : {&from_rate, &from_phase}) {
     EXPECT_NEAR(dev_wfm_corrected(Estimator::mtotdev, *x, 1), 75.50203, 1e-5);
     EXPECT_NEAR(dev_wfm_corrected(Estimator::mtotdev, *x, 2), 75.83606, 1e-5);
@@ -75,7 +61,7 @@ TEST(AllanTotalNbs14, NinePointSetPublishedValues) {
 // 3.058103e-02. Stable32 1.60 uncorrected (allantools tests): MTOT 2.06639e-01 5.55289e-02
 // 1.95468e-02, TTOT 1.19303e-01 3.20596e-01 1.12853e+00.
 TEST(AllanTotalNbs14, ThousandPointSetPublishedValues) {
-  const PhaseRecord x = phase_from_rate(total_nbs14_1000(), 1.0);
+  const PhaseRecord x = phase_from_rate(nbs14_1000(), 1.0);
   struct Row {
     Estimator e;
     bool corrected;
@@ -104,8 +90,8 @@ TEST(AllanTotalNbs14, ThousandPointSetPublishedValues) {
 // et al. (ratio 1 - 0.005): the uncorrected values are 90.93577, 9.590720e-02, 3.050448e-02, which
 // miss the printed digits by 0.25 %. Kept separate so that a failure names it.
 TEST(AllanTotalNbs14, HadamardTotalPublishedValues) {
-  const PhaseRecord nine = phase_from_rate(std::vector<double>(kTotalNbs14Freq), 1.0);
-  const PhaseRecord big = phase_from_rate(total_nbs14_1000(), 1.0);
+  const PhaseRecord nine = phase_from_rate(std::vector<double>(kNbs14Freq), 1.0);
+  const PhaseRecord big = phase_from_rate(nbs14_1000(), 1.0);
   EXPECT_NEAR(dev_wfm_corrected(Estimator::htotdev, nine, 2), 91.16396, 1e-5);
   EXPECT_NEAR(dev_wfm_corrected(Estimator::htotdev, big, 10), 9.614787e-02, 1e-6 * 9.614787e-02);
   EXPECT_NEAR(dev_wfm_corrected(Estimator::htotdev, big, 100), 3.058103e-02, 1e-6 * 3.058103e-02);
@@ -115,7 +101,7 @@ TEST(AllanTotalNbs14, Theo1MatchesStable32) {
   // Stable32's Theo1 of the 1000-point set at m = 10, 100, 1000 (tau = 7.5, 75, 750), no bias
   // correction, as quoted in allantools' tests/nbs14 (1.0757e-01, 3.1789e-02, 5.0524e-03; labelled
   // there by m): five digits.
-  const PhaseRecord x = phase_from_rate(total_nbs14_1000(), 1.0);
+  const PhaseRecord x = phase_from_rate(nbs14_1000(), 1.0);
   EXPECT_NEAR(dev(Estimator::theo1, x, 10), 1.0757e-01, 1e-4 * 1.0757e-01);
   EXPECT_NEAR(dev(Estimator::theo1, x, 100), 3.1789e-02, 1e-4 * 3.1789e-02);
   EXPECT_NEAR(dev(Estimator::theo1, x, 1000), 5.0524e-03, 1e-4 * 5.0524e-03);
@@ -123,14 +109,14 @@ TEST(AllanTotalNbs14, Theo1MatchesStable32) {
 
 TEST(AllanTotalNbs14, PdevAtOneSampleIsTheAllanDeviation) {
   // PDEV(tau0) = ADEV(tau0) (Vernotte et al. 2016); NBS14 9-point OADEV(1) = 91.22945 (SP 1065 p. 107).
-  const PhaseRecord x = phase_from_rate(std::vector<double>(kTotalNbs14Freq), 1.0);
+  const PhaseRecord x = phase_from_rate(std::vector<double>(kNbs14Freq), 1.0);
   EXPECT_NEAR(dev(Estimator::pdev, x, 1), 91.22945, 1e-5);
 }
 
 TEST(AllanTotalNbs14, MtieAndTieRmsOfThePrintedPhase) {
   // By hand from the printed phase: the largest step is 48.55555 -> -96.33333 (144.88888); over
   // the whole record max - min = 166.44444 - (-96.33333) = 262.77777; x_10 - x_1 = 0.
-  const std::vector<double>& x = kTotalNbs14Phase;
+  const std::vector<double>& x = kNbs14Phase;
   EXPECT_NEAR(mtie(x, 1), 144.88888, 1e-9);
   EXPECT_NEAR(mtie(x, 9), 262.77777, 1e-9);
   EXPECT_NEAR(tie_rms(x, 9), 0.0, 1e-12);
@@ -338,7 +324,7 @@ TEST(AllanTotalStats, MtotEdfIsTable8) {
 }
 
 TEST(AllanTotalDomain, BadFactorsAreErrorsNamingTheRange) {
-  const PhaseRecord x = phase_from_rate(total_nbs14_1000(), 1.0);
+  const PhaseRecord x = phase_from_rate(nbs14_1000(), 1.0);
   auto message = [&](Estimator e, std::size_t m) {
     try {
       variance_at(e, x, m);
@@ -361,7 +347,7 @@ TEST(AllanTotalDomain, BadFactorsAreErrorsNamingTheRange) {
 TEST(AllanTotalAnalysis, EveryNewEstimatorFlowsThroughTheAnalysis) {
   const auto est = parse_estimator_list("mtotdev,ttotdev,htotdev,theo1,mtie,tierms,pdev");
   ASSERT_EQ(est.size(), 7u);
-  const PhaseRecord x = phase_from_rate(total_nbs14_1000(), 1.0);
+  const PhaseRecord x = phase_from_rate(nbs14_1000(), 1.0);
   const AllanAnalysis a = analyse(x, est, parse_tau_set("octave"), 0.683);
   ASSERT_EQ(a.curves.size(), 7u);
   for (const auto& c : a.curves) {
