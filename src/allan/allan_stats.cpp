@@ -200,7 +200,9 @@ __attribute__((target_clones("avx2", "default"))) void lag1_body(const double* x
     q2 += c0 * c0;
     p2 += c0 * c1;
   }
-  auto sum = [](v4d v) { return (v[0] + v[1]) + (v[2] + v[3]); };
+  // By reference: a vector argument by value changes the ABI without AVX (-Wpsabi, at -O0 where
+  // the lambda is not inlined).
+  auto sum = [](const v4d& v) { return (v[0] + v[1]) + (v[2] + v[3]); };
   out.s0 += sum(s0);
   out.q0 += sum(q0);
   out.p0 += sum(p0);
