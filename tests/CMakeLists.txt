@@ -85,8 +85,20 @@ endforeach()
 if(MERIDIAN_BUILD_PYTHON)
   add_test(NAME python.pytest
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python.pytest PROPERTIES TIMEOUT 900
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MERIDIAN=${MERIDIAN_CLI};MPLBACKEND=Agg")
+  set(python_test_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "MERIDIAN=${MERIDIAN_CLI}" "MPLBACKEND=Agg")
+  # The sanitize preset: an instrumented extension loads only when the ASan runtime comes first
+  # ("ASan runtime does not come first in initial library list"), so it is preloaded into the
+  # uninstrumented interpreter, with libstdc++ (loaded only later, by the extension, ASan's
+  # __cxa_throw interceptor would find no real function: a CHECK failure at the first C++
+  # exception). The interpreter's own memory alive at exit is not a leak of ours.
+  if(CMAKE_CXX_FLAGS MATCHES "sanitize=address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                    OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_test_env "LD_PRELOAD=${asan_runtime} ${cxx_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  set_tests_properties(python.pytest PROPERTIES TIMEOUT 900 ENVIRONMENT "${python_test_env}")
 endif()
 
 meridian_gtest(test_alignment COST 20 test_alignment.cpp)  # AlignmentStatistics: ~30 s
