@@ -142,7 +142,7 @@ std::string calibration_file_toml(const CalibrationInput& in, const CalibrationR
       "# Instrument calibration written by Meridian {} (calibrate_file: instrument constant on a known baseline) "
       "from {}.\n",
       version_string, in.source);
-  t += "# Read as the solve and reduce requests' calibration file (ReductionRequest::calibration_file):\n";
+  t += "# Apply it as the calibration file of a solve or a reduction (docs/geodesy.md):\n";
   t += "# corrected azimuth = gyro azimuth - instrument_constant_arcsec.\n[calibration]\n";
   t += fmt::format("instrument_constant_arcsec = {:.17g}\n", r.headline_constant_rad / u::arcsec);
   t += fmt::format("sigma_arcsec = {:.17g}\n", r.sigma_rad / u::arcsec);

@@ -131,8 +131,8 @@ std::string run_table(const Scenario& sc, const GyrocompassRun& run, std::option
   }
   line("");
   if (!run.estimate) {
-    line("error budget, first order: the report's e1..e5 apply to its four positions only (the budget request gives");
-    line("this schedule's budget, the solve request its least-squares azimuth)");
+    line("error budget, first order: the report's e1..e5 apply to its four positions only (a budget gives this");
+    line("schedule's exact budget, docs/design.md; a solve of the log its least-squares azimuth, docs/solve.md)");
     return o;
   }
   const FirstOrderBudget& b = run.budget;
