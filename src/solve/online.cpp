@@ -3,16 +3,12 @@
 // prepared request: solve/detail/request_detail.hpp) with an update every every_s of log time.
 #include "meridian/solve/online.hpp"
 
-#include <atomic>
 #include <cmath>
 #include <fmt/format.h>
-#include <functional>
-#include <optional>
 
 #include "meridian/core/enum_names.hpp"
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
-#include "meridian/io/read_ahead.hpp"
 #include "solve/detail/alignment_detail.hpp"
 #include "solve/detail/live_filter.hpp"
 #include "solve/detail/request_detail.hpp"
@@ -220,12 +216,9 @@ LiveOutcome solve_log_live(const SolveRequest& request, const LiveOptions& live)
   if (live.max_duration_s && !(*live.max_duration_s > 0))
     throw Error::about("max_duration_s",
                        fmt::format("max_duration_s {}: expected a duration > 0 s", *live.max_duration_s));
-  // The log is read and parsed on a thread of its own, ahead of the solver (io/read_ahead.hpp);
-  // `cancel` ends its waits for input when the solve ends first.
-  auto cancel = std::make_shared<std::atomic<bool>>(false);
-  std::function<bool()> stop = [cancel, user = live.stop] { return cancel->load() || (user && user()); };
   detail::PreparedSolve p =
-      detail::prepare_solve(request, FollowOptions{request.follow, request.idle_timeout_s, std::move(stop)});
+      detail::prepare_solve(request, FollowOptions{request.follow, request.idle_timeout_s, live.stop});
+  LogReader& reader = *p.reader;
   OnlineSolver solver =
       p.strapdown ? OnlineSolver(p.strap, p.alignment, p.solver_source) : OnlineSolver(p.single_axis, p.solver_source);
   if (live.until_sigma_arcsec) solver.set_target_sigma(*live.until_sigma_arcsec * u::arcsec);
@@ -234,8 +227,6 @@ LiveOutcome solve_log_live(const SolveRequest& request, const LiveOptions& live)
   bool first = true;
   double t0 = 0, next_update = 0;
   long k = 0;
-  std::optional<LogReadAhead> ahead(std::in_place, *p.reader, cancel);
-  LogReadAhead& reader = *ahead;
   try {
     while (true) {
       if (live.stop && live.stop()) {
@@ -277,10 +268,8 @@ LiveOutcome solve_log_live(const SolveRequest& request, const LiveOptions& live)
     lo.end = LiveEnd::input_error;
     lo.input_error = e.what();
   }
-  const long rows_read = reader.rows_read(), last_line = reader.line();
-  ahead.reset();  // the reader's thread joined
   try {
-    p.out.solution = solver.finish(rows_read, last_line);
+    p.out.solution = solver.finish(reader.rows_read(), reader.line());
   } catch (const Error& e) {
     if (lo.end != LiveEnd::input_error) throw;
     // Too little before the bad line to solve anything: the bad line is the error to report.

@@ -3,20 +3,15 @@
 #include "meridian/solve/solve_request.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <fmt/format.h>
-#include <functional>
-#include <optional>
 
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
-#include "meridian/io/read_ahead.hpp"
 #include "meridian/io/text_list.hpp"
 #include "meridian/model/earth.hpp"
 #include "meridian/solve/strapdown.hpp"
 #include "meridian/model/imu_grade.hpp"
-#include "solve/detail/alignment_detail.hpp"
 #include "solve/detail/request_detail.hpp"
 
 namespace meridian::inline solve {
@@ -453,45 +448,22 @@ void reduce_solution(const ReductionRequest& opts, SolveOutcome& out) {
   }
 }
 
-namespace {
-// Every solver takes the log's samples through a read-ahead (io/read_ahead.hpp): the reader
-// parses on a thread of its own while the solver works, and the samples, rows and errors are the
-// reader's. `cancel` ends the reader's waits when the solver stops first (an error).
-template <class Solver>
-auto solve_samples(LogReader& reader, const std::shared_ptr<std::atomic<bool>>& cancel, Solver& solver,
-                   const std::function<void(long)>& progress) {
-  std::optional<LogReadAhead> ahead(std::in_place, reader, cancel);
-  LogSample s;
-  long k = 0;
-  while (ahead->next(s)) {
-    solver.add(s);
-    if (progress && (++k % 10000000) == 0) progress(k);
-  }
-  const long rows_read = ahead->rows_read(), last_line = ahead->line();
-  ahead.reset();
-  return solver.finish(rows_read, last_line);
-}
-}  // namespace
-
 SolveOutcome solve_log(const SolveRequest& request) {
-  auto cancel = std::make_shared<std::atomic<bool>>(false);
-  detail::PreparedSolve p =
-      detail::prepare_solve(request, FollowOptions{false, 0.0, [cancel] { return cancel->load(); }});
+  detail::PreparedSolve p = detail::prepare_solve(request, FollowOptions{});
   LogReader& reader = *p.reader;
-  if (p.strapdown && p.alignment.method == AlignmentMethod::static_base) {
-    StrapdownSolver solver(p.strap, reader.path());
-    AlignmentSolution al =
-        alignment_detail::static_alignment_solution(solve_samples(reader, cancel, solver, request.progress));
-    p.out.heading = std::move(al.heading);
-    p.out.solution = std::move(al.azimuth);
-  } else if (p.strapdown) {
-    AlignmentSolver solver(p.strap, p.alignment, reader.path());
-    AlignmentSolution al = solve_samples(reader, cancel, solver, request.progress);
+  if (p.strapdown) {
+    AlignmentSolution al = solve_alignment(reader, p.strap, p.alignment);
     p.out.heading = std::move(al.heading);
     p.out.solution = std::move(al.azimuth);
   } else {
     SingleAxisSolver solver(p.single_axis, p.solver_source);
-    p.out.solution = solve_samples(reader, cancel, solver, request.progress);
+    LogSample s;
+    long k = 0;
+    while (reader.next(s)) {
+      solver.add(s);
+      if (request.progress && (++k % 10000000) == 0) request.progress(k);
+    }
+    p.out.solution = solver.finish(reader.rows_read(), reader.line());
   }
   reduce_solution(request.reduction, p.out);
   return std::move(p.out);

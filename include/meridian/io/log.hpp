@@ -120,8 +120,6 @@ class LogReader {
   /// True when next() returned false because follow mode's idle timeout or stop predicate ended
   /// the input (ColumnSource::ended_by_wait).
   bool ended_by_wait() const { return table_->ended_by_wait(); }
-  /// True when the next sample needs no wait for input (ColumnSource::row_buffered).
-  bool row_buffered() const { return have_pending_ || table_->row_buffered(); }
   /// The time unit in use (resolved at the first rows; see resolve_time_unit).
   const TimeUnit& time_unit() const { return time_unit_; }
   /// What the file was read as ("text", "gzip text", "npy", "binary").

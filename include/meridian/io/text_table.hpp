@@ -11,7 +11,9 @@
 /// names the file and the 1-based line, and the column where one is involved: truncated lines, text
 /// in numeric fields, NaN/Inf, a missing column. Numbers are parsed exactly and locale-free, as
 /// std::from_chars parses them (the same syntax and the correctly rounded double), by fast_float
-/// (parse_finite_double).
+/// (parse_finite_double). A plain row of numbers is parsed in place from the buffer, without a
+/// split into fields; any other line (comments, blanks, odd fields, errors) takes the per-field
+/// path, with the same result.
 
 #include <cstdio>
 #include <memory>
@@ -40,7 +42,6 @@ class TextTableReader final : public ColumnSource {
   bool next(std::span<const std::size_t> cols, std::span<double> values) override;
   long line() const override { return line_no_; }
   bool ended_by_wait() const override { return in_->ended_by_wait(); }
-  bool row_buffered() const override;
 
   /// The delimiter in use (',' or ' ' for any run of blanks), detected or given.
   char delimiter() const { return opt_.delimiter; }
@@ -73,7 +74,6 @@ class TextTableReader final : public ColumnSource {
   std::size_t data_offset_ = 0;
   long data_line_ = 0;
   bool eof_ = false;
-  std::size_t last_newline_ = 0;  // one past the buffer's last '\n' (0: none)
   std::string carry_;
   long line_no_ = 0;
   std::vector<std::string> columns_;

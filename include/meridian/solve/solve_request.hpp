@@ -82,7 +82,7 @@ struct SolveRequest {
   /// "-" is standard input. idle_timeout_s > 0 ends when no new data came for that long.
   bool follow = false;
   double idle_timeout_s = 0.0;
-  /// Called every 10^7 samples with the count so far, e.g. for a progress line.
+  /// Called every 10^7 samples with the count so far (single-axis), e.g. for a progress line.
   std::function<void(long)> progress;
 };
 
