@@ -741,12 +741,34 @@ void rows_delivered_as_they_arrive(bool follow) {
   EXPECT_FALSE(gave_up) << "a row was held back until more input came";
 }
 
+namespace {
+// n random finite doubles as logs write them, over the whole range (shortest, 17-digit and 6-digit
+// text) and at an IMU increment's size (shortest, 16-digit scientific and 9-digit fixed text).
+std::vector<std::string> random_number_texts(int n) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<std::uint64_t> bits;
+  std::vector<std::string> texts;
+  for (int i = 0; i < n; ++i) {
+    double v;
+    const std::uint64_t b = bits(rng);
+    std::memcpy(&v, &b, 8);
+    if (!std::isfinite(v)) continue;
+    texts.push_back(fmt::format("{}", v));
+    texts.push_back(fmt::format("{:.17g}", v));
+    texts.push_back(fmt::format("{:.6e}", v));
+    const double small = std::ldexp(static_cast<double>(b >> 11), -80);
+    texts.push_back(fmt::format("{}", small));
+    texts.push_back(fmt::format("{:.16e}", -small));
+    texts.push_back(fmt::format("{:.9f}", small * 1e12));
+  }
+  return texts;
+}
+}  // namespace
+
 TEST(TextNumbers, ParsedExactlyAsStdFromCharsParsesThem) {
   // The reference is std::from_chars (correctly rounded, C++17 [charconv]): every text gives the
   // same double, bit for bit, and the same texts are refused. Random doubles over the whole range
   // as shortest, 17-digit, 6-digit and fixed text, and the edge cases of the syntax.
-  std::mt19937_64 rng(11);
-  std::uniform_int_distribution<std::uint64_t> bits;
   std::vector<std::string> texts = {"0",
                                     "-0",
                                     "1.",
@@ -773,18 +795,7 @@ TEST(TextNumbers, ParsedExactlyAsStdFromCharsParsesThem) {
                                     "1e-5",
                                     "9007199254740993",
                                     "123456789012345678901234567890"};
-  for (int i = 0; i < 20000; ++i) {
-    double v;
-    const std::uint64_t b = bits(rng);
-    std::memcpy(&v, &b, 8);
-    if (!std::isfinite(v)) continue;
-    texts.push_back(fmt::format("{}", v));
-    texts.push_back(fmt::format("{:.17g}", v));
-    texts.push_back(fmt::format("{:.6e}", v));
-    const double small = std::ldexp(static_cast<double>(b >> 11), -80);  // an IMU increment's size
-    texts.push_back(fmt::format("{}", small));
-    texts.push_back(fmt::format("{:.9f}", small * 1e12));
-  }
+  for (std::string& t : random_number_texts(20000)) texts.push_back(std::move(t));
   int accepted = 0;
   for (const std::string& t : texts) {
     double ours = -7, ref = -7;
@@ -805,8 +816,6 @@ TEST(TextNumbers, RowsParsedInPlaceGiveWhatStdFromCharsGives) {
   // per-field path. Either way each field must be std::from_chars's double, bit for bit, and a
   // field it refuses must be an error naming its line. One text a row, between two plain fields,
   // as CSV and as blank-separated text.
-  std::mt19937_64 rng(5);
-  std::uniform_int_distribution<std::uint64_t> bits;
   std::vector<std::string> texts = {"0",
                                     "-0",
                                     "+1.5",
@@ -837,17 +846,7 @@ TEST(TextNumbers, RowsParsedInPlaceGiveWhatStdFromCharsGives) {
                                     "0.000000000000000000001",
                                     "4.9e-324",
                                     "2.2250738585072011e-308"};
-  for (int i = 0; i < 3000; ++i) {
-    double v;
-    const std::uint64_t b = bits(rng);
-    std::memcpy(&v, &b, 8);
-    if (!std::isfinite(v)) continue;
-    texts.push_back(fmt::format("{:.17g}", v));
-    const double small = std::ldexp(static_cast<double>(b >> 11), -80);
-    texts.push_back(fmt::format("{}", small));
-    texts.push_back(fmt::format("{:.16e}", -small));
-    texts.push_back(fmt::format("{:.9f}", small * 1e12));
-  }
+  for (std::string& t : random_number_texts(3000)) texts.push_back(std::move(t));
   for (const char delim : {',', ' '}) {
     SCOPED_TRACE(std::string("delimiter '") + delim + "'");
     std::string file = fmt::format("a{}x{}b\n", delim, delim);
