@@ -283,9 +283,12 @@ struct AlignmentSolver::Impl {
           source, line, dt0, dt, t_end));
     }
     line_last = line;
-    // Savage (1998): previous-sample coning and sculling corrections, rotation compensation.
-    const Vec3 phi = dth + dth_prev.cross(dth) / 12.0;
-    const Vec3 dvb = dv + 0.5 * dth.cross(dv) + (dth_prev.cross(dv) + dv_prev.cross(dth)) / 12.0;
+    // Savage (1998): previous-sample coning and sculling corrections, rotation compensation. (The
+    // 1/12 is a multiply: six divisions a sample held up the divider, and the corrections are some
+    // 1e-8 of the increments they are added to, so the rounding of 1/12 does not reach the sums.)
+    constexpr double k12 = 1.0 / 12.0;
+    const Vec3 phi = dth + dth_prev.cross(dth) * k12;
+    const Vec3 dvb = dv + 0.5 * dth.cross(dv) + (dth_prev.cross(dv) + dv_prev.cross(dth)) * k12;
     const Mat3 C = q.toRotationMatrix();
     const Vec3 dbeta = C * dvb;
     if (need_kf) {

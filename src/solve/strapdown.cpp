@@ -19,13 +19,26 @@ namespace u = units;
 
 namespace {
 
-// Window sums, all FRD, time relative to the origin, weighted by the sample interval.
+// Window sums, all FRD, time relative to the origin, weighted by the sample interval. Each sum is
+// an unevaluated pair hi + lo of doubles, grown by Knuth's TwoSum (Ogita, Rump & Oishi 2005,
+// "Accurate sum and dot product", Algorithm 4.4 Sum2): the result is as if summed in twice the
+// double precision, the same on every platform, and the twelve sums of a sample vectorise. (A
+// long double sum in memory cost about 30 ns a sample in x87 loads and stores, a sixth of a text
+// record's solve; on aarch64 it is a software quad.) The finish reads them as long double.
 struct Window {
+  enum Sum { kT, kSt, kStt, kDth, kDv = kDth + 3, kTdv = kDv + 3, kSums = kTdv + 3 };
   long n = 0;
-  long double T = 0, St = 0, Stt = 0;
-  std::array<long double, 3> dth{}, dv{}, tdv{};
+  std::array<double, kSums> hi{}, lo{};
   double t_first = 0, t_last = 0;
   long line_first = 0, line_last = 0;
+  // TwoSum (Knuth, TAOCP vol. 2, 4.2.2): s + e == hi + x exactly, whatever their magnitudes.
+  void add(const std::array<double, kSums>& x) {
+    for (int i = 0; i < kSums; ++i) {
+      const double s = hi[i] + x[i], z = s - hi[i];
+      lo[i] += (hi[i] - (s - z)) + (x[i] - z);
+      hi[i] = s;
+    }
+  }
   void merge(const Window& o) {
     if (o.n == 0) return;
     if (n == 0) {
@@ -33,23 +46,25 @@ struct Window {
       return;
     }
     n += o.n;
-    T += o.T;
-    St += o.St;
-    Stt += o.Stt;
-    for (int k = 0; k < 3; ++k) {
-      dth[k] += o.dth[k];
-      dv[k] += o.dv[k];
-      tdv[k] += o.tdv[k];
-    }
+    add(o.hi);
+    for (int i = 0; i < kSums; ++i) lo[i] += o.lo[i];
     t_last = o.t_last;
     line_last = o.line_last;
   }
-  Vec3 rate() const { return Vec3(double(dth[0] / T), double(dth[1] / T), double(dth[2] / T)); }
-  Vec3 force() const { return Vec3(double(dv[0] / T), double(dv[1] / T), double(dv[2] / T)); }
+  long double sum(int i) const { return static_cast<long double>(hi[i]) + lo[i]; }
+  long double T() const { return sum(kT); }
+  Vec3 rate() const {
+    const long double t = T();
+    return Vec3(double(sum(kDth) / t), double(sum(kDth + 1) / t), double(sum(kDth + 2) / t));
+  }
+  Vec3 force() const {
+    const long double t = T();
+    return Vec3(double(sum(kDv) / t), double(sum(kDv + 1) / t), double(sum(kDv + 2) / t));
+  }
   Vec3 force_slope() const {
-    const long double den = Stt - St * St / T;
+    const long double t = T(), St = sum(kSt), den = sum(kStt) - St * St / t;
     Vec3 s;
-    for (int k = 0; k < 3; ++k) s(k) = den > 0 ? double((tdv[k] - St * dv[k] / T) / den) : 0.0;
+    for (int k = 0; k < 3; ++k) s(k) = den > 0 ? double((sum(kTdv + k) - St * sum(kDv + k) / t) / den) : 0.0;
     return s;
   }
 };
@@ -109,15 +124,9 @@ struct StrapdownSolver::Impl {
       if (const double step = std::abs(x - prev[k]); step > 0 && step < quantum[k]) quantum[k] = step;
       prev[k] = x;
     }
-    const long double h = s.dt_s;
-    w.T += h;
-    w.St += h * t;
-    w.Stt += h * t * t;
-    for (int k = 0; k < 3; ++k) {
-      w.dth[k] += h * wr(k);
-      w.dv[k] += h * fr(k);
-      w.tdv[k] += h * t * fr(k);
-    }
+    const double h = s.dt_s, ht = h * t;
+    w.add({h, ht, ht * t, h * wr(0), h * wr(1), h * wr(2), h * fr(0), h * fr(1), h * fr(2), ht * fr(0), ht * fr(1),
+           ht * fr(2)});
   }
 };
 
@@ -143,12 +152,12 @@ std::vector<char> flag_windows(const Impl& I, const std::vector<Window>& ws, Azi
     const double model = ch < 3 ? I.gyro_arw() : I.cfg.vrw_m_s_sqrt_s;
     const double mad = detail::mad_sigma(v);
     for (std::size_t i = 0; i < ws.size(); ++i) {
-      double s = mad * std::sqrt(double(ws.front().T / ws[i].T));  // robust floor, as in the single-axis test
-      if (model > 0) s = std::max(s, model / std::sqrt(double(ws[i].T)));
+      double s = mad * std::sqrt(double(ws.front().T() / ws[i].T()));  // robust floor, as in the single-axis test
+      if (model > 0) s = std::max(s, model / std::sqrt(double(ws[i].T())));
       // Quantisation: each reading rounded to the quantum q (variance q^2/12) bounds the noise
       // of a window mean below, also where the readings sit on one level (zero scatter).
       if (std::isfinite(I.quantum[ch])) s = std::max(s, I.quantum[ch] / std::sqrt(12.0 * double(ws[i].n)));
-      if (ch < 3) s = std::hypot(s, std::sqrt(I.gyro_gm_mean_var(double(ws[i].T))));
+      if (ch < 3) s = std::hypot(s, std::sqrt(I.gyro_gm_mean_var(double(ws[i].T()))));
       sig.push_back(s);
     }
     double ref = 0;
@@ -266,7 +275,7 @@ void residual_sigma(const Impl& I, const Heading& h, const std::vector<Window>& 
   double sum_T = 0, m = 0;
   for (const auto& wi : used) {
     d.push_back(perturbation(wi));
-    Tw.push_back(double(wi.T));
+    Tw.push_back(double(wi.T()));
     sum_T += Tw.back();
     m += Tw.back() * d.back();
   }
@@ -379,7 +388,7 @@ AzimuthSolution StrapdownSolver::finish(long rows_read, long last_line) const {
   }
   const std::vector<Window>& used = leave_out ? kept : ws;
   if (tot.n == 0) throw Error(fmt::format("{}: every window is disturbed; nothing left to solve", I.source));
-  const double Ttot = double(tot.T);
+  const double Ttot = double(tot.T());
   check_units(I, tot, last_line);
   const Heading h = level_and_heading(I, tot, sol);
   sol.samples_used = tot.n;

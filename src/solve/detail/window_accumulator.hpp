@@ -19,6 +19,7 @@ class WindowAccumulator {
   void start(double length_s) {
     windows_.clear();
     length_ = length_s;
+    inverse_ = 1.0 / length_s;
   }
   bool started() const { return length_ > 0; }
   /// Allocates the bound at once (a record solved live: one allocation for its whole life, no
@@ -36,6 +37,7 @@ class WindowAccumulator {
       }
       windows_.resize((n + 1) / 2);
       length_ *= 2;
+      inverse_ = 1.0 / length_;
       i = index(t_s);
     }
     if (windows_.size() <= i) windows_.resize(i + 1);
@@ -50,9 +52,18 @@ class WindowAccumulator {
   }
 
  private:
-  std::size_t index(double t_s) const { return static_cast<std::size_t>(std::max(0.0, std::floor(t_s / length_))); }
+  // floor(t / length), by a multiply where that is sure to give the same: below 2^22, t * (1 / length)
+  // is within 2^-30 of t / length, so more than 1e-8 from a whole number both have the same floor;
+  // nearer one, divide. (The division every sample stood on the path to the window's sums.)
+  std::size_t index(double t_s) const {
+    const double q = t_s * inverse_;
+    if (!(q > 0)) return 0;
+    const double f = std::floor(q);
+    if (q < 0x1p22 && q - f > 1e-8 && f + 1 - q > 1e-8) return static_cast<std::size_t>(f);
+    return static_cast<std::size_t>(std::max(0.0, std::floor(t_s / length_)));
+  }
   std::vector<W> windows_;
-  double length_ = 0;
+  double length_ = 0, inverse_ = 0;
 };
 
 }  // namespace meridian::inline solve::detail
