@@ -114,6 +114,8 @@ add_test(NAME architecture.no_outside_references
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_references.py ${PROJECT_SOURCE_DIR})
 # The live solver (solve/online.hpp): final == batch on random chunkings, solve_log_live == solve_log.
 meridian_gtest(test_online test_online.cpp)
+# The front-end services of the library: stop signals (io/stop_signals.hpp), the terminal progress line.
+meridian_gtest(test_signals test_stop_signals.cpp)
 
 # `ctest -j` starts the costliest tests first (COST; later runs order by the times measured in
 # Testing/Temporary/CTestCostData.txt). On a fresh tree the long tests, most of them defined late,

@@ -1,15 +1,14 @@
 // meridian solve: flags -> SolveRequest -> solve_print (report/solve_output.hpp) -> print; with
 // --follow, solve_live_print: an update line every --every-s of log time (docs/live.md).
-#include <signal.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <cstdio>
 
 #include "commands.hpp"
 #include "meridian/core/error.hpp"
+#include "meridian/io/stop_signals.hpp"
 #include "meridian/report/solve_output.hpp"
 
 namespace meridian::cli {
@@ -118,25 +117,6 @@ void add_live_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
   live("--max-duration-s", o.live.max_duration_s, "finish at this much log time from the first sample (s)", 1e12);
 }
 
-// --follow: SIGINT and SIGTERM end the live solve with the estimate of what was read. The
-// handler only records the signal (installed without SA_RESTART, so that a wait for input returns
-// EINTR and asks LiveOptions::stop at once).
-std::atomic<int> g_signal{0};
-extern "C" void on_stop_signal(int sig) { g_signal.store(sig); }
-
-void install_stop_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  // No SA_RESTART; SA_RESETHAND: the first signal asks for the final estimate, a second one (the
-  // default action again) ends the process at once, should the finish take too long.
-  sa.sa_flags = SA_RESETHAND;
-  ::sigaction(SIGINT, &sa, nullptr);
-  ::sigaction(SIGTERM, &sa, nullptr);
-}
-
-int signal_status() { return 128 + (g_signal.load() ? g_signal.load() : SIGINT); }
-
 // Live output goes straight to standard output, a line at a time: meridian.cpp holds std::cout
 // until a command ends, which suits a result, not a stream of updates.
 void emit(const std::string& text) {
@@ -160,18 +140,19 @@ int run(const SolveOpts& o, const CLI::App* cmd, const FieldFlags& flags) {
     std::cout << p.result;
     return 0;
   }
+  // SIGINT and SIGTERM end the live solve with the estimate of what was read; a second one ends
+  // the process at once (io/stop_signals.hpp).
+  const StopSignals stop;
   LiveOptions live = o.live;
-  live.stop = [] { return g_signal.load() != 0; };
-  g_signal.store(0);
-  install_stop_handlers();
+  live.stop = [&stop] { return stop.requested(); };
   SolvePrint p;
   try {
     p = solve_live_print(req, live, print);
   } catch (const Error& e) {
-    if (g_signal.load() == 0) throw;
+    if (!stop.requested()) throw;
     // Stopped before there was anything to solve (e.g. before the header arrived).
     std::cerr << "meridian: stopped by a signal: " << flags.message(e) << "\n";
-    return signal_status();
+    return stop.exit_status();
   }
   std::cerr << p.warnings;
   if (p.end == LiveEnd::input_error) {
@@ -182,7 +163,7 @@ int run(const SolveOpts& o, const CLI::App* cmd, const FieldFlags& flags) {
   if (!p.note.empty()) std::cerr << "meridian: finished: " << p.note << "\n";
   emit(p.result);
   if (!o.plot.empty()) solve_print_plot(o.plot, p);  // after a signal too: the picture of what was read
-  return p.end == LiveEnd::stopped ? signal_status() : 0;
+  return p.end == LiveEnd::stopped ? stop.exit_status() : 0;
 }
 
 }  // namespace

@@ -5,7 +5,8 @@
 //      and its 1 sigma from the forward filter once its 60-s warm-up is over, and the state
 //      (warming_up, converging, disturbed, target_met against the target sigma);
 //   3. finish(): the batch solve of every sample pushed (filter + smoother), the same as
-//      `meridian solve --strapdown --method kalman` on a log of these samples.
+//      `meridian solve --strapdown --method kalman` on a log of these samples. Ctrl-C (SIGINT) or
+//      SIGTERM ends the loop early with this final estimate (meridian/io/stop_signals.hpp).
 // usage: live [TARGET_ARCSEC]   (default 100: stop as soon as the live sigma is below it; 0 = run to the end)
 #include <cmath>
 #include <cstdio>
@@ -48,7 +49,8 @@ int main(int argc, char** argv) {
     const long n = static_cast<long>(rec.increments.size()), per_second = 100;
     meridian::OnlineEstimate e;
     long pushed = 0;
-    for (long i = 0; i < n; i += per_second) {
+    const meridian::StopSignals stop;  // the first Ctrl-C asks for the final estimate; a second one ends at once
+    for (long i = 0; i < n && !stop.requested(); i += per_second) {
       second.clear();
       for (long k = i; k < std::min(n, i + per_second); ++k) {
         meridian::LogSample s;
@@ -76,7 +78,7 @@ int main(int argc, char** argv) {
     std::printf("final (%s, %ld samples) heading %.6f deg  1 sigma %.2f arcsec  error %+.2f arcsec = %+.2f sigma\n",
                 final.method.c_str(), pushed, final.azimuth_rad / u::deg, meridian::total_sigma(final) / u::arcsec, err,
                 err / (meridian::total_sigma(final) / u::arcsec));
-    return 0;
+    return stop.exit_status();  // 0, or 130 / 143 after a signal, as a shell expects
   } catch (const meridian::Error& e) {
     std::fprintf(stderr, "live: error: %s\n", e.what());
     return 1;

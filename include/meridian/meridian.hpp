@@ -12,6 +12,7 @@
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/io/imu_record.hpp"
 #include "meridian/io/log.hpp"
+#include "meridian/io/stop_signals.hpp"
 #include "meridian/io/text_table.hpp"
 #include "meridian/io/text_width.hpp"
 // geodesy

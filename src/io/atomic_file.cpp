@@ -1,9 +1,7 @@
 #include "meridian/io/atomic_file.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
@@ -14,64 +12,6 @@
 #include "meridian/core/error.hpp"
 
 namespace meridian::inline io {
-
-namespace {
-// Temporaries in flight, for the signal handler: a fixed table of fixed-size paths, so that the
-// handler touches no allocator and no lock (unlink(2), signal(2), raise(3) are async-signal-safe).
-constexpr std::size_t kSlots = 32;
-constexpr std::size_t kPathBytes = 4096;
-struct Slot {
-  std::atomic<bool> used{false};  // claimed by a writer (compare-exchange)
-  std::atomic<bool> live{false};  // path is complete and the file may exist
-  char path[kPathBytes];
-};
-Slot g_slots[kSlots];
-std::atomic<bool> g_handlers{false};
-
-void remove_temporaries_and_reraise(int sig) {
-  for (Slot& s : g_slots)
-    if (s.live.load()) ::unlink(s.path);
-  // A registered folder (a private temporary folder) goes once its files are gone: rmdir(2) is
-  // async-signal-safe too and fails harmlessly on a file or a non-empty folder.
-  for (Slot& s : g_slots)
-    if (s.live.load()) ::rmdir(s.path);
-  std::signal(sig, SIG_DFL);
-  std::raise(sig);
-}
-
-void install_handlers() {
-  if (g_handlers.exchange(true)) return;
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
-    struct sigaction old {};
-    ::sigaction(sig, nullptr, &old);
-    if (old.sa_handler == SIG_IGN) continue;  // e.g. nohup: keep ignoring
-    struct sigaction sa {};
-    sa.sa_handler = remove_temporaries_and_reraise;
-    sigemptyset(&sa.sa_mask);
-    ::sigaction(sig, &sa, nullptr);
-  }
-}
-}  // namespace
-
-int register_temporary(const std::string& path) {
-  install_handlers();
-  if (path.size() >= kPathBytes) return -1;
-  for (std::size_t i = 0; i < kSlots; ++i) {
-    bool expected = false;
-    if (g_slots[i].used.compare_exchange_strong(expected, true)) {
-      std::memcpy(g_slots[i].path, path.c_str(), path.size() + 1);
-      g_slots[i].live.store(true);
-      return static_cast<int>(i);
-    }
-  }
-  return -1;  // table full: the destructor still removes the file on an exception
-}
-
-void unregister_temporary(int slot) {
-  if (slot < 0 || slot >= static_cast<int>(kSlots)) return;
-  g_slots[slot].live.store(false);
-  g_slots[slot].used.store(false);
-}
 
 namespace {
 OutputGroup* g_group = nullptr;

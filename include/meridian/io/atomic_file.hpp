@@ -4,7 +4,8 @@
 /// is renamed over the target only when complete (rename(2) is atomic within a file system).
 /// The temporary is removed on an exception (destructor) and on SIGINT, SIGTERM and SIGHUP: it is
 /// registered in a fixed-size table that an async-signal-safe handler unlinks before re-raising
-/// the signal with its default action.
+/// the signal with its default action (the process's one handler of these signals, which also
+/// serves io/stop_signals.hpp).
 
 #include <cstdint>
 #include <fstream>
