@@ -115,7 +115,7 @@ add_test(NAME architecture.no_outside_references
 # The live solver (solve/online.hpp): final == batch on random chunkings, solve_log_live == solve_log.
 meridian_gtest(test_online test_online.cpp)
 # The front-end services of the library: stop signals (io/stop_signals.hpp), the terminal progress line.
-meridian_gtest(test_signals test_stop_signals.cpp)
+meridian_gtest(test_signals test_stop_signals.cpp test_terminal_progress.cpp)
 
 # `ctest -j` starts the costliest tests first (COST; later runs order by the times measured in
 # Testing/Temporary/CTestCostData.txt). On a fresh tree the long tests, most of them defined late,

@@ -46,8 +46,8 @@ Runner register_allan(CLI::App& app, FieldFlags& f) {
     allan::AllanRequest q = o->req;
     // On a terminal only, with an ETA; the row reader (gzip, a text log it must read row by row)
     // reports rows read (negative), not a fraction, which the line does not draw.
-    ProgressLine read_progress = terminal_progress("allan: reading " + q.file);
-    ProgressLine analysis_progress = terminal_progress("allan: analysing");
+    ProgressLine read_progress = ProgressLine::on_terminal("allan: reading " + q.file);
+    ProgressLine analysis_progress = ProgressLine::on_terminal("allan: analysing");
     q.read_progress = read_progress.fraction_callback();
     q.analysis_progress = analysis_progress.fraction_callback();
     const allan::AllanResult r = allan::run_allan(q);

@@ -34,7 +34,7 @@ Runner register_montecarlo(CLI::App& app, FieldFlags& flags) {
   flags.register_options(*cmd);
   return [o]() {
     MonteCarloRequest q = o->req;
-    ProgressLine progress = terminal_progress("montecarlo", "trials");  // on a terminal only, with an ETA
+    ProgressLine progress = ProgressLine::on_terminal("montecarlo", "trials");  // on a terminal only, with an ETA
     q.progress = progress.callback();
     const MonteCarloOutcome r = run_montecarlo(q);
     std::cout << (o->json ? montecarlo_json(r.scenario, r.result) + "\n" : montecarlo_table(r.scenario, r.result));

@@ -23,7 +23,7 @@ Runner register_simulate(CLI::App& app, FieldFlags&) {
   cmd->add_option("--seed", o->req.seed, "64-bit seed of the noise realisation (default 1; same seed, same samples)");
   cmd->add_flag("--no-noise", o->req.no_noise, "ignore [gyro.noise] (noise-free run)");
   return [o]() {
-    ProgressLine progress = terminal_progress("simulate");
+    ProgressLine progress = ProgressLine::on_terminal("simulate");
     SimulationRequest q = o->req;
     q.progress = progress.callback();
     const SimulationOutcome r = run_simulation(q);

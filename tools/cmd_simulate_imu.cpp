@@ -118,7 +118,7 @@ Runner register_simulate_imu(CLI::App& app, FieldFlags& flags) {
       if (q.accel_bias_ug.empty())
         throw Error("simulate-imu: --accel-bias-ug takes one value (all axes) or three (x, y, z), got '" + text + "'");
     }
-    ProgressLine progress = terminal_progress("simulate-imu");
+    ProgressLine progress = ProgressLine::on_terminal("simulate-imu");
     q.progress = progress.callback();
     simulate_imu(q);
     return 0;

@@ -1,9 +1,5 @@
 // meridian solve: flags -> SolveRequest -> solve_print (report/solve_output.hpp) -> print; with
 // --follow, solve_live_print: an update line every --every-s of log time (docs/live.md).
-#include <unistd.h>
-
-#include <fmt/format.h>
-
 #include <cstdio>
 
 #include "commands.hpp"
@@ -132,9 +128,10 @@ int run(const SolveOpts& o, const CLI::App* cmd, const FieldFlags& flags) {
   req.gyro_noise_source = "flags";
   const SolvePrintOptions print{o.json, [&flags](std::string t) { return flags.rename(std::move(t)); }, emit};
   if (!req.follow) {
-    if (::isatty(2)) req.progress = [](long k) { std::cerr << fmt::format("\r{} samples…", k) << std::flush; };
+    ProgressLine progress = ProgressLine::on_terminal("solve");  // a count: the total is not known
+    req.progress = progress.count_callback();
     const SolvePrint p = solve_print(req, print);
-    if (p.outcome.solution.samples_used >= 10000000 && ::isatty(2)) std::cerr << "\n";
+    progress.clear();
     if (!o.plot.empty()) solve_print_plot(o.plot, p);
     std::cerr << p.warnings;
     std::cout << p.result;

@@ -2,10 +2,8 @@
 // Each subcommand registers itself on the app and returns a function to run when it was chosen;
 // `flags` is its field -> flag table, with which meridian.cpp tells a library error in flags.
 #include <CLI/CLI.hpp>
-#include <unistd.h>
 
 #include <array>
-#include <cstdio>
 #include <functional>
 #include <iostream>
 #include <string>
@@ -39,19 +37,6 @@ inline constexpr Runner (*kCommands[])(CLI::App&, FieldFlags&) = {
     register_demo,         register_simulate, register_reproduce,  register_design, register_solve,
     register_simulate_imu, register_budget,   register_montecarlo, register_eop,    register_reduce,
     register_calibrate,    register_allan,    register_completion, register_man};
-
-/// A progress line with ETA on stderr for a long job, when stderr is a terminal (none in CI, pipes
-/// or files): "simulate-imu: 42 % (4.2e6 of 1e7 samples), ETA 3 s" (report/output.hpp).
-inline ProgressLine terminal_progress(std::string label, std::string unit = "samples") {
-  if (::isatty(2) != 1) return ProgressLine(std::move(label), nullptr, std::move(unit));
-  return ProgressLine(
-      std::move(label),
-      [](const std::string& text) {
-        std::fputs(text.c_str(), stderr);
-        std::fflush(stderr);
-      },
-      std::move(unit));
-}
 
 /// The exit statuses of every subcommand, defined once: the help footer (meridian.cpp), the man
 /// page's EXIT STATUS (cmd_docs.cpp) and the README's table say the same.

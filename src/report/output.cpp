@@ -2,7 +2,9 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include "meridian/core/error.hpp"
 #include "meridian/io/input_file.hpp"
@@ -130,6 +132,17 @@ ProgressLine::ProgressLine(std::string label, std::function<void(const std::stri
       start_(std::chrono::steady_clock::now()),
       last_(start_) {}
 
+ProgressLine ProgressLine::on_terminal(std::string label, std::string unit) {
+  if (::isatty(STDERR_FILENO) != 1) return ProgressLine(std::move(label), nullptr, std::move(unit));
+  return ProgressLine(
+      std::move(label),
+      [](const std::string& text) {
+        std::fputs(text.c_str(), stderr);
+        std::fflush(stderr);
+      },
+      std::move(unit));
+}
+
 SampleProgress ProgressLine::callback() {
   if (!draw_) return {};
   return [this](std::uint64_t done, std::uint64_t total) { update(done, total); };
@@ -138,6 +151,11 @@ SampleProgress ProgressLine::callback() {
 std::function<void(double)> ProgressLine::fraction_callback() {
   if (!draw_) return {};
   return [this](double f) { fraction(f); };
+}
+
+std::function<void(long)> ProgressLine::count_callback() {
+  if (!draw_) return {};
+  return [this](long done) { count(done < 0 ? 0 : static_cast<std::uint64_t>(done)); };
 }
 
 void ProgressLine::update(std::uint64_t done, std::uint64_t total) {
@@ -149,14 +167,25 @@ void ProgressLine::fraction(double f) {
   if (f >= 0 && f < 1) show(f, "");
 }
 
+void ProgressLine::count(std::uint64_t done) {
+  if (due()) draw(fmt::format("{}: {} {}", label_, count_text(done), unit_));
+}
+
 void ProgressLine::show(double f, const std::string& counts) {
+  if (due()) draw(progress_text(label_, f, std::chrono::duration<double>(last_ - start_).count(), counts));
+}
+
+bool ProgressLine::due() {
   using namespace std::chrono;
   const auto now = steady_clock::now();
-  const double elapsed = duration<double>(now - start_).count();
   // Quiet for a short run; then at most 4 redraws a second.
-  if (!draw_ || elapsed < 1.0 || (shown_ && now - last_ < milliseconds(250))) return;
+  if (!draw_ || now - start_ < seconds(1) || (shown_ && now - last_ < milliseconds(250))) return false;
   last_ = now;
-  draw_("\r" + progress_text(label_, f, elapsed, counts) + "\033[K");
+  return true;
+}
+
+void ProgressLine::draw(const std::string& text) {
+  draw_("\r" + text + "\033[K");
   shown_ = true;
 }
 

@@ -38,6 +38,10 @@ class ProgressLine {
  public:
   /// unit names what update() counts ("samples", "trials").
   explicit ProgressLine(std::string label, std::function<void(const std::string&)> draw, std::string unit = "samples");
+  /// The line on standard error when it is a terminal, else none (CI, pipes, files: no escape
+  /// codes in a log): `ProgressLine p = ProgressLine::on_terminal("simulate");` (returned as a
+  /// prvalue, so no copy is made).
+  static ProgressLine on_terminal(std::string label, std::string unit = "samples");
   ~ProgressLine() { clear(); }
   ProgressLine(const ProgressLine&) = delete;
   ProgressLine& operator=(const ProgressLine&) = delete;
@@ -46,13 +50,20 @@ class ProgressLine {
   /// fraction() as the progress callback of work known as a fraction done (allan's reading and
   /// analysis; a negative value, a count of rows read, draws nothing); empty without draw.
   std::function<void(double)> fraction_callback();
+  /// count() as the progress callback of work known only as a count so far (solve's samples,
+  /// SolveRequest::progress); empty without draw.
+  std::function<void(long)> count_callback();
   void update(std::uint64_t done, std::uint64_t total);
   /// The same for work known only as a fraction done (0..1): "allan: 42 %, ETA 3 s".
   void fraction(double f);
+  /// The same for work of unknown total, a count so far: "solve: 2e7 samples" (no ETA).
+  void count(std::uint64_t done);
   void clear();
 
  private:
   void show(double f, const std::string& counts);
+  bool due();  // a redraw now: not before a second, at most 4 a second
+  void draw(const std::string& text);
   std::string label_, unit_;
   std::function<void(const std::string&)> draw_;
   bool shown_ = false;
