@@ -78,11 +78,13 @@ void add_options(CLI::App* cmd, SolveOpts& o, FieldFlags& f) {
   opt("--max-gap-factor", s.max_gap_factor, "a time step longer than this times the first one is a gap (default 1.5)")
       ->check(in_range(1, 1e6));
 
-  f("--arw-dpsh/--gm-sigma-dph/--gm-tau-s/--rrw-dph-sqrt-h", "gyro_noise");
+  f("--arw-dpsh/--gm-sigma-dph/--gm-tau-s/--rrw-dph-per-sqrt-h", "gyro_noise");
   opt("--arw-dpsh", r.arw_dpsh, "noise model: angle random walk (deg/sqrt(h))");
   opt("--gm-sigma-dph", r.gm_sigma_dph, "noise model: Gauss-Markov drift std (deg/h)");
   opt("--gm-tau-s", r.gm_tau_s, "noise model: Gauss-Markov correlation time (s)");
-  opt("--rrw-dph-sqrt-h", r.rrw_dph_sqrt_h, "noise model: rate random walk (deg/h/sqrt(h))");
+  // The name of simulate-imu, the noise files and allan's fit; --rrw-dph-sqrt-h was solve's first.
+  cmd->add_option(f("--rrw-dph-per-sqrt-h", "rrw_dph_per_sqrt_h") + ",--rrw-dph-sqrt-h", r.rrw_dph_per_sqrt_h,
+                  "noise model: rate random walk (deg/h/sqrt(h))");
   opt("--vrw-m-s-sqrt-h", s.vrw_m_s_sqrt_h, "strapdown noise model: velocity random walk (m/s/sqrt(h))");
   opt("--gyro-bias-sigma-dph", s.gyro_bias_sigma_dph,
       "strapdown: 1 sigma per axis of the constant gyro bias (deg/h), added to the stated sigma");

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Optional, Sequence, Union
 
@@ -244,7 +245,8 @@ def solve(t_s: ArrayLike, rate_rad_s: ArrayLike, position: Optional[ArrayLike] =
           latitude_deg: Optional[float] = None, height_m: float = 0.0, schedule: Optional[str] = None,
           triads: Optional[Sequence[str]] = None, table_mount: Optional[str] = None, carousel: bool = False,
           fit_drift: bool = False, fit_g_sensitivity: bool = False, detect_disturbance: bool = True,
-          window_s: float = 10.0, threshold_sigma: float = 5.0, exclude_disturbed: bool = False) -> dict:
+          window_s: float = 10.0, threshold_sigma: float = 5.0, exclude_disturbed: bool = False,
+          rrw_dph_per_sqrt_h: float = 0.0, rrw_dph_sqrt_h: Optional[float] = None) -> dict:
     """Azimuth (deg, arcsec) with its 1 sigma from a single-axis gyro record given as arrays.
 
     ``t_s``: mid-interval sample times (s), strictly increasing; ``rate_rad_s``: gyro output
@@ -252,10 +254,14 @@ def solve(t_s: ArrayLike, rate_rad_s: ArrayLike, position: Optional[ArrayLike] =
     ``table_angle_deg`` per sample (indexing table / ``carousel=True``). The site, schedule and
     [gyro.noise] come from ``scenario`` (as ``meridian solve --scenario``) or from ``latitude_deg``
     plus ``schedule`` ("four-position", "two-position", "eight-position") or ``triads``.
+    ``rrw_dph_per_sqrt_h``: a rate random walk noise model (deg/h/sqrt(h), as :func:`allan` fits
+    it; ``meridian solve --rrw-dph-per-sqrt-h``) instead of a scenario's [gyro.noise];
+    ``rrw_dph_sqrt_h`` is its earlier, deprecated name.
     """
     q = _request(scenario, latitude_deg, height_m, schedule=schedule, triads=triads, carousel=carousel,
                  fit_drift=fit_drift, fit_g_sensitivity=fit_g_sensitivity, detect_disturbance=detect_disturbance,
                  window_s=window_s, threshold_sigma=threshold_sigma, exclude_disturbed=exclude_disturbed)
+    _rate_random_walk(q, rrw_dph_per_sqrt_h, rrw_dph_sqrt_h)
     if table_mount is not None:
         q.settings.table_mount = table_mount
     return _meridian._solve_single_axis_arrays(_f64(t_s), _f64(rate_rad_s), None if position is None else _f64(position),
@@ -366,13 +372,15 @@ def solve_file(path: Union[str, os.PathLike], *, scenario: Optional[ScenarioLike
                carousel: bool = False, axes: str = "RFU", fit_drift: bool = False, fit_g_sensitivity: bool = False,
                compensate_tilt_rate: bool = False, vrw_m_s_sqrt_h: float = 0.0, gyro_bias_sigma_dph: float = 0.0,
                accel_bias_sigma_ug: float = 0.0, detect_disturbance: bool = True, window_s: float = 10.0,
-               threshold_sigma: float = 5.0, exclude_disturbed: bool = False, max_gap_factor: float = 1.5) -> dict:
+               threshold_sigma: float = 5.0, exclude_disturbed: bool = False, max_gap_factor: float = 1.5,
+               rrw_dph_per_sqrt_h: float = 0.0, rrw_dph_sqrt_h: Optional[float] = None) -> dict:
     """Azimuth from a recorded log file (CSV or whitespace; docs/solve.md "Log formats"), streamed
     by the library's reader with every check of ``meridian solve`` (errors name file and line).
 
     Defaults follow the CLI: time column ``time_s`` or ``t_s`` if present, gyro column
     ``rate_rad_s`` (single-axis) or ``dtheta_{x,y,z}_rad`` / ``dv_{x,y,z}_m_s`` (strapdown), units
-    from the column-name suffix unless ``gyro_unit`` / ``accel_unit`` are given."""
+    from the column-name suffix unless ``gyro_unit`` / ``accel_unit`` are given;
+    ``rrw_dph_per_sqrt_h`` (``rrw_dph_sqrt_h`` deprecated) as for :func:`solve`."""
     q = _request(scenario, latitude_deg, height_m, schedule=schedule, triads=triads, carousel=carousel,
                  fit_drift=fit_drift, fit_g_sensitivity=fit_g_sensitivity, compensate_tilt_rate=compensate_tilt_rate,
                  detect_disturbance=detect_disturbance, window_s=window_s, threshold_sigma=threshold_sigma,
@@ -400,6 +408,7 @@ def solve_file(path: Union[str, os.PathLike], *, scenario: Optional[ScenarioLike
     if max_gap_factor != 1.5:
         st.max_gap_factor = float(max_gap_factor)
     _strapdown_settings(q, axes, 0.0, vrw_m_s_sqrt_h, gyro_bias_sigma_dph, accel_bias_sigma_ug)
+    _rate_random_walk(q, rrw_dph_per_sqrt_h, rrw_dph_sqrt_h)
     return _meridian._solve_request(q)
 
 
@@ -420,6 +429,19 @@ def _request(scenario: Optional[ScenarioLike], latitude_deg: Optional[float], he
     for name, value in fields.items():
         setattr(q, name, value)
     return q
+
+
+def _rate_random_walk(q: Any, rrw_dph_per_sqrt_h: float, rrw_dph_sqrt_h: Optional[float]) -> None:
+    """The request's rate random walk (deg/h/sqrt(h)), left unset at 0 so that a scenario's
+    [gyro.noise] applies; ``rrw_dph_sqrt_h``, the keyword's earlier name, still works and warns."""
+    if rrw_dph_sqrt_h is not None:
+        warnings.warn("the keyword rrw_dph_sqrt_h is now rrw_dph_per_sqrt_h", DeprecationWarning, stacklevel=3)
+        if rrw_dph_per_sqrt_h != 0:
+            raise TypeError("give rrw_dph_per_sqrt_h or its earlier name rrw_dph_sqrt_h, not both")
+        rrw_dph_per_sqrt_h = rrw_dph_sqrt_h
+    if rrw_dph_per_sqrt_h != 0:
+        q.rrw_dph_per_sqrt_h = float(rrw_dph_per_sqrt_h)
+        q.gyro_noise_source = "arguments"
 
 
 def _strapdown_settings(q: Any, axes: str, arw_dpsh: float, vrw_m_s_sqrt_h: float, gyro_bias_sigma_dph: float,

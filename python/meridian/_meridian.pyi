@@ -125,7 +125,8 @@ class SolveRequest:
     arw_dpsh: float
     gm_sigma_dph: float
     gm_tau_s: float
-    rrw_dph_sqrt_h: float
+    rrw_dph_per_sqrt_h: float
+    rrw_dph_sqrt_h: float  # deprecated: rrw_dph_per_sqrt_h
     gyro_noise_source: str
     def __init__(self) -> None: ...
 def _solve_request(request: SolveRequest) -> dict[str, Any]: ...

@@ -23,6 +23,13 @@ namespace meridian::python {
 namespace {
 
 namespace u = units;
+
+// A DeprecationWarning for an attribute that was renamed (an error, should warnings be errors).
+void warn_renamed(const char* old_name, const char* new_name) {
+  const std::string text = fmt::format("SolveRequest.{} is now {}", old_name, new_name);
+  if (PyErr_WarnEx(PyExc_DeprecationWarning, text.c_str(), 1) != 0) throw py::error_already_set();
+}
+
 constexpr double kArcsec = units::arcsec;
 
 py::dict solution_dict(const AzimuthSolution& s) {
@@ -229,7 +236,19 @@ void bind_solve(py::module_& m) {
       .def_readwrite("arw_dpsh", &SolveRequest::arw_dpsh)
       .def_readwrite("gm_sigma_dph", &SolveRequest::gm_sigma_dph)
       .def_readwrite("gm_tau_s", &SolveRequest::gm_tau_s)
-      .def_readwrite("rrw_dph_sqrt_h", &SolveRequest::rrw_dph_sqrt_h)
+      .def_readwrite("rrw_dph_per_sqrt_h", &SolveRequest::rrw_dph_per_sqrt_h)
+      // The earlier name, forwarding to rrw_dph_per_sqrt_h (the name of the noise files, allan's fit
+      // and simulate_imu), so that scripts written for it keep working.
+      .def_property(
+          "rrw_dph_sqrt_h",
+          [](const SolveRequest& q) {
+            warn_renamed("rrw_dph_sqrt_h", "rrw_dph_per_sqrt_h");
+            return q.rrw_dph_per_sqrt_h;
+          },
+          [](SolveRequest& q, double v) {
+            warn_renamed("rrw_dph_sqrt_h", "rrw_dph_per_sqrt_h");
+            q.rrw_dph_per_sqrt_h = v;
+          })
       .def_readwrite("gyro_noise_source", &SolveRequest::gyro_noise_source);
   m.def(
       "_solve_request", [](const SolveRequest& q) { return outcome_dict(solve_released(q)); }, py::arg("request"));

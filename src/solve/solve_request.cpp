@@ -145,12 +145,12 @@ void resolve_noise(Resolved& r) {
     const std::pair<const char*, double> figures[] = {{"arw_dpsh", q.arw_dpsh},
                                                       {"gm_sigma_dph", q.gm_sigma_dph},
                                                       {"gm_tau_s", q.gm_tau_s},
-                                                      {"rrw_dph_sqrt_h", q.rrw_dph_sqrt_h}};
+                                                      {"rrw_dph_per_sqrt_h", q.rrw_dph_per_sqrt_h}};
     for (const auto& [key, v] : figures)
       if (!(v >= 0.0) || !std::isfinite(v))
         throw Error::about(key, fmt::format("{} {:g}: expected a finite value >= 0", key, v));
     gyro_noise = white_gauss_markov_rrw_model(q.arw_dpsh * u::deg_per_sqrt_h, q.gm_sigma_dph * u::deg_per_h, q.gm_tau_s,
-                                              q.rrw_dph_sqrt_h * u::deg_per_h_sqrt_h);
+                                              q.rrw_dph_per_sqrt_h * u::deg_per_h_sqrt_h);
   }
   const bool given = gyro_noise && !gyro_noise->empty();
   if (r.noise && given)

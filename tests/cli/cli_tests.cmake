@@ -349,3 +349,6 @@ meridian_cli_test(solve_live_flags_need_follow --exit 2 --stderr "--every-s requ
 # A file that is not a calibration: the error names the file and the missing table, no flag of the CLI.
 meridian_cli_test(reduce_not_a_calibration --exit 1 --stderr "imu_log.toml: key 'calibration': missing table \\[calibration\\]: not a calibration file"
   -- reduce --azimuth-deg 10 --latitude-deg 45 --longitude-deg 0 --xp-arcsec 0 --yp-arcsec 0 --calibration ${CLI_DATA}/imu_log.toml)
+# solve's --rrw-dph-per-sqrt-h and its earlier name --rrw-dph-sqrt-h: the same option, the same JSON.
+add_test(NAME cli.solve_rrw_names COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_rrw_names.sh ${CLI_DATA})
+set_tests_properties(cli.solve_rrw_names PROPERTIES ENVIRONMENT "MERIDIAN=${MERIDIAN_CLI}" TIMEOUT 120)

@@ -228,6 +228,38 @@ def test_solve_arrays_and_file_match_cli(cli, tmp_path):
     assert abs(b["azimuth_arcsec"] - a["azimuth_arcsec"]) < 3 * a["sigma_arcsec"]
 
 
+def test_rate_random_walk_keyword_and_its_earlier_name(cli, tmp_path):
+    # rrw_dph_per_sqrt_h, the name allan's fit and simulate_imu use, is solve's keyword too; the
+    # earlier rrw_dph_sqrt_h gives the same solve (and warns), as an attribute of the request too.
+    scen = EXAMPLES / "rhoades-production-45.toml"
+    s = meridian.simulate(scen, seed=3)["samples"]
+    site = dict(latitude_deg=45.0, schedule="four-position")
+    ls = meridian.solve(s["t_s"], s["rate_rad_s"], s["position"], **site)
+    new = meridian.solve(s["t_s"], s["rate_rad_s"], s["position"], rrw_dph_per_sqrt_h=0.01, **site)
+    with pytest.warns(DeprecationWarning, match="rrw_dph_per_sqrt_h"):
+        old = meridian.solve(s["t_s"], s["rate_rad_s"], s["position"], rrw_dph_sqrt_h=0.01, **site)
+    assert ls["method"] == "least-squares"  # without a noise model
+    assert new["method"] == "generalised-least-squares"  # the keyword reached the request
+    assert old["azimuth_arcsec"] == new["azimuth_arcsec"]
+    assert old["sigma_arcsec"] == new["sigma_arcsec"]
+    with pytest.raises(TypeError), pytest.warns(DeprecationWarning):
+        meridian.solve(s["t_s"], s["rate_rad_s"], s["position"], rrw_dph_per_sqrt_h=0.01, rrw_dph_sqrt_h=0.01, **site)
+    q = meridian._meridian.SolveRequest()
+    with pytest.warns(DeprecationWarning):
+        q.rrw_dph_sqrt_h = 0.25
+    assert q.rrw_dph_per_sqrt_h == 0.25
+    # a log file: the keyword is the CLI's --rrw-dph-per-sqrt-h (the same request, the same numbers)
+    log = tmp_path / "run.csv"
+    subprocess.run([cli, "simulate", str(scen), "--seed", "3", "--log", str(log)], check=True, capture_output=True)
+    j = run_json(cli, "solve", log, "--latitude-deg", 45, "--schedule", "four-position", "--rrw-dph-per-sqrt-h", 0.01)
+    f = meridian.solve_file(log, rrw_dph_per_sqrt_h=0.01, **site)
+    with pytest.warns(DeprecationWarning):
+        g = meridian.solve_file(log, rrw_dph_sqrt_h=0.01, **site)
+    assert f["azimuth_arcsec"] == pytest.approx(j["azimuth_arcsec"], rel=1e-12, abs=1e-9)
+    assert f["sigma_arcsec"] == pytest.approx(j["sigma_arcsec"], rel=1e-12)
+    assert (g["azimuth_arcsec"], g["sigma_arcsec"]) == (f["azimuth_arcsec"], f["sigma_arcsec"])
+
+
 def test_solve_strapdown_matches_cli(cli, tmp_path):
     log = tmp_path / "imu.csv"
     meridian._meridian._simulate_imu_log(str(log), 45.0, 30.0, 1.0, -2.0, 600.0, 50.0, 0.01, "RFU", 7)

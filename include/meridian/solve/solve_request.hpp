@@ -54,10 +54,10 @@ struct SolveRequest {
   std::string gyro_noise_source = "request";  ///< where gyro_noise came from, for reports
   /// The gyro noise in the units people write, e.g. a front end's options: when gyro_noise is not
   /// given, the non-zero ones are its model (noise_model.hpp white_gauss_markov_rrw_model).
-  double arw_dpsh = 0.0;        ///< angle random walk (deg/sqrt(h))
-  double gm_sigma_dph = 0.0;    ///< Gauss-Markov drift std (deg/h)
-  double gm_tau_s = 0.0;        ///< Gauss-Markov correlation time (s)
-  double rrw_dph_sqrt_h = 0.0;  ///< rate random walk (deg/h/sqrt(h))
+  double arw_dpsh = 0.0;            ///< angle random walk (deg/sqrt(h))
+  double gm_sigma_dph = 0.0;        ///< Gauss-Markov drift std (deg/h)
+  double gm_tau_s = 0.0;            ///< Gauss-Markov correlation time (s)
+  double rrw_dph_per_sqrt_h = 0.0;  ///< rate random walk (deg/h/sqrt(h))
   bool detect_disturbance = true;
   double window_s = 10.0;        ///< disturbance-detection window (s)
   double threshold_sigma = 5.0;  ///< disturbance threshold (sigma of a window mean)
