@@ -42,7 +42,8 @@ void remove_temporaries_and_reraise(int sig) {
   std::raise(sig);  // blocked while in this handler: delivered, with the default action, on return
 }
 
-extern "C" void on_signal(int sig) {
+// Not extern "C": a name of C linkage is global, and the tests define an on_signal of their own.
+void on_signal(int sig) {
   if ((sig == SIGINT || sig == SIGTERM) && g_stoppers.load() > 0) {
     int none = 0;
     if (g_stop_signal.compare_exchange_strong(none, sig)) return;  // the first: a request to stop
