@@ -1,25 +1,17 @@
 // meridian simulate-imu: flags -> SimulateImuRequest -> simulate_imu (sim/imu_request.hpp): a
 // strapdown IMU record (increments per sample) for testing solve, static or on a base that moves.
 #include "commands.hpp"
-#include "meridian/core/error.hpp"
 #include "meridian/sim/imu_request.hpp"
 
 namespace meridian::cli {
-
-namespace {
-struct Opts {
-  SimulateImuRequest req;
-  std::vector<std::string> accel_bias_ug;  // V, X,Y,Z or X Y Z
-};
-}  // namespace
 
 Runner register_simulate_imu(CLI::App& app, FieldFlags& flags) {
   auto* cmd = app.add_subcommand(
       "simulate-imu",
       "Write a strapdown IMU log (time_s, dtheta_[xyz]_rad, dv_[xyz]_m_s) for solve --strapdown: a static base, or "
       "with sway, vibration, bumps, lever arm, seismic motion and a truth file (docs/alignment.md)");
-  auto o = std::make_shared<Opts>();
-  SimulateImuRequest& r = o->req;
+  auto o = std::make_shared<SimulateImuRequest>();
+  SimulateImuRequest& r = *o;
   cmd->add_option("output", r.output, "CSV file to write (atomically)")->required();
   cmd->add_option("--latitude-deg", r.latitude_deg, "latitude (deg)");
   cmd->add_option("--longitude-deg", r.longitude_deg, "east longitude (deg)");
@@ -78,9 +70,15 @@ Runner register_simulate_imu(CLI::App& app, FieldFlags& flags) {
   per_axis("--accel-random-walk-ug-per-sqrt-h", r.accel_random_walk_ug_per_sqrt_h,
            "accelerometer acceleration random walk (micro-g/sqrt(h))", 0, 1e7);
   per_axis("--velocity-quantum-m-s", r.velocity_quantum_m_s, "accelerometer velocity quantisation (m/s)", 0, 1e3);
-  cmd->add_option("--accel-bias-ug", o->accel_bias_ug,
-                  "constant accelerometer bias on the written axes (micro-g): V, X,Y,Z or X Y Z")
+  // V, X,Y,Z or X Y Z (words joined); the request's check counts the values (one or three).
+  const auto read_words = [&r](const std::vector<std::string>& w) {
+    r.accel_bias_ug = parse_number_list(joined(w, ","));
+  };
+  cmd->add_option_function<std::vector<std::string>>("--accel-bias-ug", read_words,
+                                                     "constant accelerometer bias on the written axes (micro-g): V, "
+                                                     "X,Y,Z or X Y Z")
       ->expected(1, 3)
+      ->check(number_list(-1e7, 1e7, {1, 3}, "V or X,Y,Z"))
       ->type_name("V|X,Y,Z");
   per_axis("--accel-scale-factor-error-ppm", r.accel_scale_factor_error_ppm, "accelerometer scale-factor error (ppm)",
            -1e5, 1e5);
@@ -111,13 +109,7 @@ Runner register_simulate_imu(CLI::App& app, FieldFlags& flags) {
   flags.register_options(*cmd);
   flags("--noise", "noise_file");
   return [o]() {
-    SimulateImuRequest q = o->req;
-    if (!o->accel_bias_ug.empty()) {
-      const std::string text = joined(o->accel_bias_ug, ",");  // "X Y Z" as "X,Y,Z"
-      q.accel_bias_ug = parse_number_list(text);
-      if (q.accel_bias_ug.empty())
-        throw Error("simulate-imu: --accel-bias-ug takes one value (all axes) or three (x, y, z), got '" + text + "'");
-    }
+    SimulateImuRequest q = *o;
     ProgressLine progress = ProgressLine::on_terminal("simulate-imu");
     q.progress = progress.callback();
     simulate_imu(q);
