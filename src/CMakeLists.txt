@@ -35,7 +35,7 @@ target_link_libraries(meridian_core PRIVATE fmt::fmt)
 # io: atomic files, log formats (text, gzip, npy, binary), the bulk column loader, the log reader,
 # the IMU record, the strict TOML reader (include/meridian/io/detail/, lent to the modules above).
 meridian_module(io DEPENDS core
-  SOURCES io/atomic_file.cpp io/stop_signals.cpp io/input_file.cpp io/input_stream.cpp io/text_table.cpp io/binary_table.cpp io/column_load.cpp io/log_settings.cpp io/log.cpp
+  SOURCES io/atomic_file.cpp io/stop_signals.cpp io/read_ahead.cpp io/input_file.cpp io/input_stream.cpp io/text_table.cpp io/binary_table.cpp io/column_load.cpp io/log_settings.cpp io/log.cpp
           io/text_list.cpp io/toml_reader.cpp io/text_width.cpp io/number_text.cpp io/array_source.cpp)
 target_link_libraries(meridian_io PRIVATE fmt::fmt tomlplusplus::tomlplusplus ZLIB::ZLIB Threads::Threads
                                           $<BUILD_INTERFACE:FastFloat::fast_float>)

@@ -31,6 +31,8 @@
 #include "meridian/io/column_source.hpp"
 #include "meridian/io/input_file.hpp"
 #include "meridian/io/input_stream.hpp"
+#include "meridian/io/log.hpp"
+#include "meridian/io/read_ahead.hpp"
 #include "meridian/io/text_table.hpp"
 
 using namespace meridian;
@@ -934,4 +936,147 @@ TEST(TextTable, RowsThatAreNotPlainAreReadOrRefusedAsBefore) {
   ASSERT_TRUE(wr.next(all, w));
   EXPECT_EQ(w, (std::vector<double>{4, 5, 6}));
   EXPECT_NE(error_of([&] { wr.next(all, w); }).find(":3: column '1'"), std::string::npos);
+}
+
+namespace {
+LogColumns rate_columns() {
+  LogColumns c;
+  c.time = "time_s";
+  c.gyro = {"rate_rad_s"};
+  return c;
+}
+bool same_sample(const LogSample& a, const LogSample& b) {
+  return a.t_s == b.t_s && a.t_mid_s == b.t_mid_s && a.dt_s == b.dt_s && a.gyro_rad_s == b.gyro_rad_s &&
+         a.line == b.line;
+}
+}  // namespace
+
+TEST(ReadAhead, GivesTheReadersSamplesAndItsErrorInPlace) {
+  // 5000 rows (far more than a block), a comment among them, then a row that steps back in time:
+  // the log reader reading ahead gives every sample the plain one gives, with the same rows_read()
+  // and line() after each, and then the same error, once, at the same place.
+  std::string text = rates(5000);
+  text.insert(text.find("100.0,"), "# a comment\n");
+  text += "1.0,0\n2.0,0\n";
+  const std::string path = write("ahead.csv", text);
+  LogReader direct(path, LogFormat{}, rate_columns());
+  LogReader ahead(path, LogFormat{}, rate_columns());
+  ahead.read_ahead(std::make_shared<std::atomic<bool>>(false));
+  LogSample a, b;
+  long n = 0;
+  std::string error;
+  for (;; ++n) {
+    bool more1 = false, more2 = false;
+    error = error_of([&] { more1 = direct.next(a); });
+    ASSERT_EQ(error_of([&] { more2 = ahead.next(b); }), error) << "sample " << n;
+    if (error != "(no error)") break;
+    ASSERT_TRUE(more1 && more2);
+    ASSERT_TRUE(same_sample(a, b)) << "sample " << n;
+    ASSERT_EQ(direct.rows_read(), ahead.rows_read());
+    ASSERT_EQ(direct.line(), ahead.line());
+  }
+  EXPECT_EQ(n, 5000);
+  EXPECT_NE(error.find(":5003: time 1 s steps back"), std::string::npos) << error;
+  EXPECT_EQ(ahead.line(), direct.line());
+  EXPECT_EQ(ahead.rows_read(), direct.rows_read());
+}
+
+TEST(ReadAhead, ASourcesErrorComesAfterItsRows) {
+  // A text field in row 3001: the rows before it, then the source's own error naming the line and
+  // column, and the line() at the error, as read directly.
+  std::string text = rates(3000) + "300.0,oops\n";
+  const std::string path = write("ahead_bad.csv", text);
+  auto direct = open_log(path, LogFormat{});
+  auto ahead = read_ahead(open_log(path, LogFormat{}), std::make_shared<std::atomic<bool>>(false));
+  const std::vector<std::size_t> cols{0, 1};
+  std::vector<double> v1(2), v2(2);
+  long n = 0;
+  for (;; ++n) {
+    bool more1 = false, more2 = false;
+    const std::string e1 = error_of([&] { more1 = direct->next(cols, v1); });
+    const std::string e2 = error_of([&] { more2 = ahead->next(cols, v2); });
+    ASSERT_EQ(e1, e2) << "row " << n;
+    ASSERT_EQ(direct->line(), ahead->line()) << "row " << n;
+    if (e1 != "(no error)") {
+      EXPECT_NE(e1.find(":3002: column 'rate_rad_s'"), std::string::npos) << e1;
+      break;
+    }
+    ASSERT_TRUE(more1 && more2);
+    ASSERT_EQ(v1, v2);
+  }
+  EXPECT_EQ(n, 3000);
+  EXPECT_EQ(ahead->columns(), direct->columns());
+  EXPECT_EQ(ahead->kind(), direct->kind());
+}
+
+TEST(ReadAhead, EachSampleIsHandedOverWhenItArrives) {
+  // The writer sends the next row only once the caller has the previous one, with a comment line
+  // between: a read-ahead that held rows until its block filled (or until a batch of blocks woke
+  // the reader) would stall until the writer gave up.
+  int fd[2];
+  ASSERT_EQ(::pipe(fd), 0);
+  std::atomic<int> seen{0};
+  std::atomic<bool> gave_up{false};
+  std::thread writer([&] {
+    auto send = [&](const std::string& s) {
+      ASSERT_EQ(::write(fd[1], s.data(), s.size()), static_cast<ssize_t>(s.size()));
+    };
+    send("time_s,rate_rad_s\n");
+    for (int k = 0; k < 6; ++k) {
+      send(fmt::format("{}.0,{}e-5\n", k, k + 1));
+      if (k == 2) send("# between rows\n");
+      const double t0 = now_s();
+      while (seen.load() < k && !gave_up) {  // the first sample needs two rows (the interval)
+        if (now_s() - t0 > 5) gave_up = true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
+    ::close(fd[1]);
+  });
+  LogFormat f;
+  f.follow.enabled = true;
+  auto cancel = std::make_shared<std::atomic<bool>>(false);
+  f.follow.stop = [cancel] { return cancel->load(); };
+  {
+    LogReader reader(fmt::format("/dev/fd/{}", fd[0]), f, rate_columns());
+    reader.read_ahead(cancel);
+    LogSample s;
+    while (reader.next(s)) {
+      EXPECT_DOUBLE_EQ(s.gyro_rad_s[0], (seen.load() + 1) * 1e-5);
+      ++seen;
+    }
+  }
+  writer.join();
+  ::close(fd[0]);
+  EXPECT_EQ(seen.load(), 6);
+  EXPECT_FALSE(gave_up) << "a sample was held back until more input came";
+}
+
+TEST(ReadAhead, EndingEarlyEndsTheReadersWait) {
+  // A pipe whose writer stays silent: the reading thread waits for input; destroying the reader
+  // sets the cancel flag of its stop predicate, and the wait ends at its next step, in follow
+  // mode and without it (standard input read as it is written).
+  for (const bool follow : {true, false}) {
+    SCOPED_TRACE(follow ? "follow" : "batch");
+    int fd[2];
+    ASSERT_EQ(::pipe(fd), 0);
+    const std::string head = "time_s,rate_rad_s\n0.0,1\n0.1,2\n0.2,3\n";
+    ASSERT_EQ(::write(fd[1], head.data(), head.size()), static_cast<ssize_t>(head.size()));
+    LogFormat f;
+    f.follow.enabled = follow;
+    auto cancel = std::make_shared<std::atomic<bool>>(false);
+    f.follow.stop = [cancel] { return cancel->load(); };
+    auto reader = std::make_unique<LogReader>(fmt::format("/dev/fd/{}", fd[0]), f, rate_columns());
+    reader->read_ahead(cancel);
+    LogSample s;
+    ASSERT_TRUE(reader->next(s));
+    ASSERT_TRUE(reader->next(s));
+    EXPECT_EQ(s.gyro_rad_s[0], 2.0);
+    const double t0 = now_s();
+    reader.reset();
+    EXPECT_LT(now_s() - t0, 2.0) << "the thread was not joined promptly";
+    EXPECT_TRUE(cancel->load());
+    ::close(fd[1]);
+    ::close(fd[0]);
+  }
 }

@@ -36,6 +36,7 @@ class ArraySource final : public ColumnSource {
     return true;
   }
   long line() const override { return static_cast<long>(row_); }
+  bool row_buffered() const override { return true; }
   std::string where(long line) const override { return fmt::format("{}: row {}", name_, line); }
 
  private:

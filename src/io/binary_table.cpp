@@ -192,6 +192,7 @@ class RecordReader final : public ColumnSource {
   std::string kind() const override { return kind_; }
   long line() const override { return static_cast<long>(row_); }
   std::string where(long line) const override { return fmt::format("{}: record {}", path_, line); }
+  bool row_buffered() const override { return true; }  // mapped: nothing to wait for
 
   bool next(std::span<const std::size_t> cols, std::span<double> values) override {
     if (row_ >= rows_) return false;
@@ -542,6 +543,7 @@ class StreamRecordReader final : public ColumnSource {
   long line() const override { return static_cast<long>(row_); }
   std::string where(long line) const override { return fmt::format("{}: record {}", path_, line); }
   bool ended_by_wait() const override { return in_->ended_by_wait(); }
+  bool row_buffered() const override { return end_ - begin_ >= record_; }
 
   bool next(std::span<const std::size_t> cols, std::span<double> values) override {
     if (end_ - begin_ < record_ && !refill()) return false;
@@ -671,6 +673,7 @@ class SharedSource final : public ColumnSource {
   long line() const override { return s_->line(); }
   std::string where(long line) const override { return s_->where(line); }
   bool ended_by_wait() const override { return s_->ended_by_wait(); }
+  bool row_buffered() const override { return s_->row_buffered(); }
 
  private:
   std::shared_ptr<ColumnSource> s_;

@@ -110,18 +110,22 @@ void InputStream::set_follow(FollowOptions follow) {
 // Follow mode: true while the wait goes on (no stop, and the idle timeout not reached).
 bool InputStream::wait_for_data() {
   if (follow_.stop && follow_.stop()) return false;
-  return !(follow_.idle_timeout_s > 0 && steady_s() - last_data_s_ >= follow_.idle_timeout_s);
+  return !(follow_.enabled && follow_.idle_timeout_s > 0 && steady_s() - last_data_s_ >= follow_.idle_timeout_s);
 }
 
 std::size_t InputStream::read_fd(char* to, std::size_t n) {
   // The next step of a wait: kFollowStepS, or less when the idle timeout comes sooner.
   auto step_ms = [&] {
     double s = kFollowStepS;
-    if (follow_.idle_timeout_s > 0) s = std::min(s, follow_.idle_timeout_s - (steady_s() - last_data_s_));
+    if (follow_.enabled && follow_.idle_timeout_s > 0)
+      s = std::min(s, follow_.idle_timeout_s - (steady_s() - last_data_s_));
     return std::max(1, static_cast<int>(s * 1e3 + 0.5));
   };
+  // A stop predicate is asked while a pipe is waited on also when not following: a reader on a
+  // thread of its own (io/read_ahead.hpp) is ended through it.
+  const bool waits = follow_.enabled || follow_.stop;
   for (;;) {
-    if (follow_.enabled && !regular_) {
+    if (waits && !regular_) {
       // A pipe, FIFO or terminal: a blocked read(2) would neither time out nor see stop() (a
       // handler installed without SA_RESTART interrupts poll with EINTR, and then stop() is asked).
       pollfd p{fd_, POLLIN, 0};
@@ -139,7 +143,7 @@ std::size_t InputStream::read_fd(char* to, std::size_t n) {
     }
     const ssize_t got = ::read(fd_, to, n);
     if (got < 0 && errno == EINTR) {
-      if (follow_.enabled && !wait_for_data()) {
+      if (waits && !wait_for_data()) {
         waited_out_ = true;
         return 0;
       }

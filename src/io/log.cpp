@@ -7,6 +7,7 @@
 #include "meridian/core/error.hpp"
 #include "meridian/core/units.hpp"
 #include "meridian/io/input_file.hpp"
+#include "meridian/io/read_ahead.hpp"
 
 namespace meridian::inline io {
 
@@ -179,6 +180,10 @@ void LogReader::fail(long line, const std::string& message) const {
   throw Error(fmt::format("{}: {}", table_->where(line), message));
 }
 
+void LogReader::read_ahead(std::shared_ptr<std::atomic<bool>> cancel) {
+  table_ = io::read_ahead(std::move(table_), std::move(cancel));
+}
+
 bool LogReader::read_raw(LogSample& s) {
   if (!table_->next(idx_, vals_)) return false;
   s = LogSample{};
@@ -263,7 +268,7 @@ bool LogReader::next(LogSample& s) {
         if (!col_.gyro_unit.increment) dt = nominal_dt_;  // a rate sample's interval is not the slew
       }
     }
-    prev_ = s;
+    prev_ = {s.t_s, s.position, s.table_angle_rad, s.line};
     have_prev_ = true;
     s.dt_s = dt;
     if (col_.gyro_unit.increment)

@@ -171,6 +171,8 @@ bool TextTableReader::read_line(std::string_view& out) {
       end_ = got;
       begin_ = 0;
       check_not_binary(std::string_view(buf_.get(), end_), path_, offset_);
+      const void* last = ::memrchr(buf_.get(), '\n', end_);
+      last_newline_ = last ? static_cast<std::size_t>(static_cast<const char*>(last) - buf_.get()) + 1 : 0;
       if (ended) eof_ = true;
       if (end_ == 0) continue;
     }
@@ -313,6 +315,23 @@ bool TextTableReader::scan_row(std::span<const std::size_t> cols, std::span<doub
   begin_ = static_cast<std::size_t>(p + 1 - buf_.get());
   ++line_no_;
   return true;
+}
+
+// A data line whole in the buffer: the lines from begin_ to the last newline, skipping comments
+// and blank lines (one look at the first character of each, usually only of the first).
+bool TextTableReader::row_buffered() const {
+  if (has_pending_) return true;
+  std::size_t pos = begin_;
+  while (pos < last_newline_) {
+    const char* start = buf_.get() + pos;
+    const char* p = start;
+    while (detail::blank(*p)) ++p;  // a '\n' comes before last_newline_
+    if (*p != '\n' && comment_first_.find(*p) == std::string::npos) return true;
+    const auto* nl = static_cast<const char*>(std::memchr(start, '\n', last_newline_ - pos));
+    if (!is_comment(std::string_view(start, static_cast<std::size_t>(nl - start)))) return true;
+    pos = static_cast<std::size_t>(nl + 1 - buf_.get());
+  }
+  return false;
 }
 
 bool TextTableReader::next(std::span<const std::size_t> cols, std::span<double> values) {

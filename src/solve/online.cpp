@@ -3,8 +3,11 @@
 // prepared request: solve/detail/request_detail.hpp) with an update every every_s of log time.
 #include "meridian/solve/online.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <fmt/format.h>
+#include <functional>
+#include <thread>
 
 #include "meridian/core/enum_names.hpp"
 #include "meridian/core/error.hpp"
@@ -216,9 +219,17 @@ LiveOutcome solve_log_live(const SolveRequest& request, const LiveOptions& live)
   if (live.max_duration_s && !(*live.max_duration_s > 0))
     throw Error::about("max_duration_s",
                        fmt::format("max_duration_s {}: expected a duration > 0 s", *live.max_duration_s));
+  // A text log, with two cores or more, is read and parsed on a thread of its own, ahead of the
+  // solver (io/read_ahead.hpp): reading text is most of a live solve's work. (A binary record's
+  // reading is cheap and the handing over costs more than it saves.) `cancel` ends the reader's
+  // waits for input when the solve ends first.
+  auto cancel = std::make_shared<std::atomic<bool>>(false);
+  std::function<bool()> stop = [cancel, user = live.stop] { return cancel->load() || (user && user()); };
   detail::PreparedSolve p =
-      detail::prepare_solve(request, FollowOptions{request.follow, request.idle_timeout_s, live.stop});
+      detail::prepare_solve(request, FollowOptions{request.follow, request.idle_timeout_s, std::move(stop)});
   LogReader& reader = *p.reader;
+  if (std::thread::hardware_concurrency() >= 2 && reader.format().find("text") != std::string::npos)
+    reader.read_ahead(cancel);
   OnlineSolver solver =
       p.strapdown ? OnlineSolver(p.strap, p.alignment, p.solver_source) : OnlineSolver(p.single_axis, p.solver_source);
   if (live.until_sigma_arcsec) solver.set_target_sigma(*live.until_sigma_arcsec * u::arcsec);
@@ -237,8 +248,8 @@ LiveOutcome solve_log_live(const SolveRequest& request, const LiveOptions& live)
         lo.end = LiveEnd::input_end;
         if (live.stop && live.stop())
           lo.end = LiveEnd::stopped;
-        else if (request.follow && reader.ended_by_wait())  // the wait ended it, and not by stop(): idle
-          lo.end = LiveEnd::idle_timeout;
+        else if (request.follow && reader.ended_by_wait())
+          lo.end = LiveEnd::idle_timeout;  // the wait ended it, and not by stop(): idle
         break;
       }
       if (first) {

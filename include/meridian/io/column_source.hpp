@@ -67,6 +67,10 @@ class ColumnSource {
   /// True when next() returned false because follow mode's wait ended the input (the idle timeout
   /// or the stop predicate: InputStream::ended_by_wait), not because the input ended.
   virtual bool ended_by_wait() const { return false; }
+  /// True when the next row is already in the reader's buffer, so next() will not wait for input
+  /// (a read-ahead hands over the rows it has before it waits: io/read_ahead.hpp). False, the
+  /// default, is always safe.
+  virtual bool row_buffered() const { return false; }
   /// "path:12" (text) or "path: record 12" (binary): where row `line` is, for messages.
   virtual std::string where(long line) const;
   /// Reads every remaining row of the requested columns at once, appending to out[i] (reserving

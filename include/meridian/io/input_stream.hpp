@@ -35,8 +35,10 @@ namespace meridian::inline io {
 /// timeout or the stop predicate.
 struct FollowOptions {
   bool enabled = false;
-  double idle_timeout_s = 0;   ///< > 0: end when no new byte came for this long (s)
-  std::function<bool()> stop;  ///< polled while waiting (at least every 100 ms): true = end now
+  double idle_timeout_s = 0;  ///< > 0: end when no new byte came for this long (s)
+  /// Polled while waiting (at least every 100 ms): true = end now. Also without follow mode, while
+  /// a pipe, FIFO or terminal is waited on.
+  std::function<bool()> stop;
 };
 
 class InputStream {

@@ -24,6 +24,7 @@
 /// text, gzip, npy, binary). Memory is constant.
 
 #include <array>
+#include <atomic>
 #include <limits>
 #include <memory>
 #include <string>
@@ -120,6 +121,9 @@ class LogReader {
   /// True when next() returned false because follow mode's idle timeout or stop predicate ended
   /// the input (ColumnSource::ended_by_wait).
   bool ended_by_wait() const { return table_->ended_by_wait(); }
+  /// From here on, the log's rows are read and parsed on a thread of their own
+  /// (io/read_ahead.hpp); `cancel` must be in the follow options' stop predicate.
+  void read_ahead(std::shared_ptr<std::atomic<bool>> cancel);
   /// The time unit in use (resolved at the first rows; see resolve_time_unit).
   const TimeUnit& time_unit() const { return time_unit_; }
   /// What the file was read as ("text", "gzip text", "npy", "binary").
@@ -143,7 +147,13 @@ class LogReader {
   long rows_ = 0;
   double nominal_dt_ = 0.0;
   bool have_prev_ = false;
-  LogSample prev_;
+  // What next() compares the next row with: the previous row's stamp, line, position index and
+  // table angle (four scalars, not the whole sample: a copy of the sample just written reads it
+  // back in 16-byte pieces that its 8-byte stores cannot forward, a stall on every row).
+  struct Previous {
+    double t_s = 0, position = 0, table_angle_rad = 0;
+    long line = 0;
+  } prev_;
   bool have_pending_ = false;
   LogSample pending_;
   bool done_ = false;

@@ -42,6 +42,7 @@ class TextTableReader final : public ColumnSource {
   bool next(std::span<const std::size_t> cols, std::span<double> values) override;
   long line() const override { return line_no_; }
   bool ended_by_wait() const override { return in_->ended_by_wait(); }
+  bool row_buffered() const override;
 
   /// The delimiter in use (',' or ' ' for any run of blanks), detected or given.
   char delimiter() const { return opt_.delimiter; }
@@ -74,6 +75,7 @@ class TextTableReader final : public ColumnSource {
   std::size_t data_offset_ = 0;
   long data_line_ = 0;
   bool eof_ = false;
+  std::size_t last_newline_ = 0;  // one past the buffer's last '\n' (0: none)
   std::string carry_;
   long line_no_ = 0;
   std::vector<std::string> columns_;

@@ -100,7 +100,9 @@ struct LiveOptions {
   std::optional<double> until_sigma_arcsec;              ///< finish when sigma <= this
   std::optional<double> max_duration_s;                  ///< finish at this much log time (from the first sample)
   std::function<void(const OnlineEstimate&)> on_update;  ///< called every every_s of log time
-  /// Polled between samples and while waiting for input: true = finish now (a signal).
+  /// Polled between samples and while waiting for input: true = finish now (a signal). A text log
+  /// is read on a thread of its own (io/read_ahead.hpp), which polls it too while it waits: it
+  /// must be safe to call from another thread (an atomic flag, as io/stop_signals.hpp gives).
   std::function<bool()> stop;
 };
 
