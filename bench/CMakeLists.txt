@@ -33,3 +33,11 @@ target_include_directories(bench_online PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # inertial, kalman): rows/s over the solve process's wall time, its CPU time (docs/live.md).
 add_executable(bench_pipe bench_pipe.cpp)
 target_link_libraries(bench_pipe PRIVATE meridian::meridian)
+
+# Not part of the default build (`./dev test` builds what the tests need; no test runs a benchmark):
+# `cmake --build --preset release --target benches` (or `./dev bench-build`) builds them all, and
+# CI builds them after the tests so that they keep compiling.
+set(meridian_benches bench_noise bench_allan allan_compare bench_solve bench_alignment calibrate_alignment_sigma
+    bench_writers make_text_log ingest_text bench_online bench_pipe)
+set_target_properties(${meridian_benches} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+add_custom_target(benches DEPENDS ${meridian_benches})

@@ -20,7 +20,9 @@ endfunction()
 
 meridian_gtest(test_core test_frames.cpp test_scenario.cpp test_four_position.cpp test_text_table.cpp test_log_formats.cpp test_sweep.cpp test_reproduction.cpp test_design.cpp)
 target_link_libraries(test_core PRIVATE ZLIB::ZLIB)  # test_log_formats writes gzip files
-meridian_gtest(test_input test_input.cpp)
+# With the front-end services of the library: stop signals (io/stop_signals.hpp) and the terminal
+# progress line (one test program less to build).
+meridian_gtest(test_input test_input.cpp test_stop_signals.cpp test_terminal_progress.cpp)
 target_link_libraries(test_input PRIVATE ZLIB::ZLIB)  # writes gzip members
 meridian_gtest(test_allan test_allan_nbs14.cpp test_allan_stats.cpp test_allan_gyro.cpp test_allan_total.cpp
   test_allan_streaming.cpp)
@@ -114,8 +116,6 @@ add_test(NAME architecture.no_outside_references
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_references.py ${PROJECT_SOURCE_DIR})
 # The live solver (solve/online.hpp): final == batch on random chunkings, solve_log_live == solve_log.
 meridian_gtest(test_online test_online.cpp)
-# The front-end services of the library: stop signals (io/stop_signals.hpp), the terminal progress line.
-meridian_gtest(test_signals test_stop_signals.cpp test_terminal_progress.cpp)
 
 # `ctest -j` starts the costliest tests first (COST; later runs order by the times measured in
 # Testing/Temporary/CTestCostData.txt). On a fresh tree the long tests, most of them defined late,

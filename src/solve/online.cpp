@@ -221,8 +221,8 @@ LiveOutcome solve_log_live(const SolveRequest& request, const LiveOptions& live)
                        fmt::format("max_duration_s {}: expected a duration > 0 s", *live.max_duration_s));
   // A text log, with two cores or more, is read and parsed on a thread of its own, ahead of the
   // solver (io/read_ahead.hpp): reading text is most of a live solve's work. (A binary record's
-  // reading is cheap and the handing over costs more than it saves.) `cancel` ends the reader's
-  // waits for input when the solve ends first.
+  // reading is cheap: a first version of the read-ahead made binary static slower, 16 to 9-10 M
+  // rows/s.) `cancel` ends the reader's waits for input when the solve ends first.
   auto cancel = std::make_shared<std::atomic<bool>>(false);
   std::function<bool()> stop = [cancel, user = live.stop] { return cancel->load() || (user && user()); };
   detail::PreparedSolve p =
