@@ -46,9 +46,9 @@ include(cli/cli_tests.cmake)
 add_test(NAME install.find_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer)
 set_tests_properties(install.find_package PROPERTIES TIMEOUT 300)
-meridian_gtest(test_solve test_solve.cpp)
-meridian_gtest(test_disturbance test_disturbance.cpp)
-meridian_gtest(test_imu_sim test_imu_sim.cpp)
+# The solvers, the disturbance detection, the IMU simulator and the live solver: one program
+# (GoogleTest, Eigen and the library's headers parsed once, not four times).
+meridian_gtest(test_solve test_solve.cpp test_disturbance.cpp test_imu_sim.cpp test_online.cpp)
 meridian_gtest(test_estimate test_estimator_consistency.cpp test_single_axis_model.cpp)
 meridian_gtest(test_noise noise/test_noise_covariance.cpp noise/test_noise_simulation.cpp noise/test_noise_config.cpp)
 meridian_gtest(test_geodesy test_eop.cpp test_reduction.cpp test_reduction_sigma.cpp test_errors.cpp)
@@ -115,7 +115,6 @@ set_tests_properties(architecture.format PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME architecture.no_outside_references
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_references.py ${PROJECT_SOURCE_DIR})
 # The live solver (solve/online.hpp): final == batch on random chunkings, solve_log_live == solve_log.
-meridian_gtest(test_online test_online.cpp)
 
 # `ctest -j` starts the costliest tests first (COST; later runs order by the times measured in
 # Testing/Temporary/CTestCostData.txt). On a fresh tree the long tests, most of them defined late,

@@ -19,6 +19,7 @@
 #include "meridian/sim/disturbance_motion.hpp"
 #include "meridian/sim/simulate.hpp"
 #include "meridian/solve/solve_request.hpp"
+#include "temp_dir.hpp"
 
 using namespace meridian;
 namespace u = meridian::units;
@@ -34,9 +35,7 @@ std::string base_toml(const std::string& disturbance, double rate_hz = 10, doubl
          "\nsample_rate_hz = " + std::to_string(rate_hz) + "\n";
 }
 
-std::string tmp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("meridian_test_disturbance_" + name)).string();
-}
+using meridian::test::tmp;
 
 }  // namespace
 

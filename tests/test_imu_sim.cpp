@@ -38,6 +38,7 @@
 #include "meridian/sim/simulate.hpp"
 #include "meridian/sim/stochastic_noise.hpp"
 #include "meridian/version.hpp"
+#include "temp_dir.hpp"
 
 using namespace meridian;
 namespace u = meridian::units;
@@ -45,9 +46,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string tmp(const std::string& name) {
-  return (fs::temp_directory_path() / ("meridian_test_imu_" + name)).string();
-}
+using meridian::test::tmp;
 
 bool leftovers(const std::string& path) {
   const fs::path p(path);

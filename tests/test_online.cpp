@@ -23,24 +23,14 @@
 #include "meridian/sim/stochastic_noise.hpp"
 #include "meridian/solve/online.hpp"
 #include "meridian/solve/solve_request.hpp"
+#include "temp_dir.hpp"
 
 using namespace meridian;
 namespace u = meridian::units;
 
 namespace {
 
-struct TempDir {
-  std::filesystem::path path = std::filesystem::temp_directory_path() / fmt::format("meridian_online.{}", ::getpid());
-  TempDir() { std::filesystem::create_directories(path); }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-};
-std::string tmp(const std::string& name) {
-  static TempDir dir;
-  return (dir.path / name).string();
-}
+using meridian::test::tmp;
 
 // White rate noise of density arw (rad/sqrt(s)): per-sample std arw / sqrt(dt).
 class WhiteNoise : public GyroNoise {

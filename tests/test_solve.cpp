@@ -24,6 +24,7 @@
 #include "meridian/core/statistics.hpp"
 #include "meridian/estimate/least_squares.hpp"
 #include "meridian/core/units.hpp"
+#include "temp_dir.hpp"
 
 using namespace meridian;
 namespace u = meridian::units;
@@ -31,18 +32,7 @@ namespace u = meridian::units;
 namespace {
 
 // Files in a directory of this process, removed when the tests end.
-struct TempDir {
-  std::filesystem::path path = std::filesystem::temp_directory_path() / fmt::format("meridian_solve.{}", ::getpid());
-  TempDir() { std::filesystem::create_directories(path); }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-};
-std::string tmp(const std::string& name) {
-  static TempDir dir;
-  return (dir.path / name).string();
-}
+using meridian::test::tmp;
 
 // The columns simulate_carousel_log writes.
 LogColumns carousel_columns() {
