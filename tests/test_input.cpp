@@ -34,6 +34,7 @@
 #include "meridian/io/log.hpp"
 #include "meridian/io/read_ahead.hpp"
 #include "meridian/io/text_table.hpp"
+#include "temp_dir.hpp"
 
 using namespace meridian;
 
@@ -41,16 +42,10 @@ namespace {
 
 using test::error_of;
 
-std::string temp(const std::string& name) {
-  static const auto dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("meridian_in." + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return (dir / name).string();
-}
+using test::tmp;
+
 std::string write(const std::string& name, const std::string& bytes) {
-  const std::string p = temp(name);
+  const std::string p = tmp(name);
   std::ofstream(p, std::ios::binary) << bytes;
   return p;
 }

@@ -18,22 +18,28 @@
 
 #include "meridian/io/atomic_file.hpp"
 #include "meridian/io/stop_signals.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using meridian::StopSignals;
 
 namespace {
 
-// A parent that ignores SIGINT or SIGTERM (a background job of some shells) makes StopSignals keep
-// ignoring it: nothing to observe then.
-bool ignored(int sig) {
-  struct sigaction old {};
-  ::sigaction(sig, nullptr, &old);
-  return old.sa_handler == SIG_IGN;
-}
+// A parent that ignores SIGINT or SIGTERM (a background job of a non-interactive shell) would make
+// the handler keep ignoring them, as it must for a program run under nohup, and leave nothing to
+// observe. This test program therefore starts with the default dispositions, restored at load time,
+// before any test can install the handler.
+const bool g_default_dispositions = [] {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    ::sigaction(sig, nullptr, &old);
+    if (old.sa_handler == SIG_IGN) std::signal(sig, SIG_DFL);
+  }
+  return true;
+}();
 
 fs::path temp_file(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / (name + "." + std::to_string(::getpid()));
+  const fs::path p = meridian::test::tmp(name);
   std::ofstream(p) << "partial\n";
   return p;
 }
@@ -54,7 +60,6 @@ int in_child(F child) {
 }  // namespace
 
 TEST(StopSignals, FirstSigintIsRecordedAndTheProcessGoesOn) {
-  if (ignored(SIGINT)) GTEST_SKIP() << "SIGINT is ignored by the parent process";
   const StopSignals stop;
   EXPECT_FALSE(stop.requested());
   EXPECT_EQ(stop.signal(), 0);
@@ -66,7 +71,6 @@ TEST(StopSignals, FirstSigintIsRecordedAndTheProcessGoesOn) {
 }
 
 TEST(StopSignals, SigtermGives143AndANewStopSignalsStartsClear) {
-  if (ignored(SIGTERM)) GTEST_SKIP() << "SIGTERM is ignored by the parent process";
   {
     const StopSignals stop;
     ASSERT_EQ(std::raise(SIGTERM), 0);
@@ -80,7 +84,6 @@ TEST(StopSignals, SigtermGives143AndANewStopSignalsStartsClear) {
 // Registering a temporary after the StopSignals (the handler installed "last" by the atomic files)
 // leaves the stop request in place: the signal is recorded, the temporary kept.
 TEST(StopSignals, ATemporaryRegisteredLaterDoesNotTakeTheSignalOver) {
-  if (ignored(SIGTERM)) GTEST_SKIP() << "SIGTERM is ignored by the parent process";
   const StopSignals stop;
   const fs::path tmp = temp_file("meridian-stop-later");
   const int slot = meridian::register_temporary(tmp.string());
@@ -96,7 +99,6 @@ TEST(StopSignals, ATemporaryRegisteredLaterDoesNotTakeTheSignalOver) {
 // helper sends SIGTERM to this thread after 100 ms; should the read be restarted instead, the
 // helper's byte (after 5 s) ends it and the test fails rather than hanging.
 TEST(StopSignals, ABlockedReadReturnsEintr) {
-  if (ignored(SIGTERM)) GTEST_SKIP() << "SIGTERM is ignored by the parent process";
   int fds[2];
   ASSERT_EQ(::pipe(fds), 0);
   const StopSignals stop;
@@ -126,7 +128,6 @@ TEST(StopSignals, ABlockedReadReturnsEintr) {
 // After the StopSignals is gone a signal removes a registered temporary and ends the process with
 // the signal's default action (the atomic files' behaviour).
 TEST(StopSignals, AfterDestructionASignalRemovesTheTemporaryAndKills) {
-  if (ignored(SIGTERM)) GTEST_SKIP() << "SIGTERM is ignored by the parent process";
   const fs::path tmp = temp_file("meridian-stop-after");
   const int status = in_child([&tmp] {
     { const StopSignals stop; }
@@ -141,7 +142,6 @@ TEST(StopSignals, AfterDestructionASignalRemovesTheTemporaryAndKills) {
 
 // A second signal while a StopSignals lives ends the process too, after removing the temporaries.
 TEST(StopSignals, ASecondSignalRemovesTheTemporaryAndKills) {
-  if (ignored(SIGINT)) GTEST_SKIP() << "SIGINT is ignored by the parent process";
   const fs::path tmp = temp_file("meridian-stop-second");
   const int status = in_child([&tmp] {
     const StopSignals stop;

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "meridian/report/output.hpp"
+#include "temp_dir.hpp"
 
 using meridian::ProgressLine;
 
@@ -45,8 +46,7 @@ void wait_past_quiet() { std::this_thread::sleep_for(std::chrono::milliseconds(1
 }  // namespace
 
 TEST(TerminalProgress, NothingIsDrawnWhenStderrIsNoTerminal) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("meridian-progress." + std::to_string(::getpid()));
+  const std::filesystem::path path = meridian::test::tmp("progress.txt");
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
   ASSERT_GE(fd, 0);
   {
@@ -69,7 +69,7 @@ TEST(TerminalProgress, NothingIsDrawnWhenStderrIsNoTerminal) {
 
 TEST(TerminalProgress, ATerminalGetsTheLine) {
   const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
-  if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) GTEST_SKIP() << "no pseudo-terminal here";
+  ASSERT_TRUE(master >= 0 && ::grantpt(master) == 0 && ::unlockpt(master) == 0) << "no pseudo-terminal (/dev/ptmx)";
   const int slave = ::open(::ptsname(master), O_RDWR | O_NOCTTY);
   ASSERT_GE(slave, 0);
   std::string drawn;

@@ -57,10 +57,6 @@ class ReadAheadSource final : public ColumnSource {
   std::string where(long line) const override { return in_->where(line); }
   long line() const override { return line_; }
   bool ended_by_wait() const override { return ended_by_wait_; }
-  bool row_buffered() const override {
-    if (current_ && (pos_ < current_->n || current_->last)) return true;
-    return produced_.load(std::memory_order_acquire) > taken_ + (current_ ? 1 : 0);
-  }
 
   bool next(std::span<const std::size_t> cols, std::span<double> values) override {
     if (!thread_.joinable()) start(cols);
